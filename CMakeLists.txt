@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.20)
+project(irid VERSION 0.1.0 DESCRIPTION "Spectral renderer of iridescent natural surfaces" LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(IRID_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(IRID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# snprintf truncation is deliberate wherever it is used (bounded messages and paths).
+add_compile_options(-Wall -Wextra -Wno-format-truncation)
+if(IRID_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(IRID_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_definitions(CL_TARGET_OPENCL_VERSION=120 IRID_VERSION="${PROJECT_VERSION}")
+
+find_package(OpenCL REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+
+set(IRID_GEN ${CMAKE_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${IRID_GEN})
+
+# --- kernels embedded in the binary -------------------------------------------
+# irid_embed flattens every kernels/*.cl entry point (resolving #include between
+# kernel headers, with #line markers) into C arrays.
+file(GLOB IRID_KERNEL_ENTRIES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl)
+file(GLOB IRID_KERNEL_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.h)
+add_executable(irid_embed host/embed_kernels.c host/kernel_source.c host/strbuf.c
+                          host/fileutil.c host/irid_error.c)
+target_compile_definitions(irid_embed PRIVATE IRID_EMBED_TOOL)
+target_include_directories(irid_embed PRIVATE host)
+add_custom_command(
+  OUTPUT ${IRID_GEN}/kernels_embedded.c
+  COMMAND irid_embed ${CMAKE_SOURCE_DIR}/kernels ${IRID_GEN}/kernels_embedded.c ${IRID_KERNEL_ENTRIES}
+  DEPENDS irid_embed ${IRID_KERNEL_ENTRIES} ${IRID_KERNEL_HEADERS}
+  COMMENT "Embedding OpenCL kernels"
+  VERBATIM)
+
+# --- the host library and the CLI -----------------------------------------------
+set(IRID_CORE_SOURCES
+  host/irid_error.c
+  host/strbuf.c
+  host/fileutil.c
+  host/kernel_source.c
+  host/kernel_cache.c
+  host/cl_errors.c
+  host/cl_runtime.c
+  host/cl_launch.c
+  host/selftest_complex.c
+  ${IRID_GEN}/kernels_embedded.c)
+add_library(irid_core STATIC ${IRID_CORE_SOURCES})
+target_include_directories(irid_core PUBLIC host kernels)
+target_link_libraries(irid_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXRCore PNG::PNG
+                                       PkgConfig::JANSSON m)
+
+add_executable(irid
+  host/main.c
+  host/cmd_devices.c
+  host/cmd_selftest.c)
+target_link_libraries(irid PRIVATE irid_core)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,92 @@
+/* irid: compat.h -- the thin layer that lets one header be compiled both as
+ * OpenCL C 1.2 (float, vector lanes) and as host C99/C11 (double by default).
+ *
+ * Shared headers under kernels/ use only:
+ *   real      scalar floating type (float in kernels; double on the host unless
+ *             IRID_HOST_FLOAT is defined, for native-float benchmarks)
+ *   rvec      the lane type: IRID_WIDTH floats in kernels, one real on the host
+ *   ivec      the mask type produced by comparing two rvec values
+ *   RV(x)     a literal or scalar broadcast to rvec
+ *   IRID_SEL(c, a, b)   lane-wise "c ? a : b" (c from an rvec comparison)
+ *   IRID_FN   storage class for shared functions
+ *   IRID_GLOBAL / IRID_CONSTANT   address-space qualifiers
+ * and the math functions sqrt, exp, sin, cos, fabs, hypot, copysign, fmax,
+ * fmin, floor, which are overloaded in OpenCL C and type-generic on the host
+ * through <tgmath.h>.
+ */
+#ifndef IRID_COMPAT_H
+#define IRID_COMPAT_H
+
+#if defined(__OPENCL_C_VERSION__) || defined(__OPENCL_VERSION__)
+/* ------------------------------------------------------------ OpenCL C 1.2 */
+#define IRID_DEVICE 1
+#define IRID_FN static inline
+#define IRID_GLOBAL __global
+#define IRID_CONSTANT __constant
+typedef float real;
+
+#ifndef IRID_WIDTH
+#define IRID_WIDTH 1
+#endif
+
+#if IRID_WIDTH == 1
+typedef float rvec;
+typedef int ivec;
+#define IRID_VLOAD(i, p) ((p)[(i)])
+#define IRID_VSTORE(v, i, p) ((p)[(i)] = (v))
+#elif IRID_WIDTH == 2
+typedef float2 rvec;
+typedef int2 ivec;
+#define IRID_VLOAD(i, p) vload2((i), (p))
+#define IRID_VSTORE(v, i, p) vstore2((v), (i), (p))
+#elif IRID_WIDTH == 4
+typedef float4 rvec;
+typedef int4 ivec;
+#define IRID_VLOAD(i, p) vload4((i), (p))
+#define IRID_VSTORE(v, i, p) vstore4((v), (i), (p))
+#elif IRID_WIDTH == 8
+typedef float8 rvec;
+typedef int8 ivec;
+#define IRID_VLOAD(i, p) vload8((i), (p))
+#define IRID_VSTORE(v, i, p) vstore8((v), (i), (p))
+#elif IRID_WIDTH == 16
+typedef float16 rvec;
+typedef int16 ivec;
+#define IRID_VLOAD(i, p) vload16((i), (p))
+#define IRID_VSTORE(v, i, p) vstore16((v), (i), (p))
+#else
+#error "IRID_WIDTH must be 1, 2, 4, 8 or 16"
+#endif
+
+#define RV(x) ((rvec)(x))
+#define IRID_SEL(c, a, b) select((b), (a), (c))
+#define IRID_REAL_MAX FLT_MAX
+#define IRID_REAL_EPS FLT_EPSILON
+
+#else
+/* ------------------------------------------------------------------ host C */
+#include <float.h>
+#include <tgmath.h>
+#define IRID_HOST 1
+#define IRID_FN static inline
+#define IRID_GLOBAL
+#define IRID_CONSTANT const
+#ifdef IRID_HOST_FLOAT
+typedef float real;
+#define IRID_REAL_MAX FLT_MAX
+#define IRID_REAL_EPS FLT_EPSILON
+#else
+typedef double real;
+#define IRID_REAL_MAX DBL_MAX
+#define IRID_REAL_EPS DBL_EPSILON
+#endif
+#define IRID_WIDTH 1
+typedef real rvec;
+typedef int ivec;
+#define RV(x) ((rvec)(x))
+#define IRID_SEL(c, a, b) ((c) ? (a) : (b))
+#define IRID_VLOAD(i, p) ((p)[(i)])
+#define IRID_VSTORE(v, i, p) ((p)[(i)] = (v))
+#endif
+
+#endif /* IRID_COMPAT_H */
