@@ -25,6 +25,7 @@ add_compile_definitions(CL_TARGET_OPENCL_VERSION=120 IRID_VERSION="${PROJECT_VER
 find_package(OpenCL REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 
@@ -48,26 +49,17 @@ add_custom_command(
   VERBATIM)
 
 # --- the host library and the CLI -----------------------------------------------
-set(IRID_CORE_SOURCES
-  host/irid_error.c
-  host/strbuf.c
-  host/fileutil.c
-  host/kernel_source.c
-  host/kernel_cache.c
-  host/cl_errors.c
-  host/cl_runtime.c
-  host/cl_launch.c
-  host/selftest_complex.c
-  ${IRID_GEN}/kernels_embedded.c)
-add_library(irid_core STATIC ${IRID_CORE_SOURCES})
-target_include_directories(irid_core PUBLIC host kernels)
+# Every host/*.c is part of the core library, except the CLI entry point and
+# the build-time embed tool; every host/cmd_*.c is a subcommand of the CLI.
+file(GLOB IRID_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.c)
+list(FILTER IRID_HOST_SOURCES EXCLUDE REGEX "/host/(main|embed_kernels|cmd_[a-z_]+)\\.c$")
+file(GLOB IRID_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cmd_*.c)
+add_library(irid_core STATIC ${IRID_HOST_SOURCES} ${IRID_GEN}/kernels_embedded.c)
+target_include_directories(irid_core PUBLIC host kernels ${IRID_GEN})
 target_link_libraries(irid_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXRCore PNG::PNG
-                                       PkgConfig::JANSSON m)
+                                       PkgConfig::JANSSON Threads::Threads m)
 
-add_executable(irid
-  host/main.c
-  host/cmd_devices.c
-  host/cmd_selftest.c)
+add_executable(irid host/main.c ${IRID_CMD_SOURCES})
 target_link_libraries(irid PRIVATE irid_core)
 
 enable_testing()

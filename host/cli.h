@@ -9,5 +9,13 @@ typedef struct irid_cli {
 
 int irid_cmd_devices(const irid_cli *cli, int argc, char **argv);
 int irid_cmd_selftest(const irid_cli *cli, int argc, char **argv);
+int irid_cmd_film(const irid_cli *cli, int argc, char **argv);      /* cmd_film.c */
+int irid_cmd_distance(const irid_cli *cli, int argc, char **argv);  /* cmd_distance.c */
+int irid_cmd_intersect(const irid_cli *cli, int argc, char **argv); /* cmd_intersect.c */
+int irid_cmd_bench(const irid_cli *cli, int argc, char **argv);     /* cmd_bench.c */
+
+/* Benchmarks behind `irid bench NAME`, each printing one key=value line. */
+int irid_bench_film(const irid_cli *cli, int argc, char **argv);     /* bench_film.c */
+int irid_bench_distance(const irid_cli *cli, int argc, char **argv); /* bench_distance.c */
 
 #endif

@@ -18,6 +18,10 @@ typedef struct command {
 static const command commands[] = {
     {"devices", irid_cmd_devices, "list OpenCL devices"},
     {"selftest", irid_cmd_selftest, "check the complex-arithmetic kernels against host double"},
+    {"film", irid_cmd_film, "reflectance and transmittance of a multilayer stack (CSV, chart)"},
+    {"distance", irid_cmd_distance, "point-to-Bezier-surface distances (CSV)"},
+    {"intersect", irid_cmd_intersect, "ray-Bezier-patch intersections (CSV)"},
+    {"bench", irid_cmd_bench, "benchmarks: bench film | bench distance"},
 };
 #define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
 

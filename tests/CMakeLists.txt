@@ -11,11 +11,23 @@ function(irid_test name)
     ENVIRONMENT "IRID_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;IRID_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endfunction()
 
-irid_test(test_complex)
-irid_test(test_runtime)
+# Every tests/test_*.c is one ctest of the same name.
+file(GLOB IRID_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${IRID_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  irid_test(${name})
+endforeach()
 
-add_test(NAME cli_devices COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_devices.sh $<TARGET_FILE:irid>)
-set_tests_properties(cli_devices PROPERTIES ENVIRONMENT "IRID_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache")
+# Shell-level tests: every tests/cli_*.sh, given the irid binary and the
+# source directory.
+file(GLOB IRID_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
+foreach(script ${IRID_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND sh ${script} $<TARGET_FILE:irid> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "IRID_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache")
+endforeach()
+
 
 find_program(IRID_CLANG NAMES clang clang-14 clang-15 clang-16 REQUIRED)
 add_test(NAME kernels_portable_spir64
