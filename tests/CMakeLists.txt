@@ -1,6 +1,6 @@
 # Kernel-level and end-to-end tests.  Every test needs an OpenCL device and
 # fails (does not skip) when there is none.
-add_library(irid_test_harness STATIC harness.c)
+add_library(irid_test_harness STATIC harness.c film_golden.c)
 target_link_libraries(irid_test_harness PUBLIC irid_core)
 
 function(irid_test name)

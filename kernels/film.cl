@@ -1,0 +1,196 @@
+/* irid: film.cl -- the thin-film kernel: Rs, Rp, Ts, Tp of one multilayer
+ * stack for many shading points, each with its own angle and its own set of
+ * wavelengths.  One work item is one shading point; its wavelengths are
+ * processed IRID_WIDTH at a time as vector lanes (nlambda is a multiple of
+ * IRID_WIDTH).
+ *
+ * Specialisation (-D, chosen by the host from the stack):
+ *   IRID_WIDTH          lanes per vector (1, 2, 4, 8, 16)
+ *   IRID_FILM_LAYERS    the number of films, or 0 to take it at run time
+ *   IRID_FILM_DISPERSE  0: n and k are the same at every wavelength, so the
+ *                       Fresnel coefficients depend on the angle only and are
+ *                       computed once per point; 1: n, k per wavelength from a
+ *                       1 nm table per material
+ *   IRID_FILM_ABSORB    0: every k is 0 (the imaginary parts of N^2 vanish)
+ *   IRID_FILM_TRANSMIT  0: reflectance only
+ *   IRID_FILM_PRE_MAX   boundaries held in the per-point precompute
+ *   IRID_FILM_MAX_MAT   materials whose N^2 is cached per lane group
+ *                       (dispersive path; more are looked up per medium)
+ *
+ * Buffers:
+ *   media   float4 per medium 0..N+1: (n, k, d_nm, material index)
+ *   table   float2 (n, k) per material per table entry: t_count entries from
+ *           t_l0 nm in 1/t_inv_dl steps
+ *   lambda  nlambda wavelengths (nm) per point
+ *   angle   (sin theta_0, cos theta_0) per point, theta_0 in the ambient; both
+ *           are given so that grazing angles keep their precision
+ *   out     per point, 4 planes of nlambda: Rs, Rp, Ts, Tp               */
+#include "film.h"
+
+#ifndef IRID_FILM_LAYERS
+#define IRID_FILM_LAYERS 0
+#endif
+#ifndef IRID_FILM_DISPERSE
+#define IRID_FILM_DISPERSE 1
+#endif
+#ifndef IRID_FILM_ABSORB
+#define IRID_FILM_ABSORB 1
+#endif
+#ifndef IRID_FILM_PRE_MAX
+#define IRID_FILM_PRE_MAX 64
+#endif
+#ifndef IRID_FILM_MAX_MAT
+#define IRID_FILM_MAX_MAT 8
+#endif
+
+#if IRID_FILM_LAYERS > 0
+#define NLAYERS IRID_FILM_LAYERS
+#else
+#define NLAYERS nlayers_rt
+#endif
+
+/* N^2 from (n, k). */
+IRID_FN cplx film_n2(rvec n, rvec k)
+{
+#if IRID_FILM_ABSORB
+    return cplx_make(n * n - k * k, RV(2) * n * k);
+#else
+    (void)k;
+    return cplx_make(n * n, RV(0));
+#endif
+}
+
+#if IRID_FILM_DISPERSE
+/* N^2 of material `mat` at the lanes' wavelengths, by linear interpolation in
+ * its table (a gather: one lookup per lane). */
+IRID_FN cplx film_table_n2(__global const float2 *table, int mat, rvec lam, float t_l0,
+                           float t_inv_dl, int t_count)
+{
+    __global const float2 *tab = table + mat * t_count;
+    rvec t = clamp((lam - RV(t_l0)) * RV(t_inv_dl), RV(0), RV((float)(t_count - 1) - 1e-3f));
+    rvec fi = floor(t);
+    rvec fr = t - fi;
+#if IRID_WIDTH == 1
+    int i = (int)fi;
+    float2 a = tab[i], b = tab[i + 1];
+    rvec n = a.x + fr * (b.x - a.x);
+    rvec k = a.y + fr * (b.y - a.y);
+#else
+    float fl[IRID_WIDTH], na[IRID_WIDTH], ka[IRID_WIDTH], dn[IRID_WIDTH], dk[IRID_WIDTH];
+    IRID_VSTORE(fi, 0, fl);
+    for (int l = 0; l < IRID_WIDTH; l++) {
+        int i = (int)fl[l];
+        float2 a = tab[i], b = tab[i + 1];
+        na[l] = a.x;
+        ka[l] = a.y;
+        dn[l] = b.x - a.x;
+        dk[l] = b.y - a.y;
+    }
+    rvec n = IRID_VLOAD(0, na) + fr * IRID_VLOAD(0, dn);
+    rvec k = IRID_VLOAD(0, ka) + fr * IRID_VLOAD(0, dk);
+#endif
+    return film_n2(n, k);
+}
+#endif
+
+__kernel void film_eval(__global const float4 *media, __global const float2 *table, float t_l0,
+                        float t_inv_dl, int t_count, int nmat, __global const float *lambda,
+                        __global const float2 *angle, int nlayers_rt, int nlambda, int npoints,
+                        __global float *out)
+{
+    int p = (int)get_global_id(0);
+    if (p >= npoints)
+        return;
+    const int nl = NLAYERS;
+    const int sub = nl + 1;
+    float n0 = media[0].x;
+    rvec q0 = RV(n0 * angle[p].y);
+    rvec n02 = RV(n0 * n0), q02 = q0 * q0;
+    __global const float *lam_p = lambda + (size_t)p * nlambda;
+    __global float *out_p = out + (size_t)p * 4 * nlambda;
+    const int groups = nlambda / IRID_WIDTH;
+
+#if !IRID_FILM_DISPERSE
+    /* Angle-only precompute: q of every medium and the Fresnel coefficients
+     * of every boundary, once per point (lanes identical, stored as scalars). */
+    int pre = nl + 1 <= IRID_FILM_PRE_MAX;
+    float2 qf[IRID_FILM_PRE_MAX];     /* q_j of film j (j = 1..N) */
+    float8 fr_c[IRID_FILM_PRE_MAX];   /* boundary b: rs, ts, rp, tp (re, im) */
+    if (pre) {
+        float4 mb = media[sub];
+        cplx n2b = film_n2(RV(mb.x), RV(mb.y));
+        cplx qb = irid_film_q(n2b, n02, q02);
+        for (int b = sub; b >= 1; b--) {
+            float4 ma = media[b - 1];
+            cplx n2a = film_n2(RV(ma.x), RV(ma.y));
+            cplx qa = b == 1 ? cplx_real(q0) : irid_film_q(n2a, n02, q02);
+            irid_fresnel f = irid_film_fresnel(n2a, qa, n2b, qb);
+#if IRID_WIDTH == 1
+            fr_c[b - 1] = (float8)(f.rs.re, f.rs.im, f.ts.re, f.ts.im, f.rp.re, f.rp.im, f.tp.re,
+                                   f.tp.im);
+            if (b - 1 >= 1)
+                qf[b - 2] = (float2)(qa.re, qa.im);
+#else
+            fr_c[b - 1] = (float8)(f.rs.re.s0, f.rs.im.s0, f.ts.re.s0, f.ts.im.s0, f.rp.re.s0,
+                                   f.rp.im.s0, f.tp.re.s0, f.tp.im.s0);
+            if (b - 1 >= 1)
+                qf[b - 2] = (float2)(qa.re.s0, qa.im.s0);
+#endif
+            n2b = n2a;
+            qb = qa;
+        }
+    }
+#endif
+
+    for (int g = 0; g < groups; g++) {
+        rvec lam = IRID_VLOAD(g, lam_p);
+        irid_film_state st;
+        float4 ms = media[sub];
+#if IRID_FILM_DISPERSE
+        /* Few materials (the usual case): look each up once per lane group.
+         * Many: look up per medium. */
+        cplx n2m[IRID_FILM_MAX_MAT];
+        int cached = nmat <= IRID_FILM_MAX_MAT;
+        for (int m = 0; cached && m < nmat; m++)
+            n2m[m] = film_table_n2(table, m, lam, t_l0, t_inv_dl, t_count);
+        irid_film_begin(&st,
+                        cached ? n2m[(int)ms.w]
+                               : film_table_n2(table, (int)ms.w, lam, t_l0, t_inv_dl, t_count),
+                        RV(n0), q0);
+        for (int m = nl; m >= 0; m--) {
+            float4 mm = media[m];
+            cplx n2 = cached ? n2m[(int)mm.w]
+                             : film_table_n2(table, (int)mm.w, lam, t_l0, t_inv_dl, t_count);
+            irid_film_push(&st, n2, RV(mm.z), lam);
+        }
+#else
+        irid_film_begin(&st, film_n2(RV(ms.x), RV(ms.y)), RV(n0), q0);
+        if (pre) {
+            for (int b = sub; b >= 1; b--) {
+                float8 c = fr_c[b - 1];
+                irid_fresnel f;
+                f.rs = cplx_make(RV(c.s0), RV(c.s1));
+                f.ts = cplx_make(RV(c.s2), RV(c.s3));
+                f.rp = cplx_make(RV(c.s4), RV(c.s5));
+                f.tp = cplx_make(RV(c.s6), RV(c.s7));
+                cplx e = cplx_real(RV(1));
+                if (b <= nl) {
+                    float2 v = qf[b - 1];
+                    e = irid_film_phase(cplx_make(RV(v.x), RV(v.y)), RV(media[b].z), lam);
+                }
+                irid_film_step(&st, f, e, b == sub);
+            }
+        } else {
+            for (int m = nl; m >= 0; m--) {
+                float4 mm = media[m];
+                irid_film_push(&st, film_n2(RV(mm.x), RV(mm.y)), RV(mm.z), lam);
+            }
+        }
+#endif
+        irid_film_rt rt = irid_film_finish(&st);
+        IRID_VSTORE(rt.Rs, g, out_p);
+        IRID_VSTORE(rt.Rp, g, out_p + nlambda);
+        IRID_VSTORE(rt.Ts, g, out_p + 2 * nlambda);
+        IRID_VSTORE(rt.Tp, g, out_p + 3 * nlambda);
+    }
+}

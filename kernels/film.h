@@ -1,0 +1,232 @@
+/* irid: film.h -- reflectance and transmittance of a multilayer thin-film
+ * stack: the seed-and-recurrence of Hirayama et al. 2000, eqs. 1-4, for s and
+ * p polarisation, on lanes of wavelengths.  Shared by kernels (float) and the
+ * host reference (double).  Conventions (docs/physics.md):
+ *
+ *   media 0 (ambient, lossless) .. N+1 (substrate); films 1..N;
+ *   N_j = n_j + i k_j, k_j >= 0 absorbing; time dependence exp(-i w t);
+ *   s = n_0 sin(theta_0), the conserved transverse component;
+ *   q_j = n_j cos(theta_j) = sqrt(N_j^2 - s^2) with Im q_j >= 0 (and Re q_j >= 0
+ *   where Im q_j = 0), so |exp(i phi_j)| <= 1 and nothing grows: thick
+ *   absorbing layers and evanescent (TIR) layers underflow towards 0 instead
+ *   of overflowing;
+ *   phi_j = (2 pi / lambda) q_j d_j;
+ *   boundary b lies between media b-1 (above) and b (below).
+ *
+ * Fresnel coefficients (the convention of Byrnes' tmm), written with N^2 only:
+ *   r_s = (q_a - q_b) / (q_a + q_b)            t_s = 2 q_a / (q_a + q_b)
+ *   r_p = (N_b^2 q_a - N_a^2 q_b) / D          t'_p = 2 N_b^2 q_a / D,
+ *   D = N_b^2 q_a + N_a^2 q_b.
+ * tmm's t_p = 2 N_a cos_a / (N_b cos_a + N_a cos_b) equals (N_a / N_b) t'_p;
+ * over the stack those factors telescope to N_0 / N_sub, folded into T_p.
+ *
+ * Recurrence, bottom-up (eqs. 1-4):
+ *   gamma = r_{N+1}, tau = t_{N+1};
+ *   for b = N..1, with e = exp(i phi_b):
+ *     gamma <- (r_b + gamma e^2) / (1 + r_b gamma e^2)
+ *     tau   <- t_b tau e / (1 + r_b gamma e^2)
+ * Power:  R = |gamma|^2;
+ *   T_s = |tau_s|^2 Re(q_sub) / q_0;
+ *   T_p = |tau'_p|^2 n_0^2 Re(N_sub^2 conj(q_sub)) / (|N_sub^2|^2 q_0),
+ * the latter being |tau_p|^2 Re(N_sub conj(cos_sub)) / Re(N_0 conj(cos_0)).
+ *
+ * Usage, streaming from the substrate up (so callers can modulate each layer
+ * as they go and nothing is stored per layer):
+ *   irid_film_state st;
+ *   irid_film_begin(&st, N_sub^2, n_0, q_0);        (q_0 = n_0 cos theta_0)
+ *   for m = N..0: irid_film_push(&st, N_m^2, d_m, lambda);
+ *   out = irid_film_finish(&st);
+ *
+ * Grazing incidence: N^2 - s^2 is formed as (N^2 - n_0^2) + q_0^2, with q_0
+ * given by the caller from cos theta_0.  Forming n_0^2 (1 - sin^2 theta_0)
+ * instead loses every digit of q_0 near 90 degrees in float (at 89.85
+ * degrees, 1 - sin^2 keeps 2 significant digits). The ambient's own q is q_0
+ * exactly.
+ * or, where the Fresnel coefficients are precomputed (a non-dispersive stack),
+ * irid_film_fresnel + irid_film_step.
+ *
+ * Specialisation: IRID_FILM_TRANSMIT=0 drops everything that only serves T.
+ */
+#ifndef IRID_FILM_H
+#define IRID_FILM_H
+
+#include "cplx.h"
+
+#ifndef IRID_FILM_TRANSMIT
+#define IRID_FILM_TRANSMIT 1
+#endif
+
+typedef struct irid_fresnel {
+    cplx rs, ts, rp, tp; /* tp is t'_p of the header comment */
+} irid_fresnel;
+
+typedef struct irid_film_state {
+    cplx gs, gp;       /* composite reflectivities gamma, s and p */
+    cplx ts, tp;       /* composite transmissivities tau, s and p' */
+    cplx q_below;      /* q of the medium below the next boundary */
+    cplx n2_below;     /* N^2 of that medium */
+    cplx e_below;      /* exp(i phi) of that medium (unused for the substrate) */
+    cplx q_sub, n2_sub;
+    rvec n0, q0;       /* the ambient's index and n0 cos theta0 */
+    rvec n02, q02;     /* their squares */
+    int nboundaries;   /* boundaries folded in so far */
+} irid_film_state;
+
+typedef struct irid_film_rt {
+    rvec Rs, Rp, Ts, Tp;
+} irid_film_rt;
+
+/* q = sqrt(N^2 - s^2) = sqrt((N^2 - n0^2) + q0^2) on the branch Im q >= 0. */
+IRID_FN cplx irid_film_q(cplx n2, rvec n02, rvec q02)
+{
+    return cplx_sqrt_upper(cplx_make((n2.re - n02) + q02, n2.im));
+}
+
+/* cos(2 pi f) and sin(2 pi f) for f in [-1/2, 1/2] cycles: quadrant k =
+ * rint(4 f), remainder r = f - k/4 in [-1/8, 1/8] (exact), Taylor polynomials
+ * in r with the powers of 2 pi folded into the coefficients (truncation
+ * below 2e-9), then a rotation by k quarter turns.  About 1 ulp, no range
+ * reduction, and the same on every device (library sin/cos differ by a few
+ * ulp between devices, which high-finesse stacks amplify). */
+IRID_FN void irid_sincos_cycles(rvec f, rvec *c, rvec *s)
+{
+#if defined(IRID_HOST) && !defined(IRID_HOST_FLOAT)
+    /* the double reference: the library, correctly rounded to double */
+    *c = cos(RV(6.283185307179586476925) * f);
+    *s = sin(RV(6.283185307179586476925) * f);
+#else
+    rvec k = rint(RV(4) * f);
+    rvec r = f - RV(0.25) * k;
+    rvec r2 = r * r;
+    rvec ps = r * (RV(6.2831853071795862) + r2 * (RV(-41.341702240399755) + r2 * (RV(81.605249276075043) + r2 * (RV(-76.705859753061361) + r2 * RV(42.058693944897634)))));
+    rvec pc = RV(1) + r2 * (RV(-19.739208802178716) + r2 * (RV(64.939394022668282) + r2 * (RV(-85.456817206693714) + r2 * (RV(60.244641371876639) + r2 * RV(-26.426256783374388)))));
+    /* k in {-2, -1, 0, 1, 2}: rotate (pc, ps) by k * 90 degrees */
+    ivec odd = fabs(k) == RV(1);
+    ivec neg_c = fabs(k) > RV(0.5);   /* k = +-1: c = -+ps; k = +-2: c = -pc */
+    rvec cc = IRID_SEL(odd, ps, pc);
+    rvec ss = IRID_SEL(odd, pc, ps);
+    rvec sk = IRID_SEL(k < RV(0), RV(-1), RV(1));
+    /* k = 1: (c, s) = (-ps, pc); k = -1: (ps, -pc); k = +-2: (-pc, -ps) */
+    *c = IRID_SEL(odd, -sk * cc, IRID_SEL(neg_c, -cc, cc));
+    *s = IRID_SEL(odd, sk * ss, IRID_SEL(neg_c, -ss, ss));
+#endif
+}
+
+/* exp(i phi), phi = 2 pi q d / lambda.  The oscillating part is computed in
+ * cycles with error-free products (fma) and reduced to [-1/2, 1/2] cycles
+ * before any rounding of 2 pi enters: a float phase of 30 rad formed directly
+ * carries about 1e-6 rad of rounding error per layer, which high-finesse
+ * stacks amplify past 2e-5 in R (seen on the tmm golden rows).  Phases beyond
+ * 2^22 cycles have no fractional part in float and count as whole cycles. */
+IRID_FN cplx irid_film_phase(cplx q, rvec d, rvec lam)
+{
+    rvec p = q.re * d;
+    rvec e1 = fma(q.re, d, -p);       /* q.re d = p + e1 exactly */
+    rvec c = p / lam;
+    rvec e2 = fma(-c, lam, p);        /* p - c lam exactly */
+    rvec whole = rint(c);
+    rvec frac = (c - whole) + (e1 + e2) / lam;
+    frac = IRID_SEL(fabs(c) < RV(4194304.0), frac, RV(0));
+    rvec m = exp(RV(-6.283185307179586476925) * q.im * d / lam);
+    rvec cs, sn;
+    irid_sincos_cycles(frac, &cs, &sn);
+    return cplx_make(m * cs, m * sn);
+}
+
+/* Fresnel coefficients of the boundary from medium a (above) to b (below). */
+IRID_FN irid_fresnel irid_film_fresnel(cplx n2a, cplx qa, cplx n2b, cplx qb)
+{
+    irid_fresnel f;
+    cplx inv_s = cplx_recip(cplx_add(qa, qb));
+    f.rs = cplx_mul(cplx_sub(qa, qb), inv_s);
+    cplx bqa = cplx_mul(n2b, qa);
+    cplx aqb = cplx_mul(n2a, qb);
+    cplx inv_p = cplx_recip(cplx_add(bqa, aqb));
+    f.rp = cplx_mul(cplx_sub(bqa, aqb), inv_p);
+#if IRID_FILM_TRANSMIT
+    f.ts = cplx_scale(cplx_mul(qa, inv_s), RV(2));
+    f.tp = cplx_scale(cplx_mul(bqa, inv_p), RV(2));
+#else
+    f.ts = f.tp = cplx_real(RV(0));
+#endif
+    return f;
+}
+
+/* One step of eqs. 3-4 for one polarisation: the boundary (r, t) above a
+ * layer whose phase factor is e = exp(i phi), over the composite (g, tau). */
+IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx *g, cplx *tau)
+{
+    cplx ge2 = cplx_mul(*g, cplx_mul(e, e));
+    cplx den = cplx_add(cplx_real(RV(1)), cplx_mul(r, ge2));
+    *g = cplx_div(cplx_add(r, ge2), den);
+#if IRID_FILM_TRANSMIT
+    *tau = cplx_div(cplx_mul(t, cplx_mul(*tau, e)), den);
+#else
+    (void)t;
+    (void)tau;
+#endif
+}
+
+/* Fold in boundary f.  `first` marks the lowest boundary (the seed, eqs.
+ * 1-2), where e is not used. */
+IRID_FN void irid_film_step(irid_film_state *st, irid_fresnel f, cplx e, int first)
+{
+    if (first) {
+        st->gs = f.rs;
+        st->gp = f.rp;
+        st->ts = f.ts;
+        st->tp = f.tp;
+    } else {
+        irid_film_step1(f.rs, f.ts, e, &st->gs, &st->ts);
+        irid_film_step1(f.rp, f.tp, e, &st->gp, &st->tp);
+    }
+    st->nboundaries++;
+}
+
+IRID_FN void irid_film_begin(irid_film_state *st, cplx n2_sub, rvec n0, rvec q0)
+{
+    st->n0 = n0;
+    st->q0 = q0;
+    st->n02 = n0 * n0;
+    st->q02 = q0 * q0;
+    st->q_sub = st->q_below = irid_film_q(n2_sub, st->n02, st->q02);
+    st->n2_sub = st->n2_below = n2_sub;
+    st->e_below = cplx_real(RV(1));
+    st->gs = st->gp = st->ts = st->tp = cplx_real(RV(0));
+    st->nboundaries = 0;
+}
+
+/* Put medium m (index^2 n2, thickness d, in the units of lam) on top of
+ * everything pushed so far. */
+IRID_FN void irid_film_push(irid_film_state *st, cplx n2, rvec d, rvec lam)
+{
+    cplx q = irid_film_q(n2, st->n02, st->q02);
+    irid_film_step(st, irid_film_fresnel(n2, q, st->n2_below, st->q_below), st->e_below,
+                   st->nboundaries == 0);
+    st->q_below = q;
+    st->n2_below = n2;
+    st->e_below = irid_film_phase(q, d, lam);
+}
+
+/* Power reflectance and transmittance (q0 > 0). */
+IRID_FN irid_film_rt irid_film_finish(const irid_film_state *st)
+{
+    rvec n0 = st->n0, q0 = st->q0;
+    irid_film_rt o;
+    o.Rs = cplx_abs2(st->gs);
+    o.Rp = cplx_abs2(st->gp);
+#if IRID_FILM_TRANSMIT
+    cplx ns2 = st->n2_sub;
+    rvec inv_q0 = RV(1) / q0;
+    o.Ts = cplx_abs2(st->ts) * st->q_sub.re * inv_q0;
+    /* Re(N^2 conj q) = N2.re q.re + N2.im q.im */
+    rvec num = ns2.re * st->q_sub.re + ns2.im * st->q_sub.im;
+    rvec a2 = cplx_abs2(ns2); /* may overflow only for |N_sub| > 1e9 */
+    o.Tp = cplx_abs2(st->tp) * n0 * n0 * num / a2 * inv_q0; /* a2 = |N_sub^2|^2 */
+#else
+    o.Ts = o.Tp = RV(0);
+#endif
+    return o;
+}
+
+#endif /* IRID_FILM_H */
