@@ -36,6 +36,7 @@ int irid_film_device_init(irid_film_device *fd, irid_cl *cl, const irid_stack *s
     fd->nlayers = irid_stack_layers(s);
     int disperse = o->general ? 1 : irid_stack_disperses(s);
     int absorb = o->general ? 1 : irid_stack_absorbs(s, lmin, lmax);
+    fd->lossless = !irid_stack_absorbs(s, lmin, lmax);
     int spec_layers = !o->runtime_layers && !o->general && fd->nlayers <= MAX_SPECIALISED_LAYERS;
     snprintf(fd->options, sizeof fd->options,
              "-DIRID_WIDTH=%d -DIRID_FILM_LAYERS=%d -DIRID_FILM_DISPERSE=%d "
@@ -51,7 +52,12 @@ int irid_film_device_init(irid_film_device *fd, irid_cl *cl, const irid_stack *s
              o->transmit ? "R and T" : "R only (no transmission needed)",
              o->fast_math ? "; -cl-fast-relaxed-math" : "");
 
-    /* media: n, k (at lmin, used when non-dispersive), d, material */
+    /* media: A = N^2 - n0^2 (at lmin; used when non-dispersive), d, material.
+     * A is formed in double: one float rounding instead of three. */
+    double n0, k0;
+    if (irid_stack_nk(s, 0, lmin, &n0, &k0, err) != 0)
+        return -1;
+    fd->n0 = (float)n0;
     cl_float4 *media = calloc((size_t)s->nmedia, sizeof *media);
     if (!media)
         return irid_fail(err, "out of memory");
@@ -61,8 +67,8 @@ int irid_film_device_init(irid_film_device *fd, irid_cl *cl, const irid_stack *s
             free(media);
             return -1;
         }
-        media[m].s[0] = (float)n;
-        media[m].s[1] = (float)k;
+        media[m].s[0] = (float)(n * n - k * k - n0 * n0);
+        media[m].s[1] = (float)(2 * n * k);
         media[m].s[2] = (float)s->media[m].d_nm;
         media[m].s[3] = (float)s->media[m].material;
     }
@@ -87,8 +93,8 @@ int irid_film_device_init(irid_film_device *fd, irid_cl *cl, const irid_stack *s
                 free(table);
                 return -1;
             }
-            table[mi * fd->t_count + i].s[0] = (float)n;
-            table[mi * fd->t_count + i].s[1] = (float)k;
+            table[mi * fd->t_count + i].s[0] = (float)(n * n - k * k - n0 * n0);
+            table[mi * fd->t_count + i].s[1] = (float)(2 * n * k);
         }
     cl_int rc;
     fd->media = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
@@ -121,18 +127,22 @@ static int launch(irid_film_device *fd, int npoints, int nlp, cl_mem lam, cl_mem
 {
     cl_kernel k = fd->kernel;
     int nl = fd->nlayers;
+    int lossless = fd->lossless;
     IRID_CL_TRY(err, clSetKernelArg(k, 0, sizeof(cl_mem), &fd->media));
     IRID_CL_TRY(err, clSetKernelArg(k, 1, sizeof(cl_mem), &fd->table));
-    IRID_CL_TRY(err, clSetKernelArg(k, 2, sizeof(float), &fd->t_l0));
-    IRID_CL_TRY(err, clSetKernelArg(k, 3, sizeof(float), &fd->t_inv_dl));
-    IRID_CL_TRY(err, clSetKernelArg(k, 4, sizeof(int), &fd->t_count));
-    IRID_CL_TRY(err, clSetKernelArg(k, 5, sizeof(int), &fd->nmat));
-    IRID_CL_TRY(err, clSetKernelArg(k, 6, sizeof(cl_mem), &lam));
-    IRID_CL_TRY(err, clSetKernelArg(k, 7, sizeof(cl_mem), &ang));
-    IRID_CL_TRY(err, clSetKernelArg(k, 8, sizeof(int), &nl));
-    IRID_CL_TRY(err, clSetKernelArg(k, 9, sizeof(int), &nlp));
-    IRID_CL_TRY(err, clSetKernelArg(k, 10, sizeof(int), &npoints));
-    IRID_CL_TRY(err, clSetKernelArg(k, 11, sizeof(cl_mem), &out));
+    cl_uint a = 2;
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(float), &fd->n0));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(float), &fd->t_l0));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(float), &fd->t_inv_dl));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(int), &fd->t_count));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(int), &fd->nmat));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(cl_mem), &lam));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(cl_mem), &ang));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(int), &nl));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(int), &nlp));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(int), &npoints));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(int), &lossless));
+    IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(cl_mem), &out));
     size_t global = (size_t)npoints;
     cl_event ev;
     IRID_CL_TRY(err, clEnqueueNDRangeKernel(fd->cl->queue, k, 1, NULL, &global, NULL, 0, NULL, &ev));

@@ -23,8 +23,9 @@ typedef struct irid_film_device {
     cl_kernel kernel;
     cl_mem media, table;
     int nlayers, nmat, t_count;
-    float t_l0, t_inv_dl;
+    float n0, t_l0, t_inv_dl;
     int width;
+    int lossless;       /* every k is 0: R + T = 1 is enforced */
     char options[512];  /* the -D options it was built with */
     char features[512]; /* the same, explained, for --verbose */
 } irid_film_device;

@@ -18,12 +18,15 @@
  *                       (dispersive path; more are looked up per medium)
  *
  * Buffers:
- *   media   float4 per medium 0..N+1: (n, k, d_nm, material index)
- *   table   float2 (n, k) per material per table entry: t_count entries from
- *           t_l0 nm in 1/t_inv_dl steps
+ *   media   float4 per medium 0..N+1: (Re A, Im A, d_nm, material index),
+ *           A = N^2 - n0^2 formed in double on the host (non-dispersive)
+ *   table   float2 (Re A, Im A) per material per table entry: t_count
+ *           entries from t_l0 nm in 1/t_inv_dl steps (dispersive)
+ *   n0      the ambient's (real) index
  *   lambda  nlambda wavelengths (nm) per point
  *   angle   (sin theta_0, cos theta_0) per point, theta_0 in the ambient; both
  *           are given so that grazing angles keep their precision
+ *   lossless_rt  1 when every k is 0 (energy conservation is then exact)
  *   out     per point, 4 planes of nlambda: Rs, Rp, Ts, Tp               */
 #include "film.h"
 
@@ -43,27 +46,35 @@
 #define IRID_FILM_MAX_MAT 8
 #endif
 
+/* lossless: every k is 0 (known at compile time when nothing absorbs) */
+#if IRID_FILM_ABSORB
+#define LOSSLESS lossless_rt
+#else
+#define LOSSLESS 1
+#endif
+
 #if IRID_FILM_LAYERS > 0
 #define NLAYERS IRID_FILM_LAYERS
 #else
 #define NLAYERS nlayers_rt
 #endif
 
-/* N^2 from (n, k). */
-IRID_FN cplx film_n2(rvec n, rvec k)
+/* A = N^2 - n0^2 from its stored parts (the imaginary part is 0 when
+ * nothing absorbs). */
+IRID_FN cplx film_a(rvec re, rvec im)
 {
 #if IRID_FILM_ABSORB
-    return cplx_make(n * n - k * k, RV(2) * n * k);
+    return cplx_make(re, im);
 #else
-    (void)k;
-    return cplx_make(n * n, RV(0));
+    (void)im;
+    return cplx_make(re, RV(0));
 #endif
 }
 
 #if IRID_FILM_DISPERSE
-/* N^2 of material `mat` at the lanes' wavelengths, by linear interpolation in
+/* A of material `mat` at the lanes' wavelengths, by linear interpolation in
  * its table (a gather: one lookup per lane). */
-IRID_FN cplx film_table_n2(__global const float2 *table, int mat, rvec lam, float t_l0,
+IRID_FN cplx film_table_a(__global const float2 *table, int mat, rvec lam, float t_l0,
                            float t_inv_dl, int t_count)
 {
     __global const float2 *tab = table + mat * t_count;
@@ -89,13 +100,13 @@ IRID_FN cplx film_table_n2(__global const float2 *table, int mat, rvec lam, floa
     rvec n = IRID_VLOAD(0, na) + fr * IRID_VLOAD(0, dn);
     rvec k = IRID_VLOAD(0, ka) + fr * IRID_VLOAD(0, dk);
 #endif
-    return film_n2(n, k);
+    return film_a(n, k);
 }
 #endif
 
-__kernel void film_eval(__global const float4 *media, __global const float2 *table, float t_l0,
+__kernel void film_eval(__global const float4 *media, __global const float2 *table, float n0, float t_l0,
                         float t_inv_dl, int t_count, int nmat, __global const float *lambda,
-                        __global const float2 *angle, int nlayers_rt, int nlambda, int npoints,
+                        __global const float2 *angle, int nlayers_rt, int nlambda, int npoints, int lossless_rt,
                         __global float *out)
 {
     int p = (int)get_global_id(0);
@@ -103,9 +114,8 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
         return;
     const int nl = NLAYERS;
     const int sub = nl + 1;
-    float n0 = media[0].x;
     rvec q0 = RV(n0 * angle[p].y);
-    rvec n02 = RV(n0 * n0), q02 = q0 * q0;
+    rvec q02 = q0 * q0;
     __global const float *lam_p = lambda + (size_t)p * nlambda;
     __global float *out_p = out + (size_t)p * 4 * nlambda;
     const int groups = nlambda / IRID_WIDTH;
@@ -118,12 +128,14 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
     float8 fr_c[IRID_FILM_PRE_MAX];   /* boundary b: rs, ts, rp, tp (re, im) */
     if (pre) {
         float4 mb = media[sub];
-        cplx n2b = film_n2(RV(mb.x), RV(mb.y));
-        cplx qb = irid_film_q(n2b, n02, q02);
+        cplx ab = film_a(RV(mb.x), RV(mb.y));
+        cplx qb = irid_film_q(ab, q02);
+        cplx n2b = cplx_make(ab.re + RV(n0 * n0), ab.im);
         for (int b = sub; b >= 1; b--) {
             float4 ma = media[b - 1];
-            cplx n2a = film_n2(RV(ma.x), RV(ma.y));
-            cplx qa = b == 1 ? cplx_real(q0) : irid_film_q(n2a, n02, q02);
+            cplx aa = film_a(RV(ma.x), RV(ma.y));
+            cplx qa = b == 1 ? cplx_real(q0) : irid_film_q(aa, q02);
+            cplx n2a = cplx_make(aa.re + RV(n0 * n0), aa.im);
             irid_fresnel f = irid_film_fresnel(n2a, qa, n2b, qb);
 #if IRID_WIDTH == 1
             fr_c[b - 1] = (float8)(f.rs.re, f.rs.im, f.ts.re, f.ts.im, f.rp.re, f.rp.im, f.tp.re,
@@ -149,22 +161,22 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
 #if IRID_FILM_DISPERSE
         /* Few materials (the usual case): look each up once per lane group.
          * Many: look up per medium. */
-        cplx n2m[IRID_FILM_MAX_MAT];
+        cplx am[IRID_FILM_MAX_MAT];
         int cached = nmat <= IRID_FILM_MAX_MAT;
         for (int m = 0; cached && m < nmat; m++)
-            n2m[m] = film_table_n2(table, m, lam, t_l0, t_inv_dl, t_count);
+            am[m] = film_table_a(table, m, lam, t_l0, t_inv_dl, t_count);
         irid_film_begin(&st,
-                        cached ? n2m[(int)ms.w]
-                               : film_table_n2(table, (int)ms.w, lam, t_l0, t_inv_dl, t_count),
+                        cached ? am[(int)ms.w]
+                               : film_table_a(table, (int)ms.w, lam, t_l0, t_inv_dl, t_count),
                         RV(n0), q0);
         for (int m = nl; m >= 0; m--) {
             float4 mm = media[m];
-            cplx n2 = cached ? n2m[(int)mm.w]
-                             : film_table_n2(table, (int)mm.w, lam, t_l0, t_inv_dl, t_count);
-            irid_film_push(&st, n2, RV(mm.z), lam);
+            cplx a = cached ? am[(int)mm.w]
+                            : film_table_a(table, (int)mm.w, lam, t_l0, t_inv_dl, t_count);
+            irid_film_push(&st, a, RV(mm.z), lam);
         }
 #else
-        irid_film_begin(&st, film_n2(RV(ms.x), RV(ms.y)), RV(n0), q0);
+        irid_film_begin(&st, film_a(RV(ms.x), RV(ms.y)), RV(n0), q0);
         if (pre) {
             for (int b = sub; b >= 1; b--) {
                 float8 c = fr_c[b - 1];
@@ -183,11 +195,11 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
         } else {
             for (int m = nl; m >= 0; m--) {
                 float4 mm = media[m];
-                irid_film_push(&st, film_n2(RV(mm.x), RV(mm.y)), RV(mm.z), lam);
+                irid_film_push(&st, film_a(RV(mm.x), RV(mm.y)), RV(mm.z), lam);
             }
         }
 #endif
-        irid_film_rt rt = irid_film_finish(&st);
+        irid_film_rt rt = irid_film_finish(&st, LOSSLESS);
         IRID_VSTORE(rt.Rs, g, out_p);
         IRID_VSTORE(rt.Rp, g, out_p + nlambda);
         IRID_VSTORE(rt.Ts, g, out_p + 2 * nlambda);

@@ -33,12 +33,14 @@
  * Usage, streaming from the substrate up (so callers can modulate each layer
  * as they go and nothing is stored per layer):
  *   irid_film_state st;
- *   irid_film_begin(&st, N_sub^2, n_0, q_0);        (q_0 = n_0 cos theta_0)
- *   for m = N..0: irid_film_push(&st, N_m^2, d_m, lambda);
- *   out = irid_film_finish(&st);
+ *   irid_film_begin(&st, A_sub, n_0, q_0);          (q_0 = n_0 cos theta_0)
+ *   for m = N..0: irid_film_push(&st, A_m, d_m, lambda);
+ *   out = irid_film_finish(&st, lossless);
  *
- * Grazing incidence: N^2 - s^2 is formed as (N^2 - n_0^2) + q_0^2, with q_0
- * given by the caller from cos theta_0.  Forming n_0^2 (1 - sin^2 theta_0)
+ * where A = N^2 - n_0^2 is each medium's index excess over the ambient, which
+ * the caller forms in double on the host (one rounding instead of rounding n,
+ * then squaring, then subtracting).  Grazing incidence: N^2 - s^2 is formed
+ * as A + q_0^2, with q_0 given by the caller from cos theta_0.  Forming n_0^2 (1 - sin^2 theta_0)
  * instead loses every digit of q_0 near 90 degrees in float (at 89.85
  * degrees, 1 - sin^2 keeps 2 significant digits). The ambient's own q is q_0
  * exactly.
@@ -76,10 +78,11 @@ typedef struct irid_film_rt {
     rvec Rs, Rp, Ts, Tp;
 } irid_film_rt;
 
-/* q = sqrt(N^2 - s^2) = sqrt((N^2 - n0^2) + q0^2) on the branch Im q >= 0. */
-IRID_FN cplx irid_film_q(cplx n2, rvec n02, rvec q02)
+/* q = sqrt(N^2 - s^2) = sqrt(A + q0^2) on the branch Im q >= 0, where
+ * A = N^2 - n0^2. */
+IRID_FN cplx irid_film_q(cplx a, rvec q02)
 {
-    return cplx_sqrt_upper(cplx_make((n2.re - n02) + q02, n2.im));
+    return cplx_sqrt_upper(cplx_make(a.re + q02, a.im));
 }
 
 /* cos(2 pi f) and sin(2 pi f) for f in [-1/2, 1/2] cycles: quadrant k =
@@ -130,6 +133,10 @@ IRID_FN cplx irid_film_phase(cplx q, rvec d, rvec lam)
     rvec m = exp(RV(-6.283185307179586476925) * q.im * d / lam);
     rvec cs, sn;
     irid_sincos_cycles(frac, &cs, &sn);
+    /* |(cs, sn)| = 1 to the last bit (one Newton step of 1/sqrt near 1): a
+     * lossless layer must neither absorb nor amplify, or R + T = 1 and R = 1
+     * under total internal reflection drift by many ulps over a stack. */
+    m = m * (RV(1.5) - RV(0.5) * (cs * cs + sn * sn));
     return cplx_make(m * cs, m * sn);
 }
 
@@ -183,24 +190,26 @@ IRID_FN void irid_film_step(irid_film_state *st, irid_fresnel f, cplx e, int fir
     st->nboundaries++;
 }
 
-IRID_FN void irid_film_begin(irid_film_state *st, cplx n2_sub, rvec n0, rvec q0)
+IRID_FN void irid_film_begin(irid_film_state *st, cplx a_sub, rvec n0, rvec q0)
 {
+    cplx n2_sub = cplx_make(a_sub.re + n0 * n0, a_sub.im);
     st->n0 = n0;
     st->q0 = q0;
     st->n02 = n0 * n0;
     st->q02 = q0 * q0;
-    st->q_sub = st->q_below = irid_film_q(n2_sub, st->n02, st->q02);
+    st->q_sub = st->q_below = irid_film_q(a_sub, st->q02);
     st->n2_sub = st->n2_below = n2_sub;
     st->e_below = cplx_real(RV(1));
     st->gs = st->gp = st->ts = st->tp = cplx_real(RV(0));
     st->nboundaries = 0;
 }
 
-/* Put medium m (index^2 n2, thickness d, in the units of lam) on top of
- * everything pushed so far. */
-IRID_FN void irid_film_push(irid_film_state *st, cplx n2, rvec d, rvec lam)
+/* Put medium m (index excess a = N^2 - n0^2, thickness d, in the units of
+ * lam) on top of everything pushed so far. */
+IRID_FN void irid_film_push(irid_film_state *st, cplx a, rvec d, rvec lam)
 {
-    cplx q = irid_film_q(n2, st->n02, st->q02);
+    cplx q = irid_film_q(a, st->q02);
+    cplx n2 = cplx_make(a.re + st->n02, a.im);
     irid_film_step(st, irid_film_fresnel(n2, q, st->n2_below, st->q_below), st->e_below,
                    st->nboundaries == 0);
     st->q_below = q;
@@ -208,8 +217,13 @@ IRID_FN void irid_film_push(irid_film_state *st, cplx n2, rvec d, rvec lam)
     st->e_below = irid_film_phase(q, d, lam);
 }
 
-/* Power reflectance and transmittance (q0 > 0). */
-IRID_FN irid_film_rt irid_film_finish(const irid_film_state *st)
+/* Power reflectance and transmittance (q0 > 0).
+ * `lossless` (every medium has k = 0) enables energy conservation, R + T = 1:
+ * the smaller of R and T is kept from the recurrence and the other is 1
+ * minus it.  Under total internal reflection T = 0 exactly (Re q_sub = 0), so
+ * R = 1 exactly; without this, evanescent layers inside the stack make the
+ * recurrence's |gamma| drift by up to ~4e-5 in float (tmm golden rows). */
+IRID_FN irid_film_rt irid_film_finish(const irid_film_state *st, int lossless)
 {
     rvec n0 = st->n0, q0 = st->q0;
     irid_film_rt o;
@@ -221,9 +235,19 @@ IRID_FN irid_film_rt irid_film_finish(const irid_film_state *st)
     o.Ts = cplx_abs2(st->ts) * st->q_sub.re * inv_q0;
     /* Re(N^2 conj q) = N2.re q.re + N2.im q.im */
     rvec num = ns2.re * st->q_sub.re + ns2.im * st->q_sub.im;
-    rvec a2 = cplx_abs2(ns2); /* may overflow only for |N_sub| > 1e9 */
-    o.Tp = cplx_abs2(st->tp) * n0 * n0 * num / a2 * inv_q0; /* a2 = |N_sub^2|^2 */
+    rvec a2 = cplx_abs2(ns2); /* |N_sub^2|^2; overflows only for |N_sub| > 1e9 */
+    o.Tp = cplx_abs2(st->tp) * n0 * n0 * num / a2 * inv_q0;
+    if (lossless) {
+        ivec ks = o.Rs <= o.Ts, kp = o.Rp <= o.Tp;
+        rvec rs = IRID_SEL(ks, o.Rs, RV(1) - o.Ts), ts = IRID_SEL(ks, RV(1) - o.Rs, o.Ts);
+        rvec rp = IRID_SEL(kp, o.Rp, RV(1) - o.Tp), tp = IRID_SEL(kp, RV(1) - o.Rp, o.Tp);
+        o.Rs = rs;
+        o.Ts = ts;
+        o.Rp = rp;
+        o.Tp = tp;
+    }
 #else
+    (void)lossless;
     o.Ts = o.Tp = RV(0);
 #endif
     return o;

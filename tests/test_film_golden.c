@@ -56,9 +56,10 @@ int main(void)
     CHECK(worst_ref <= 1e-10, "host double reference within 1e-10 of tmm (worst %.3e, row %d)",
           worst_ref, worst_ref_row);
 
-    /* The double reference on the float-rounded inputs (n, k, d, lambda,
-     * cos theta0): what a float kernel is actually given.  Its distance from
-     * tmm is the conditioning of the row, which no float kernel can beat. */
+    /* Conditioning (reported, not asserted): the double reference on inputs
+     * rounded to float (n, k, d, lambda, cos theta0) -- how far rounding the
+     * stack alone moves each row.  The kernel is given N^2 - n0^2 formed in
+     * double, so it does better than this on the worst rows. */
     double *fref = malloc(sizeof(double) * 4 * n);
     double worst_cond = 0;
     int worst_cond_row = -1;
@@ -139,7 +140,7 @@ int main(void)
         printf("float kernel, %s:", paths[pi].what);
         for (int c = 0; c < 4; c++)
             printf(" %s %.2e (row %d)", names[c], worst[c], worst_row[c]);
-        printf("\n  vs the double reference on the same float inputs:");
+        printf("\n  vs the double reference on float-rounded n, k, d:");
         for (int c = 0; c < 4; c++)
             printf(" %s %.2e (row %d)", names[c], worst_alg[c], worst_alg_row[c]);
         printf("\n");
