@@ -26,6 +26,7 @@ find_package(OpenCL REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenMP COMPONENTS C)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 
@@ -58,6 +59,14 @@ add_library(irid_core STATIC ${IRID_HOST_SOURCES} ${IRID_GEN}/kernels_embedded.c
 target_include_directories(irid_core PUBLIC host kernels ${IRID_GEN})
 target_link_libraries(irid_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXRCore PNG::PNG
                                        PkgConfig::JANSSON Threads::Threads m)
+
+# The native-C benchmark peer of the film kernel: the same shared header,
+# compiled for this CPU with OpenMP.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/host/film_native.c PROPERTIES
+  COMPILE_OPTIONS "-O3;-march=native;-fno-math-errno")
+if(OpenMP_C_FOUND)
+  target_link_libraries(irid_core PUBLIC OpenMP::OpenMP_C)
+endif()
 
 add_executable(irid host/main.c ${IRID_CMD_SOURCES})
 target_link_libraries(irid PRIVATE irid_core)

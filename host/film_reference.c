@@ -20,11 +20,11 @@ int irid_film_reference(const irid_stack *s, double theta0, const double *lambda
         irid_film_state st;
         if (irid_stack_nk(s, sub, l, &nn, &k, err) != 0)
             return -1;
-        irid_film_begin(&st, cplx_make(nn * nn - k * k - n0 * n0, 2 * nn * k), n0, q0);
+        irid_film_begin(&st, cplx_make(nn * nn - k * k - n0 * n0, 2 * nn * k), n0, q0, l);
         for (int m = sub - 1; m >= 0; m--) {
             if (irid_stack_nk(s, m, l, &nn, &k, err) != 0)
                 return -1;
-            irid_film_push(&st, cplx_make(nn * nn - k * k - n0 * n0, 2 * nn * k), s->media[m].d_nm, l);
+            irid_film_push(&st, cplx_make(nn * nn - k * k - n0 * n0, 2 * nn * k), s->media[m].d_nm);
         }
         irid_film_rt rt = irid_film_finish(&st, 0);
         out[4 * i + 0] = rt.Rs;

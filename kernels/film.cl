@@ -55,8 +55,11 @@
 
 #if IRID_FILM_LAYERS > 0
 #define NLAYERS IRID_FILM_LAYERS
+/* the precompute holds exactly the stack's boundaries */
+#define PRE_N (IRID_FILM_LAYERS + 1 < IRID_FILM_PRE_MAX ? IRID_FILM_LAYERS + 1 : IRID_FILM_PRE_MAX)
 #else
 #define NLAYERS nlayers_rt
+#define PRE_N IRID_FILM_PRE_MAX
 #endif
 
 /* A = N^2 - n0^2 from its stored parts (the imaginary part is 0 when
@@ -123,9 +126,9 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
 #if !IRID_FILM_DISPERSE
     /* Angle-only precompute: q of every medium and the Fresnel coefficients
      * of every boundary, once per point (lanes identical, stored as scalars). */
-    int pre = nl + 1 <= IRID_FILM_PRE_MAX;
-    float2 qf[IRID_FILM_PRE_MAX];     /* q_j of film j (j = 1..N) */
-    float8 fr_c[IRID_FILM_PRE_MAX];   /* boundary b: rs, ts, rp, tp (re, im) */
+    int pre = nl + 1 <= PRE_N;
+    float4 qf[PRE_N];     /* film j (1..N): q.re d as hi + lo, q.im d */
+    float8 fr_c[PRE_N];   /* boundary b: rs, ts, rp, tp (re, im) */
     if (pre) {
         float4 mb = media[sub];
         cplx ab = film_a(RV(mb.x), RV(mb.y));
@@ -140,13 +143,17 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
 #if IRID_WIDTH == 1
             fr_c[b - 1] = (float8)(f.rs.re, f.rs.im, f.ts.re, f.ts.im, f.rp.re, f.rp.im, f.tp.re,
                                    f.tp.im);
-            if (b - 1 >= 1)
-                qf[b - 2] = (float2)(qa.re, qa.im);
+            if (b - 1 >= 1) {
+                float p = qa.re * ma.z;
+                qf[b - 2] = (float4)(p, fma(qa.re, ma.z, -p), qa.im * ma.z, 0.0f);
+            }
 #else
             fr_c[b - 1] = (float8)(f.rs.re.s0, f.rs.im.s0, f.ts.re.s0, f.ts.im.s0, f.rp.re.s0,
                                    f.rp.im.s0, f.tp.re.s0, f.tp.im.s0);
-            if (b - 1 >= 1)
-                qf[b - 2] = (float2)(qa.re.s0, qa.im.s0);
+            if (b - 1 >= 1) {
+                float p = qa.re.s0 * ma.z;
+                qf[b - 2] = (float4)(p, fma(qa.re.s0, ma.z, -p), qa.im.s0 * ma.z, 0.0f);
+            }
 #endif
             n2b = n2a;
             qb = qa;
@@ -156,6 +163,7 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
 
     for (int g = 0; g < groups; g++) {
         rvec lam = IRID_VLOAD(g, lam_p);
+        rvec inv_lam = RV(1) / lam;
         irid_film_state st;
         float4 ms = media[sub];
 #if IRID_FILM_DISPERSE
@@ -168,15 +176,15 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
         irid_film_begin(&st,
                         cached ? am[(int)ms.w]
                                : film_table_a(table, (int)ms.w, lam, t_l0, t_inv_dl, t_count),
-                        RV(n0), q0);
+                        RV(n0), q0, lam);
         for (int m = nl; m >= 0; m--) {
             float4 mm = media[m];
             cplx a = cached ? am[(int)mm.w]
                             : film_table_a(table, (int)mm.w, lam, t_l0, t_inv_dl, t_count);
-            irid_film_push(&st, a, RV(mm.z), lam);
+            irid_film_push(&st, a, RV(mm.z));
         }
 #else
-        irid_film_begin(&st, film_a(RV(ms.x), RV(ms.y)), RV(n0), q0);
+        irid_film_begin(&st, film_a(RV(ms.x), RV(ms.y)), RV(n0), q0, lam);
         if (pre) {
             for (int b = sub; b >= 1; b--) {
                 float8 c = fr_c[b - 1];
@@ -187,15 +195,16 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
                 f.tp = cplx_make(RV(c.s6), RV(c.s7));
                 cplx e = cplx_real(RV(1));
                 if (b <= nl) {
-                    float2 v = qf[b - 1];
-                    e = irid_film_phase(cplx_make(RV(v.x), RV(v.y)), RV(media[b].z), lam);
+                    float4 v = qf[b - 1];
+                    e = irid_film_phase_parts(RV(v.x), RV(v.y), RV(v.z), lam, inv_lam,
+                                              v.z != 0.0f);
                 }
                 irid_film_step(&st, f, e, b == sub);
             }
         } else {
             for (int m = nl; m >= 0; m--) {
                 float4 mm = media[m];
-                irid_film_push(&st, film_a(RV(mm.x), RV(mm.y)), RV(mm.z), lam);
+                irid_film_push(&st, film_a(RV(mm.x), RV(mm.y)), RV(mm.z));
             }
         }
 #endif

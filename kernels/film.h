@@ -33,8 +33,8 @@
  * Usage, streaming from the substrate up (so callers can modulate each layer
  * as they go and nothing is stored per layer):
  *   irid_film_state st;
- *   irid_film_begin(&st, A_sub, n_0, q_0);          (q_0 = n_0 cos theta_0)
- *   for m = N..0: irid_film_push(&st, A_m, d_m, lambda);
+ *   irid_film_begin(&st, A_sub, n_0, q_0, lambda);  (q_0 = n_0 cos theta_0)
+ *   for m = N..0: irid_film_push(&st, A_m, d_m);
  *   out = irid_film_finish(&st, lossless);
  *
  * where A = N^2 - n_0^2 is each medium's index excess over the ambient, which
@@ -71,6 +71,7 @@ typedef struct irid_film_state {
     cplx q_sub, n2_sub;
     rvec n0, q0;       /* the ambient's index and n0 cos theta0 */
     rvec n02, q02;     /* their squares */
+    rvec lam, inv_lam; /* the lanes' wavelengths and their reciprocals */
     int nboundaries;   /* boundaries folded in so far */
 } irid_film_state;
 
@@ -115,29 +116,39 @@ IRID_FN void irid_sincos_cycles(rvec f, rvec *c, rvec *s)
 #endif
 }
 
-/* exp(i phi), phi = 2 pi q d / lambda.  The oscillating part is computed in
- * cycles with error-free products (fma) and reduced to [-1/2, 1/2] cycles
- * before any rounding of 2 pi enters: a float phase of 30 rad formed directly
- * carries about 1e-6 rad of rounding error per layer, which high-finesse
- * stacks amplify past 2e-5 in R (seen on the tmm golden rows).  Phases beyond
- * 2^22 cycles have no fractional part in float and count as whole cycles. */
-IRID_FN cplx irid_film_phase(cplx q, rvec d, rvec lam)
+/* exp(i phi), phi = 2 pi q d / lambda, from qd = q.re d given as an exact
+ * sum hi + lo, qim_d = q.im d, and 1/lambda.  The oscillating part is
+ * computed in cycles with error-free products (fma) and reduced to [-1/2, 1/2]
+ * cycles before any rounding of 2 pi enters: a float phase of 30 rad formed
+ * directly carries about 1e-6 rad of rounding error per layer, which
+ * high-finesse stacks amplify past 2e-5 in R (seen on the tmm golden rows).
+ * Phases beyond 2^22 cycles have no fractional part in float and count as
+ * whole cycles.  `decays` = 0 skips the exponential (q.im = 0 in every lane,
+ * which callers with a per-point q know). */
+IRID_FN cplx irid_film_phase_parts(rvec qd_hi, rvec qd_lo, rvec qim_d, rvec lam, rvec inv_lam,
+                                   int decays)
 {
-    rvec p = q.re * d;
-    rvec e1 = fma(q.re, d, -p);       /* q.re d = p + e1 exactly */
-    rvec c = p / lam;
-    rvec e2 = fma(-c, lam, p);        /* p - c lam exactly */
+    rvec c = qd_hi * inv_lam;
+    rvec e2 = fma(-c, lam, qd_hi);    /* qd_hi - c lam exactly */
     rvec whole = rint(c);
-    rvec frac = (c - whole) + (e1 + e2) / lam;
+    rvec frac = fma(e2 + qd_lo, inv_lam, c - whole);
     frac = IRID_SEL(fabs(c) < RV(4194304.0), frac, RV(0));
-    rvec m = exp(RV(-6.283185307179586476925) * q.im * d / lam);
     rvec cs, sn;
     irid_sincos_cycles(frac, &cs, &sn);
     /* |(cs, sn)| = 1 to the last bit (one Newton step of 1/sqrt near 1): a
      * lossless layer must neither absorb nor amplify, or R + T = 1 and R = 1
      * under total internal reflection drift by many ulps over a stack. */
-    m = m * (RV(1.5) - RV(0.5) * (cs * cs + sn * sn));
+    rvec m = RV(1.5) - RV(0.5) * (cs * cs + sn * sn);
+    if (decays)
+        m = m * exp(RV(-6.283185307179586476925) * qim_d * inv_lam);
     return cplx_make(m * cs, m * sn);
+}
+
+IRID_FN cplx irid_film_phase(cplx q, rvec d, rvec lam, rvec inv_lam)
+{
+    rvec p = q.re * d;
+    rvec e1 = fma(q.re, d, -p); /* q.re d = p + e1 exactly */
+    return irid_film_phase_parts(p, e1, q.im * d, lam, inv_lam, 1);
 }
 
 /* Fresnel coefficients of the boundary from medium a (above) to b (below). */
@@ -160,17 +171,23 @@ IRID_FN irid_fresnel irid_film_fresnel(cplx n2a, cplx qa, cplx n2b, cplx qb)
 }
 
 /* One step of eqs. 3-4 for one polarisation: the boundary (r, t) above a
- * layer whose phase factor is e = exp(i phi), over the composite (g, tau). */
-IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx *g, cplx *tau)
+ * layer with phase factors e = exp(i phi) and e2 = e^2, over the composite
+ * (g, tau).  1/den is formed as conj(den) / |den|^2: |den| stays within
+ * [1e-19, 1e19] for any passive stack, so neither overflows, and it costs one
+ * division where Smith's algorithm would need several. */
+IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx e2, cplx *g, cplx *tau)
 {
-    cplx ge2 = cplx_mul(*g, cplx_mul(e, e));
+    cplx ge2 = cplx_mul(*g, e2);
     cplx den = cplx_add(cplx_real(RV(1)), cplx_mul(r, ge2));
-    *g = cplx_div(cplx_add(r, ge2), den);
+    rvec s = RV(1) / cplx_abs2(den);
+    cplx inv = cplx_make(den.re * s, -den.im * s);
+    *g = cplx_mul(cplx_add(r, ge2), inv);
 #if IRID_FILM_TRANSMIT
-    *tau = cplx_div(cplx_mul(t, cplx_mul(*tau, e)), den);
+    *tau = cplx_mul(cplx_mul(t, *tau), cplx_mul(e, inv));
 #else
     (void)t;
     (void)tau;
+    (void)e;
 #endif
 }
 
@@ -184,14 +201,17 @@ IRID_FN void irid_film_step(irid_film_state *st, irid_fresnel f, cplx e, int fir
         st->ts = f.ts;
         st->tp = f.tp;
     } else {
-        irid_film_step1(f.rs, f.ts, e, &st->gs, &st->ts);
-        irid_film_step1(f.rp, f.tp, e, &st->gp, &st->tp);
+        cplx e2 = cplx_mul(e, e);
+        irid_film_step1(f.rs, f.ts, e, e2, &st->gs, &st->ts);
+        irid_film_step1(f.rp, f.tp, e, e2, &st->gp, &st->tp);
     }
     st->nboundaries++;
 }
 
-IRID_FN void irid_film_begin(irid_film_state *st, cplx a_sub, rvec n0, rvec q0)
+IRID_FN void irid_film_begin(irid_film_state *st, cplx a_sub, rvec n0, rvec q0, rvec lam)
 {
+    st->lam = lam;
+    st->inv_lam = RV(1) / lam;
     cplx n2_sub = cplx_make(a_sub.re + n0 * n0, a_sub.im);
     st->n0 = n0;
     st->q0 = q0;
@@ -205,8 +225,8 @@ IRID_FN void irid_film_begin(irid_film_state *st, cplx a_sub, rvec n0, rvec q0)
 }
 
 /* Put medium m (index excess a = N^2 - n0^2, thickness d, in the units of
- * lam) on top of everything pushed so far. */
-IRID_FN void irid_film_push(irid_film_state *st, cplx a, rvec d, rvec lam)
+ * lambda) on top of everything pushed so far. */
+IRID_FN void irid_film_push(irid_film_state *st, cplx a, rvec d)
 {
     cplx q = irid_film_q(a, st->q02);
     cplx n2 = cplx_make(a.re + st->n02, a.im);
@@ -214,7 +234,7 @@ IRID_FN void irid_film_push(irid_film_state *st, cplx a, rvec d, rvec lam)
                    st->nboundaries == 0);
     st->q_below = q;
     st->n2_below = n2;
-    st->e_below = irid_film_phase(q, d, lam);
+    st->e_below = irid_film_phase(q, d, st->lam, st->inv_lam);
 }
 
 /* Power reflectance and transmittance (q0 > 0).
