@@ -287,9 +287,11 @@ int irid_stack_parse(const char *text, const char *what, irid_stack *out, irid_e
  *   2015) and conchiolin protein sheets (8-30 nm, PMC2572677), on aragonite.
  * buprestid: the paper's 6 sets of keratin, melanin, keratin and air (sec. 4.1),
  *   on keratin.  The thicknesses put the first-order Bragg peak,
- *   2 sum(n_i d_i) = 2 (1.553 * 60 + 1.732 * 55 + 1.0 * 75) = 526 nm, near the
- *   530 nm reflectance peak of green Chrysochroa fulgidissima elytra
- *   (Stavenga et al. 2011, Phil. Trans. R. Soc. B 366:709). */
+ *   2 sum(n_i d_i) = 2 (1.553 * 62 + 1.732 * 58 + 1.0 * 78) = 549 nm by the
+ *   quarter-wave estimate, and at 532 nm in the full calculation (irid film
+ *   --preset buprestid --reference --lambda 380:780:1), near the 530 nm
+ *   reflectance peak of green Chrysochroa fulgidissima elytra (Stavenga et
+ *   al. 2011, Phil. Trans. R. Soc. B 366:709). */
 static const char nacre_json[] =
     "{\"ambient\": {\"n\": 1.0},\n"
     " \"layers\": [{\"repeat\": 14, \"layers\": [\n"
@@ -299,10 +301,10 @@ static const char nacre_json[] =
 static const char buprestid_json[] =
     "{\"ambient\": {\"n\": 1.0},\n"
     " \"layers\": [{\"repeat\": 6, \"layers\": [\n"
-    "    {\"material\": \"keratin\", \"thickness_nm\": 30},\n"
-    "    {\"material\": \"melanin\", \"thickness_nm\": 55},\n"
-    "    {\"material\": \"keratin\", \"thickness_nm\": 30},\n"
-    "    {\"material\": \"air\", \"thickness_nm\": 75}]}],\n"
+    "    {\"material\": \"keratin\", \"thickness_nm\": 31},\n"
+    "    {\"material\": \"melanin\", \"thickness_nm\": 58},\n"
+    "    {\"material\": \"keratin\", \"thickness_nm\": 31},\n"
+    "    {\"material\": \"air\", \"thickness_nm\": 78}]}],\n"
     " \"substrate\": {\"material\": \"keratin\"}}\n";
 
 const char *irid_stack_preset_json(const char *name)
