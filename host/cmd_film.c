@@ -162,8 +162,13 @@ int irid_cmd_film(const irid_cli *cli, int argc, char **argv)
     for (int i = 0; i < n; i++)
         printf("%.10g,%.9g,%.9g,%.9g,%.9g\n", lam[i], res[4 * i], res[4 * i + 1], res[4 * i + 2],
                res[4 * i + 3]);
-    if (chart && irid_film_chart(&stack, chart, &err) != 0)
-        goto fail;
+    if (chart) {
+        /* the open device (its film program is cached by now), or the host
+         * reference when --reference was asked for */
+        irid_film_chart_options co = {reference ? NULL : &cl};
+        if (irid_film_chart_ex(&stack, chart, &co, &err) != 0)
+            goto fail;
+    }
     if (chart)
         fprintf(stderr, "irid film: wrote %s\n", chart);
     status = 0;

@@ -19,7 +19,7 @@
  *
  * Buffers:
  *   media   float4 per medium 0..N+1: (Re A, Im A, d_nm, material index),
- *           A = N^2 - n0^2 formed in double on the host (non-dispersive)
+ *           A = N^2 - n0^2 formed at full precision on the host
  *   table   float2 (Re A, Im A) per material per table entry: t_count
  *           entries from t_l0 nm in 1/t_inv_dl steps (dispersive)
  *   n0      the ambient's (real) index
