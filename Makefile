@@ -23,7 +23,7 @@ build: configure
 demo: build
 	./$(BUILD)/irid devices
 	./$(BUILD)/irid selftest
-	./$(BUILD)/irid film --preset buprestid --lambda 400:700:20
+	./$(BUILD)/irid film --preset buprestid --lambda 400:700:20 --chart $(BUILD)/buprestid-chart.png
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

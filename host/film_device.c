@@ -96,14 +96,33 @@ int irid_film_device_init(irid_film_device *fd, irid_cl *cl, const irid_stack *s
             table[mi * fd->t_count + i].s[0] = (float)(n * n - k * k - n0 * n0);
             table[mi * fd->t_count + i].s[1] = (float)(2 * n * k);
         }
+    /* planes for vector loads of consecutive media: nmedia + one vector of
+     * padding (copies of the substrate), rounded up to whole vectors */
+    fd->nm_pad = (s->nmedia + 2 * w - 1) / w * w;
+    float *planes = malloc(sizeof(float) * 3 * (size_t)fd->nm_pad);
+    if (!planes) {
+        free(media);
+        free(table);
+        return irid_fail(err, "out of memory");
+    }
+    for (int i = 0; i < fd->nm_pad; i++) {
+        int m = i < s->nmedia ? i : s->nmedia - 1;
+        planes[i] = media[m].s[0];
+        planes[fd->nm_pad + i] = media[m].s[1];
+        planes[2 * fd->nm_pad + i] = i < s->nmedia ? media[m].s[2] : 0.0f;
+    }
     cl_int rc;
     fd->media = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
                                sizeof *media * (size_t)s->nmedia, media, &rc);
+    if (rc == CL_SUCCESS)
+        fd->planes = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                                    sizeof(float) * 3 * (size_t)fd->nm_pad, planes, &rc);
     if (rc == CL_SUCCESS)
         fd->table = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
                                    sizeof *table * (size_t)fd->nmat * fd->t_count, table, &rc);
     free(media);
     free(table);
+    free(planes);
     if (rc != CL_SUCCESS) {
         irid_film_device_free(fd);
         return irid_cl_fail(err, "clCreateBuffer", rc);
@@ -129,8 +148,10 @@ static int launch(irid_film_device *fd, int npoints, int nlp, cl_mem lam, cl_mem
     int nl = fd->nlayers;
     int lossless = fd->lossless;
     IRID_CL_TRY(err, clSetKernelArg(k, 0, sizeof(cl_mem), &fd->media));
-    IRID_CL_TRY(err, clSetKernelArg(k, 1, sizeof(cl_mem), &fd->table));
-    cl_uint a = 2;
+    IRID_CL_TRY(err, clSetKernelArg(k, 1, sizeof(cl_mem), &fd->planes));
+    IRID_CL_TRY(err, clSetKernelArg(k, 2, sizeof(int), &fd->nm_pad));
+    IRID_CL_TRY(err, clSetKernelArg(k, 3, sizeof(cl_mem), &fd->table));
+    cl_uint a = 4;
     IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(float), &fd->n0));
     IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(float), &fd->t_l0));
     IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(float), &fd->t_inv_dl));
@@ -241,7 +262,9 @@ void irid_film_device_free(irid_film_device *fd)
         clReleaseMemObject(fd->media);
     if (fd->table)
         clReleaseMemObject(fd->table);
+    if (fd->planes)
+        clReleaseMemObject(fd->planes);
     irid_program_release(&fd->prog);
     fd->kernel = NULL;
-    fd->media = fd->table = NULL;
+    fd->media = fd->table = fd->planes = NULL;
 }

@@ -21,8 +21,8 @@ typedef struct irid_film_device {
     irid_cl *cl;
     irid_program prog;
     cl_kernel kernel;
-    cl_mem media, table;
-    int nlayers, nmat, t_count;
+    cl_mem media, planes, table;
+    int nlayers, nmat, t_count, nm_pad;
     float n0, t_l0, t_inv_dl;
     int width;
     int lossless;       /* every k is 0: R + T = 1 is enforced */

@@ -20,6 +20,9 @@
  * Buffers:
  *   media   float4 per medium 0..N+1: (Re A, Im A, d_nm, material index),
  *           A = N^2 - n0^2 formed at full precision on the host
+ *   planes  the same per medium as three planes of nm_pad floats (Re A, Im A,
+ *           d_nm), padded past the substrate with copies of it, for loads of
+ *           IRID_WIDTH consecutive media (non-dispersive precompute)
  *   table   float2 (Re A, Im A) per material per table entry: t_count
  *           entries from t_l0 nm in 1/t_inv_dl steps (dispersive)
  *   n0      the ambient's (real) index
@@ -61,6 +64,8 @@
 #define NLAYERS nlayers_rt
 #define PRE_N IRID_FILM_PRE_MAX
 #endif
+/* rounded up to whole vectors (the precompute fills IRID_WIDTH at a time) */
+#define PRE_PAD ((PRE_N + IRID_WIDTH - 1) / IRID_WIDTH * IRID_WIDTH)
 
 /* A = N^2 - n0^2 from its stored parts (the imaginary part is 0 when
  * nothing absorbs). */
@@ -107,7 +112,8 @@ IRID_FN cplx film_table_a(__global const float2 *table, int mat, rvec lam, float
 }
 #endif
 
-__kernel void film_eval(__global const float4 *media, __global const float2 *table, float n0, float t_l0,
+__kernel void film_eval(__global const float4 *media, __global const float *planes, int nm_pad,
+                        __global const float2 *table, float n0, float t_l0,
                         float t_inv_dl, int t_count, int nmat, __global const float *lambda,
                         __global const float2 *angle, int nlayers_rt, int nlambda, int npoints, int lossless_rt,
                         __global float *out)
@@ -124,39 +130,38 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
     const int groups = nlambda / IRID_WIDTH;
 
 #if !IRID_FILM_DISPERSE
-    /* Angle-only precompute: q of every medium and the Fresnel coefficients
-     * of every boundary, once per point (lanes identical, stored as scalars). */
+    /* Angle-only precompute, once per point: q of every medium and the
+     * Fresnel coefficients of every boundary, IRID_WIDTH boundaries at a time
+     * (lane l of pass b0 is boundary b0 + l + 1, between media b0 + l and
+     * b0 + l + 1), read from the media planes. */
     int pre = nl + 1 <= PRE_N;
-    float4 qf[PRE_N];     /* film j (1..N): q.re d as hi + lo, q.im d */
-    float8 fr_c[PRE_N];   /* boundary b: rs, ts, rp, tp (re, im) */
+    float rsr[PRE_PAD], rsi[PRE_PAD], tsr[PRE_PAD], tsi[PRE_PAD];
+    float rpr[PRE_PAD], rpi[PRE_PAD], tpr[PRE_PAD], tpi[PRE_PAD];
+    float qdh[PRE_PAD], qdl[PRE_PAD], qid[PRE_PAD]; /* medium m: q.re d (hi, lo), q.im d */
     if (pre) {
-        float4 mb = media[sub];
-        cplx ab = film_a(RV(mb.x), RV(mb.y));
-        cplx qb = irid_film_q(ab, q02);
-        cplx n2b = cplx_make(ab.re + RV(n0 * n0), ab.im);
-        for (int b = sub; b >= 1; b--) {
-            float4 ma = media[b - 1];
-            cplx aa = film_a(RV(ma.x), RV(ma.y));
-            cplx qa = b == 1 ? cplx_real(q0) : irid_film_q(aa, q02);
-            cplx n2a = cplx_make(aa.re + RV(n0 * n0), aa.im);
-            irid_fresnel f = irid_film_fresnel(n2a, qa, n2b, qb);
-#if IRID_WIDTH == 1
-            fr_c[b - 1] = (float8)(f.rs.re, f.rs.im, f.ts.re, f.ts.im, f.rp.re, f.rp.im, f.tp.re,
-                                   f.tp.im);
-            if (b - 1 >= 1) {
-                float p = qa.re * ma.z;
-                qf[b - 2] = (float4)(p, fma(qa.re, ma.z, -p), qa.im * ma.z, 0.0f);
-            }
-#else
-            fr_c[b - 1] = (float8)(f.rs.re.s0, f.rs.im.s0, f.ts.re.s0, f.ts.im.s0, f.rp.re.s0,
-                                   f.rp.im.s0, f.tp.re.s0, f.tp.im.s0);
-            if (b - 1 >= 1) {
-                float p = qa.re.s0 * ma.z;
-                qf[b - 2] = (float4)(p, fma(qa.re.s0, ma.z, -p), qa.im.s0 * ma.z, 0.0f);
-            }
-#endif
-            n2b = n2a;
-            qb = qa;
+        __global const float *pre_ = planes;
+        __global const float *pim = planes + nm_pad;
+        __global const float *pd = planes + 2 * nm_pad;
+        rvec n02 = RV(n0 * n0);
+        for (int b0 = 0; b0 < nl + 1; b0 += IRID_WIDTH) {
+            cplx aa = film_a(IRID_VLOAD(0, pre_ + b0), IRID_VLOAD(0, pim + b0));
+            cplx ab = film_a(IRID_VLOAD(0, pre_ + b0 + 1), IRID_VLOAD(0, pim + b0 + 1));
+            rvec da = IRID_VLOAD(0, pd + b0);
+            cplx qa = irid_film_q(aa, q02), qb = irid_film_q(ab, q02);
+            irid_fresnel f = irid_film_fresnel(cplx_make(aa.re + n02, aa.im), qa,
+                                               cplx_make(ab.re + n02, ab.im), qb);
+            IRID_VSTORE(f.rs.re, 0, rsr + b0);
+            IRID_VSTORE(f.rs.im, 0, rsi + b0);
+            IRID_VSTORE(f.ts.re, 0, tsr + b0);
+            IRID_VSTORE(f.ts.im, 0, tsi + b0);
+            IRID_VSTORE(f.rp.re, 0, rpr + b0);
+            IRID_VSTORE(f.rp.im, 0, rpi + b0);
+            IRID_VSTORE(f.tp.re, 0, tpr + b0);
+            IRID_VSTORE(f.tp.im, 0, tpi + b0);
+            rvec ph = qa.re * da;
+            IRID_VSTORE(ph, 0, qdh + b0);
+            IRID_VSTORE(fma(qa.re, da, -ph), 0, qdl + b0);
+            IRID_VSTORE(qa.im * da, 0, qid + b0);
         }
     }
 #endif
@@ -187,18 +192,16 @@ __kernel void film_eval(__global const float4 *media, __global const float2 *tab
         irid_film_begin(&st, film_a(RV(ms.x), RV(ms.y)), RV(n0), q0, lam);
         if (pre) {
             for (int b = sub; b >= 1; b--) {
-                float8 c = fr_c[b - 1];
                 irid_fresnel f;
-                f.rs = cplx_make(RV(c.s0), RV(c.s1));
-                f.ts = cplx_make(RV(c.s2), RV(c.s3));
-                f.rp = cplx_make(RV(c.s4), RV(c.s5));
-                f.tp = cplx_make(RV(c.s6), RV(c.s7));
+                int i = b - 1;
+                f.rs = cplx_make(RV(rsr[i]), RV(rsi[i]));
+                f.ts = cplx_make(RV(tsr[i]), RV(tsi[i]));
+                f.rp = cplx_make(RV(rpr[i]), RV(rpi[i]));
+                f.tp = cplx_make(RV(tpr[i]), RV(tpi[i]));
                 cplx e = cplx_real(RV(1));
-                if (b <= nl) {
-                    float4 v = qf[b - 1];
-                    e = irid_film_phase_parts(RV(v.x), RV(v.y), RV(v.z), lam, inv_lam,
-                                              v.z != 0.0f);
-                }
+                if (b <= nl)
+                    e = irid_film_phase_parts(RV(qdh[b]), RV(qdl[b]), RV(qid[b]), lam, inv_lam,
+                                              qid[b] != 0.0f);
                 irid_film_step(&st, f, e, b == sub);
             }
         } else {
