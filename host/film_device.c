@@ -212,34 +212,40 @@ int irid_film_device_eval(irid_film_device *fd, int npoints, int nlambda, const 
         goto done;
     }
     cl_command_queue q = fd->cl->queue;
+    int direct = nlp == nlambda; /* whole vectors: no repacking on the host */
     for (int p0 = 0; p0 < npoints; p0 += chunk) {
         int np = npoints - p0 < chunk ? npoints - p0 : chunk;
-        for (int p = 0; p < np; p++)
-            for (int i = 0; i < nlp; i++)
-                lp[(size_t)p * nlp + i] =
-                    lambda[(size_t)(p0 + p) * nlambda + (i < nlambda ? i : nlambda - 1)];
-        rc = clEnqueueWriteBuffer(q, blam, CL_FALSE, 0, sizeof(float) * (size_t)np * nlp, lp, 0,
+        const float *src = lambda + (size_t)p0 * nlambda;
+        if (!direct) {
+            for (int p = 0; p < np; p++)
+                for (int i = 0; i < nlp; i++)
+                    lp[(size_t)p * nlp + i] =
+                        lambda[(size_t)(p0 + p) * nlambda + (i < nlambda ? i : nlambda - 1)];
+            src = lp;
+        }
+        rc = clEnqueueWriteBuffer(q, blam, CL_FALSE, 0, sizeof(float) * (size_t)np * nlp, src, 0,
                                   NULL, NULL);
         if (rc == CL_SUCCESS)
             rc = clEnqueueWriteBuffer(q, bsin, CL_FALSE, 0, 2 * sizeof(float) * (size_t)np,
-                                      sincos + 2 * (size_t)p0,
-                                      0, NULL, NULL);
+                                      sincos + 2 * (size_t)p0, 0, NULL, NULL);
         if (rc != CL_SUCCESS) {
             irid_cl_fail(err, "clEnqueueWriteBuffer", rc);
             goto done;
         }
         if (launch(fd, np, nlp, blam, bsin, bout, kernel_ms, err) != 0)
             goto done;
-        rc = clEnqueueReadBuffer(q, bout, CL_TRUE, 0, sizeof(float) * (size_t)np * 4 * nlp, op, 0,
+        float *dst = direct ? out + (size_t)p0 * 4 * nlambda : op;
+        rc = clEnqueueReadBuffer(q, bout, CL_TRUE, 0, sizeof(float) * (size_t)np * 4 * nlp, dst, 0,
                                  NULL, NULL);
         if (rc != CL_SUCCESS) {
             irid_cl_fail(err, "clEnqueueReadBuffer", rc);
             goto done;
         }
-        for (int p = 0; p < np; p++)
-            for (int c = 0; c < 4; c++)
-                memcpy(out + ((size_t)(p0 + p) * 4 + c) * nlambda, op + ((size_t)p * 4 + c) * nlp,
-                       sizeof(float) * (size_t)nlambda);
+        if (!direct)
+            for (int p = 0; p < np; p++)
+                for (int c = 0; c < 4; c++)
+                    memcpy(out + ((size_t)(p0 + p) * 4 + c) * nlambda,
+                           op + ((size_t)p * 4 + c) * nlp, sizeof(float) * (size_t)nlambda);
     }
     status = 0;
 done:

@@ -79,11 +79,29 @@ typedef struct irid_film_rt {
     rvec Rs, Rp, Ts, Tp;
 } irid_film_rt;
 
+/* 1/z as conj(z)/|z|^2: one division.  For the film's own quantities only,
+ * whose magnitudes lie within [1e-18, 1e18] for any physical stack (indices
+ * and q below 1e3), so |z|^2 neither overflows nor underflows; cplx_div in
+ * cplx.h is the general, overflow-safe division. */
+IRID_FN cplx irid_film_recip(cplx z)
+{
+    rvec s = RV(1) / cplx_abs2(z);
+    return cplx_make(z.re * s, -z.im * s);
+}
+
 /* q = sqrt(N^2 - s^2) = sqrt(A + q0^2) on the branch Im q >= 0, where
- * A = N^2 - n0^2. */
+ * A = N^2 - n0^2, for passive media (Im A = 2nk >= 0, so the principal root
+ * is already on that branch): w = sqrt((|x| + |z|)/2), t = y/(2w), q = (w, t)
+ * for x >= 0 and (t, w) for x < 0, as in cplx_sqrt but with |z| =
+ * sqrt(x^2 + y^2) unscaled (|z| < 1e18 here; only an exact critical angle
+ * brings |z| below 1e-19, where q = 0 is returned). */
 IRID_FN cplx irid_film_q(cplx a, rvec q02)
 {
-    return cplx_sqrt_upper(cplx_make(a.re + q02, a.im));
+    rvec x = a.re + q02, y = a.im;
+    rvec w = sqrt(RV(0.5) * (fabs(x) + sqrt(x * x + y * y)));
+    rvec t = IRID_SEL(w > RV(0), y / (RV(2) * w), RV(0));
+    ivec neg = x < RV(0);
+    return cplx_make(IRID_SEL(neg, t, w), IRID_SEL(neg, w, t));
 }
 
 /* cos(2 pi f) and sin(2 pi f) for f in [-1/2, 1/2] cycles: quadrant k =
@@ -155,11 +173,11 @@ IRID_FN cplx irid_film_phase(cplx q, rvec d, rvec lam, rvec inv_lam)
 IRID_FN irid_fresnel irid_film_fresnel(cplx n2a, cplx qa, cplx n2b, cplx qb)
 {
     irid_fresnel f;
-    cplx inv_s = cplx_recip(cplx_add(qa, qb));
+    cplx inv_s = irid_film_recip(cplx_add(qa, qb));
     f.rs = cplx_mul(cplx_sub(qa, qb), inv_s);
     cplx bqa = cplx_mul(n2b, qa);
     cplx aqb = cplx_mul(n2a, qb);
-    cplx inv_p = cplx_recip(cplx_add(bqa, aqb));
+    cplx inv_p = irid_film_recip(cplx_add(bqa, aqb));
     f.rp = cplx_mul(cplx_sub(bqa, aqb), inv_p);
 #if IRID_FILM_TRANSMIT
     f.ts = cplx_scale(cplx_mul(qa, inv_s), RV(2));
@@ -172,15 +190,12 @@ IRID_FN irid_fresnel irid_film_fresnel(cplx n2a, cplx qa, cplx n2b, cplx qb)
 
 /* One step of eqs. 3-4 for one polarisation: the boundary (r, t) above a
  * layer with phase factors e = exp(i phi) and e2 = e^2, over the composite
- * (g, tau).  1/den is formed as conj(den) / |den|^2: |den| stays within
- * [1e-19, 1e19] for any passive stack, so neither overflows, and it costs one
- * division where Smith's algorithm would need several. */
+ * (g, tau).  1/den by irid_film_recip: one division where Smith's algorithm
+ * would need several. */
 IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx e2, cplx *g, cplx *tau)
 {
     cplx ge2 = cplx_mul(*g, e2);
-    cplx den = cplx_add(cplx_real(RV(1)), cplx_mul(r, ge2));
-    rvec s = RV(1) / cplx_abs2(den);
-    cplx inv = cplx_make(den.re * s, -den.im * s);
+    cplx inv = irid_film_recip(cplx_add(cplx_real(RV(1)), cplx_mul(r, ge2)));
     *g = cplx_mul(cplx_add(r, ge2), inv);
 #if IRID_FILM_TRANSMIT
     *tau = cplx_mul(cplx_mul(t, *tau), cplx_mul(e, inv));
