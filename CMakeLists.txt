@@ -63,7 +63,7 @@ target_link_libraries(irid_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXRCore PNG::
 # The native-C benchmark peer of the film kernel: the same shared header,
 # compiled for this CPU with OpenMP.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/host/film_native.c PROPERTIES
-  COMPILE_OPTIONS "-O3;-march=native;-fno-math-errno")
+  COMPILE_OPTIONS "-O3;-march=native;-mprefer-vector-width=512;-fno-math-errno")
 if(OpenMP_C_FOUND)
   target_link_libraries(irid_core PUBLIC OpenMP::OpenMP_C)
 endif()

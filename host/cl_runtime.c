@@ -274,11 +274,32 @@ static void store_binary(const irid_cl *cl, cl_program prog, uint64_t key)
 int irid_program_build(irid_cl *cl, const char *entry, const char *options, irid_program *out,
                        irid_err *err)
 {
+    return irid_program_build_ex(cl, entry, NULL, options, out, err);
+}
+
+int irid_program_build_ex(irid_cl *cl, const char *entry, const char *prelude, const char *options,
+                          irid_program *out, irid_err *err)
+{
     double t0 = now_ms();
     memset(out, 0, sizeof *out);
     char *src = NULL;
     if (irid_kernel_source(cl->kernel_dir, entry, &src, err) != 0)
         return -1;
+    if (prelude && prelude[0]) {
+        size_t a = strlen(prelude), b = strlen(src);
+        static const char mark[] = "#line 1 \"generated\"\n";
+        char *joined = malloc(sizeof mark + a + b + 2);
+        if (!joined) {
+            free(src);
+            return irid_fail(err, "out of memory");
+        }
+        memcpy(joined, mark, sizeof mark - 1);
+        memcpy(joined + sizeof mark - 1, prelude, a);
+        joined[sizeof mark - 1 + a] = '\n';
+        memcpy(joined + sizeof mark + a, src, b + 1);
+        free(src);
+        src = joined;
+    }
     char opts[4096];
     snprintf(opts, sizeof opts, "-cl-std=CL1.2 %s", options ? options : "");
     uint64_t key = program_key(cl, opts, src);

@@ -57,6 +57,12 @@ int irid_cl_preferred_width(const irid_cl *cl);
  * the message holds the build log, whose diagnostics name kernel file:line. */
 int irid_program_build(irid_cl *cl, const char *entry, const char *options, irid_program *out,
                        irid_err *err);
+
+/* The same, with generated OpenCL C (`prelude`, e.g. a scene's modulation
+ * functions) placed before the entry file's text; its diagnostics name the
+ * file "generated".  The cache key covers the prelude. */
+int irid_program_build_ex(irid_cl *cl, const char *entry, const char *prelude, const char *options,
+                          irid_program *out, irid_err *err);
 void irid_program_release(irid_program *p);
 
 /* Kernel run time in milliseconds from a profiling event (waits for it). */

@@ -81,6 +81,7 @@ typedef double real;
 #define IRID_REAL_EPS DBL_EPSILON
 #endif
 #define IRID_WIDTH 1
+typedef unsigned int uint; /* OpenCL's name (C11 allows the same typedef twice) */
 typedef real rvec;
 typedef int ivec;
 #define RV(x) ((rvec)(x))

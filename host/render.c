@@ -1,0 +1,492 @@
+/* irid: render.c -- the renderer's host side (see render.h). */
+#define _POSIX_C_SOURCE 200809L
+#include "render.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "bvh.h"
+#include "cl_errors.h"
+#include "image_exr.h"
+#include "image_png.h"
+#include "render_layout.h"
+#include "spectrum.h"
+
+/* Kernel time aimed at per launch: long enough to amortise the launch, short
+ * enough that no launch runs for long (GPU watchdogs, responsiveness). */
+#define TARGET_LAUNCH_MS 150.0
+#define MAX_MATERIALS_PER_STACK 8
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* an allocation count that is never 0 or negative */
+static size_t at_least_one(int n) { return n > 0 ? (size_t)n : 1; }
+
+static int upload(irid_cl *cl, const void *data, size_t bytes, cl_mem *out, irid_err *err)
+{
+    cl_int rc;
+    static const float dummy[4] = {0, 0, 0, 0};
+    if (bytes == 0) {
+        data = dummy;
+        bytes = sizeof dummy;
+    }
+    *out = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, bytes, (void *)data,
+                          &rc);
+    return rc == CL_SUCCESS ? 0 : irid_cl_fail(err, "clCreateBuffer", rc);
+}
+
+/* Host-side copies of every buffer of kernels/render_layout.h. */
+typedef struct render_data {
+    float cam[IRID_CAM_FLOATS];
+    irid_patch_buffers pb;
+    irid_bvh_data bvh;
+    int *patch_object;
+    float *objects;
+    int *stacks;
+    float *media;
+    float *mat_nk;
+    float *mat_n550;
+    float *stack_n0;
+    int nmedia, nmat;
+    float lights[IRID_RENDER_MAX_LIGHTS * IRID_LIGHT_FLOATS];
+    float env[IRID_ENV_FLOATS];
+    float spec[4 * IRID_SPEC_COUNT];
+    double inv_ynorm, eps;
+    int any_base;
+} render_data;
+
+static void render_data_free(render_data *d)
+{
+    irid_patch_buffers_free(&d->pb);
+    irid_bvh_free(&d->bvh);
+    free(d->patch_object);
+    free(d->objects);
+    free(d->stacks);
+    free(d->media);
+    free(d->mat_nk);
+    free(d->mat_n550);
+    free(d->stack_n0);
+}
+
+static void v3_sub(const double *a, const double *b, double *o)
+{
+    o[0] = a[0] - b[0];
+    o[1] = a[1] - b[1];
+    o[2] = a[2] - b[2];
+}
+static void v3_cross(const double *a, const double *b, double *o)
+{
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+static int v3_normalize(double *a)
+{
+    double l = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    if (!(l > 0) || !isfinite(l))
+        return -1;
+    a[0] /= l;
+    a[1] /= l;
+    a[2] /= l;
+    return 0;
+}
+
+static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
+{
+    memset(d, 0, sizeof *d);
+    /* camera */
+    double f[3], r[3], u[3];
+    v3_sub(job->at, job->from, f);
+    if (v3_normalize(f) != 0)
+        return irid_fail(err, "camera: 'from' and 'at' coincide");
+    v3_cross(f, job->up, r);
+    if (v3_normalize(r) != 0)
+        return irid_fail(err, "camera: 'up' is parallel to the view direction");
+    v3_cross(r, f, u);
+    double th = tan(job->fov_deg * (3.14159265358979323846 / 360.0));
+    double aspect = (double)job->width / job->height;
+    for (int i = 0; i < 3; i++) {
+        d->cam[i] = (float)job->from[i];
+        d->cam[3 + i] = (float)f[i];
+        d->cam[6 + i] = (float)(r[i] * th * aspect);
+        d->cam[9 + i] = (float)(u[i] * th);
+    }
+    d->cam[12] = (float)job->width;
+    d->cam[13] = (float)job->height;
+
+    /* geometry: every object's patches in one set, one BVH */
+    irid_patch_model all;
+    irid_patches_init(&all);
+    int total = 0;
+    for (int o = 0; o < job->nobjects; o++)
+        total += job->objects[o].patches.count;
+    d->patch_object = malloc(sizeof(int) * at_least_one(total));
+    d->objects = calloc(at_least_one(job->nobjects), sizeof(float) * IRID_OBJ_FLOATS);
+    if (!d->patch_object || !d->objects)
+        return irid_fail(err, "out of memory");
+    int k = 0;
+    for (int o = 0; o < job->nobjects; o++) {
+        const irid_render_object *ob = &job->objects[o];
+        const irid_patch_model *m = &ob->patches;
+        for (int p = 0; p < m->count; p++) {
+            if (irid_patches_add(&all, m->deg[2 * p], m->deg[2 * p + 1], m->pts + 3 * m->first[p],
+                                 err) != 0) {
+                irid_patches_free(&all);
+                return -1;
+            }
+            d->patch_object[k++] = o;
+        }
+        float *of = d->objects + IRID_OBJ_FLOATS * o;
+        of[IRID_OBJ_STACK] = (float)ob->stack;
+        of[IRID_OBJ_BASE] = (float)ob->base;
+        of[IRID_OBJ_ALBEDO_K] = (float)ob->albedo.kind;
+        of[IRID_OBJ_ALBEDO_V] = (float)ob->albedo.value;
+        of[IRID_OBJ_BASE_N] = (float)ob->base_n;
+        of[IRID_OBJ_ROUGH] = (float)ob->roughness;
+        of[IRID_OBJ_ONESIDED] = (float)ob->one_sided;
+        d->any_base |= ob->base != 0;
+    }
+    double lo[3], hi[3];
+    irid_patches_bounds(&all, lo, hi);
+    double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                       (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    d->eps = 1e-5 * (diag > 0 ? diag : 1.0);
+    int rc = irid_patches_to_buffers(&all, &d->pb, err);
+    irid_patches_free(&all);
+    if (rc != 0 || irid_bvh_build(d->pb.pbox, d->pb.count, 0.0, &d->bvh, err) != 0)
+        return -1;
+
+    /* stacks: media, and the n, k of each stack's materials per nm */
+    int nmedia = 0, nmat = 0;
+    for (int s = 0; s < job->nstacks; s++) {
+        nmedia += job->stacks[s]->nmedia;
+        nmat += job->stacks[s]->nmaterials;
+        if (job->stacks[s]->nmaterials > MAX_MATERIALS_PER_STACK)
+            return irid_fail(err, "%s: %d materials; a rendered stack may have %d",
+                             job->stacks[s]->name, job->stacks[s]->nmaterials,
+                             MAX_MATERIALS_PER_STACK);
+    }
+    d->stacks = calloc(at_least_one(job->nstacks), sizeof(int) * IRID_STACK_INTS);
+    d->media = calloc(at_least_one(nmedia), sizeof(float) * 4);
+    d->mat_nk = calloc(at_least_one(nmat), sizeof(float) * 2 * IRID_SPEC_COUNT);
+    d->mat_n550 = calloc(at_least_one(nmat), sizeof(float));
+    d->stack_n0 = calloc(at_least_one(job->nstacks), sizeof(float));
+    if (!d->stacks || !d->media || !d->mat_nk || !d->mat_n550 || !d->stack_n0)
+        return irid_fail(err, "out of memory");
+    int mi = 0, mm = 0, layer = 1;
+    for (int s = 0; s < job->nstacks; s++) {
+        const irid_stack *st = job->stacks[s];
+        if (irid_stack_validate(st, IRID_SPEC_FIRST, IRID_SPEC_LAST, err) != 0)
+            return -1;
+        int *sd = d->stacks + IRID_STACK_INTS * s;
+        sd[0] = mi;
+        sd[1] = st->nmedia;
+        sd[2] = !irid_stack_absorbs(st, IRID_SPEC_FIRST, IRID_SPEC_LAST);
+        sd[3] = mm;
+        sd[4] = st->nmaterials;
+        double n0, k0;
+        irid_stack_nk(st, 0, 550, &n0, &k0, err);
+        d->stack_n0[s] = (float)n0;
+        for (int m = 0; m < st->nmedia; m++) {
+            float *md = d->media + 4 * (mi + m);
+            md[0] = (float)st->media[m].material;
+            md[1] = (float)st->media[m].d_nm;
+            md[2] = (m == 0 || m == st->nmedia - 1) ? 0.0f : (float)(layer++);
+        }
+        for (int t = 0; t < st->nmaterials; t++) {
+            for (int i = 0; i < IRID_SPEC_COUNT; i++) {
+                double n, kk;
+                if (irid_material_nk(&st->materials[t], IRID_SPEC_FIRST + i, &n, &kk, err) != 0)
+                    return -1;
+                d->mat_nk[2 * ((mm + t) * IRID_SPEC_COUNT + i)] = (float)n;
+                d->mat_nk[2 * ((mm + t) * IRID_SPEC_COUNT + i) + 1] = (float)kk;
+            }
+            double n, kk;
+            irid_material_nk(&st->materials[t], 550, &n, &kk, err);
+            d->mat_n550[mm + t] = (float)n;
+        }
+        mi += st->nmedia;
+        mm += st->nmaterials;
+    }
+    d->nmedia = nmedia;
+    d->nmat = nmat;
+
+    /* lights and environment */
+    for (int l = 0; l < job->nlights; l++) {
+        const irid_render_light *L = &job->lights[l];
+        float *lf = d->lights + IRID_LIGHT_FLOATS * l;
+        lf[IRID_LIGHT_TYPE] = (float)L->type;
+        for (int i = 0; i < 3; i++)
+            lf[IRID_LIGHT_POS + i] = (float)L->pos[i];
+        lf[IRID_LIGHT_RADIUS] = (float)L->radius;
+        lf[IRID_LIGHT_INTENSITY] = (float)L->intensity;
+        lf[IRID_LIGHT_SPEC_K] = (float)L->spectrum.kind;
+        lf[IRID_LIGHT_SPEC_V] = (float)L->spectrum.value;
+    }
+    d->env[IRID_ENV_TYPE] = (float)job->env_type;
+    d->env[IRID_ENV_INTENSITY] = (float)job->env_intensity;
+    d->env[IRID_ENV_ZENITH_K] = (float)job->env_zenith.kind;
+    d->env[IRID_ENV_ZENITH_V] = (float)job->env_zenith.value;
+    d->env[IRID_ENV_HORIZON_K] = (float)job->env_horizon.kind;
+    d->env[IRID_ENV_HORIZON_V] = (float)job->env_horizon.value;
+
+    /* CIE 1931 and D65/100 per nm; Y of the D65 environment normalises to 1 */
+    double ysum = 0;
+    for (int i = 0; i < IRID_SPEC_COUNT; i++) {
+        double c[3], l = IRID_SPEC_FIRST + i;
+        irid_cmf(l, c);
+        d->spec[4 * i] = (float)c[0];
+        d->spec[4 * i + 1] = (float)c[1];
+        d->spec[4 * i + 2] = (float)c[2];
+        d->spec[4 * i + 3] = (float)(irid_d65(l) / 100.0);
+        ysum += irid_d65(l) / 100.0 * c[1];
+    }
+    d->inv_ynorm = 1.0 / ysum;
+    return 0;
+}
+
+static void progress(int done, int total, double t0, long long samples)
+{
+    double el = now_s() - t0;
+    double eta = done > 0 ? el * (total - done) / done : 0;
+    int bar = 30, fill = total ? done * bar / total : bar;
+    fprintf(stderr, "\r[");
+    for (int i = 0; i < bar; i++)
+        fputc(i < fill ? '#' : '.', stderr);
+    fprintf(stderr, "] %d/%d tiles  %.3g samples/s  ETA %.0f s ", done, total,
+            el > 0 ? samples / el : 0.0, eta);
+    fflush(stderr);
+}
+
+int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_render_stats *st,
+                    irid_err *err)
+{
+    memset(st, 0, sizeof *st);
+    double t0 = now_s();
+    render_data d;
+    int status = -1;
+    cl_mem bufs[18] = {0};
+    cl_mem accum = NULL;
+    cl_kernel k = NULL;
+    irid_program prog = {0};
+    float *acc = NULL;
+    if (build_data(job, &d, err) != 0)
+        goto done;
+    int w = irid_cl_preferred_width(cl);
+    if (job->wavelengths < w)
+        w = job->wavelengths >= 16 ? 16 : job->wavelengths >= 8 ? 8 : job->wavelengths >= 4 ? 4 : 1;
+    int groups = (job->wavelengths + w - 1) / w;
+    int maxdeg = 0, bicubic = 1;
+    for (int o = 0; o < job->nobjects; o++) {
+        int md = irid_patches_max_degree(&job->objects[o].patches);
+        maxdeg = md > maxdeg ? md : maxdeg;
+        bicubic &= irid_patches_all_bicubic(&job->objects[o].patches);
+    }
+    char opts[512], general[64] = "";
+    if (!bicubic) /* the general-degree Bezier code only when a model needs it */
+        snprintf(general, sizeof general, " -DIRID_BZ_GENERAL=%d", maxdeg);
+    snprintf(opts, sizeof opts,
+             "-DIRID_WIDTH=%d -DIRID_RENDER_GROUPS=%d -DIRID_FILM_TRANSMIT=%d%s%s", w, groups,
+             d.any_base, job->modulation_code ? " -DIRID_RENDER_HAVE_MOD=1" : "", general);
+    snprintf(st->features, sizeof st->features,
+             "render kernel: %d wavelengths per sample as %d x %d lanes; transmission %s; "
+             "exact Bezier-clipping intersection, no ray marching (no shape modulation); "
+             "patches %s%s",
+             groups * w, groups, w,
+             d.any_base ? "on (a base under a film)" : "off (every base is black)",
+             bicubic ? "all bicubic (fast path)" : "of general degree",
+             job->modulation_code ? "; generated film modulation functions" : "");
+    if (irid_program_build_ex(cl, "render.cl", job->modulation_code, opts, &prog, err) != 0)
+        goto done;
+    cl_int rc;
+    k = clCreateKernel(prog.program, "render_tile", &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clCreateKernel", rc);
+        goto done;
+    }
+    if (upload(cl, d.cam, sizeof d.cam, &bufs[0], err) || upload(cl, d.pb.ctrl, sizeof(float) * 3 * d.pb.npts, &bufs[1], err) ||
+        upload(cl, d.pb.table, sizeof(int) * 4 * d.pb.count, &bufs[2], err) ||
+        upload(cl, d.pb.pbox, sizeof(float) * 6 * d.pb.count, &bufs[3], err) ||
+        upload(cl, d.bvh.box, sizeof(float) * 6 * d.bvh.nodes, &bufs[4], err) ||
+        upload(cl, d.bvh.link, sizeof(int) * 2 * d.bvh.nodes, &bufs[5], err) ||
+        upload(cl, d.bvh.prim, sizeof(int) * d.bvh.count, &bufs[6], err) ||
+        upload(cl, d.patch_object, sizeof(int) * d.pb.count, &bufs[7], err) ||
+        upload(cl, d.objects, sizeof(float) * IRID_OBJ_FLOATS * job->nobjects, &bufs[8], err) ||
+        upload(cl, d.stacks, sizeof(int) * IRID_STACK_INTS * job->nstacks, &bufs[9], err) ||
+        upload(cl, d.media, sizeof(float) * 4 * d.nmedia, &bufs[10], err) ||
+        upload(cl, d.mat_nk, sizeof(float) * 2 * IRID_SPEC_COUNT * d.nmat, &bufs[11], err) ||
+        upload(cl, d.mat_n550, sizeof(float) * d.nmat, &bufs[12], err) ||
+        upload(cl, d.stack_n0, sizeof(float) * job->nstacks, &bufs[13], err) ||
+        upload(cl, d.lights, sizeof d.lights, &bufs[14], err) ||
+        upload(cl, d.env, sizeof d.env, &bufs[15], err) ||
+        upload(cl, d.spec, sizeof d.spec, &bufs[16], err))
+        goto done;
+    int tile = job->tile > 0 ? job->tile : 32;
+    accum = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 4 * tile * tile, NULL, &rc);
+    acc = malloc(sizeof(float) * 4 * tile * tile);
+    if (rc != CL_SUCCESS || !acc) {
+        irid_cl_fail(err, "clCreateBuffer", rc);
+        goto done;
+    }
+    int tiles_x = (job->width + tile - 1) / tile, tiles_y = (job->height + tile - 1) / tile;
+    int ntiles = tiles_x * tiles_y, done_tiles = 0;
+    int tty = isatty(2);
+    double ms_per_sample = -1;
+    long long samples = 0;
+    float eps = (float)d.eps, inv_ynorm = (float)d.inv_ynorm;
+    int nodes = d.bvh.nodes, np = d.pb.count, nl = job->nlights;
+    for (int ty = 0; ty < tiles_y; ty++)
+        for (int tx = 0; tx < tiles_x; tx++) {
+            int x0 = tx * tile, y0 = ty * tile;
+            int tw = job->width - x0 < tile ? job->width - x0 : tile;
+            int th = job->height - y0 < tile ? job->height - y0 : tile;
+            static const float zero = 0.0f;
+            rc = clEnqueueFillBuffer(cl->queue, accum, &zero, sizeof zero, 0,
+                                     sizeof(float) * 4 * tw * th, 0, NULL, NULL);
+            if (rc != CL_SUCCESS) {
+                irid_cl_fail(err, "clEnqueueFillBuffer", rc);
+                goto done;
+            }
+            for (int s0 = 0; s0 < job->spp;) {
+                int ns = ms_per_sample > 0 ? (int)(TARGET_LAUNCH_MS / ms_per_sample) : 1;
+                if (ns < 1)
+                    ns = 1;
+                if (ns > job->spp - s0)
+                    ns = job->spp - s0;
+                cl_uint a = 0;
+                unsigned seed = job->seed;
+                int depth = job->max_depth;
+#define ARG(v) IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(v), &(v)))
+                cl_int ww = job->width, hh = job->height;
+                ARG(bufs[0]);
+                ARG(ww);
+                ARG(hh);
+                ARG(x0);
+                ARG(y0);
+                ARG(tw);
+                ARG(th);
+                ARG(s0);
+                ARG(ns);
+                ARG(seed);
+                ARG(depth);
+                ARG(eps);
+                ARG(inv_ynorm);
+                ARG(bufs[1]);
+                ARG(bufs[2]);
+                ARG(bufs[3]);
+                ARG(np);
+                ARG(bufs[4]);
+                ARG(bufs[5]);
+                ARG(bufs[6]);
+                ARG(nodes);
+                for (int b = 7; b <= 13; b++)
+                    ARG(bufs[b]);
+                ARG(bufs[14]);
+                ARG(nl);
+                ARG(bufs[15]);
+                ARG(bufs[16]);
+                ARG(accum);
+#undef ARG
+                size_t local = 16, global = ((size_t)(tw * th) + local - 1) / local * local;
+                cl_event ev;
+                rc = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev);
+                if (rc != CL_SUCCESS) {
+                    irid_cl_fail(err, "clEnqueueNDRangeKernel", rc);
+                    goto done;
+                }
+                double ms = irid_event_ms(ev);
+                clReleaseEvent(ev);
+                if (ms > 0)
+                    ms_per_sample = ms / ns * ((double)tile * tile / (tw * th));
+                s0 += ns;
+                samples += (long long)ns * tw * th;
+            }
+            rc = clEnqueueReadBuffer(cl->queue, accum, CL_TRUE, 0, sizeof(float) * 4 * tw * th, acc,
+                                     0, NULL, NULL);
+            if (rc != CL_SUCCESS) {
+                irid_cl_fail(err, "clEnqueueReadBuffer", rc);
+                goto done;
+            }
+            for (int y = 0; y < th; y++)
+                for (int x = 0; x < tw; x++) {
+                    const float *a = acc + 4 * (y * tw + x);
+                    float inv = a[3] > 0 ? 1.0f / a[3] : 0.0f;
+                    float *o = xyz + 3 * ((size_t)(y0 + y) * job->width + x0 + x);
+                    o[0] = a[0] * inv;
+                    o[1] = a[1] * inv;
+                    o[2] = a[2] * inv;
+                }
+            done_tiles++;
+            if (tty)
+                progress(done_tiles, ntiles, t0, samples);
+        }
+    if (tty)
+        fputc('\n', stderr);
+    /* every value must be finite: a NaN or Inf is a bug, not something to hide */
+    for (size_t i = 0; i < (size_t)job->width * job->height * 3; i++)
+        if (!isfinite(xyz[i])) {
+            irid_fail(err, "pixel %zu has a non-finite value: a renderer bug", i / 3);
+            goto done;
+        }
+    st->seconds = now_s() - t0;
+    st->samples_per_s = samples / st->seconds;
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    st->peak_rss_kb = ru.ru_maxrss;
+    status = 0;
+done:
+    for (int i = 0; i < 18; i++)
+        if (bufs[i])
+            clReleaseMemObject(bufs[i]);
+    if (accum)
+        clReleaseMemObject(accum);
+    if (k)
+        clReleaseKernel(k);
+    irid_program_release(&prog);
+    free(acc);
+    render_data_free(&d);
+    return status;
+}
+
+int irid_render_write(const float *xyz, int width, int height, const char *exr_path,
+                      const char *png_path, double exposure, irid_err *err)
+{
+    size_t n = (size_t)width * height;
+    float *rgba = malloc(sizeof(float) * 4 * n);
+    if (!rgba)
+        return irid_fail(err, "out of memory");
+    for (size_t i = 0; i < n; i++) {
+        double x[3] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}, rgb[3];
+        irid_xyz_to_linear_srgb(x, rgb);
+        rgba[4 * i] = (float)rgb[0];
+        rgba[4 * i + 1] = (float)rgb[1];
+        rgba[4 * i + 2] = (float)rgb[2];
+        rgba[4 * i + 3] = 1.0f;
+    }
+    int rc = 0;
+    irid_exr_box box = {0, 0, width - 1, height - 1};
+    if (exr_path)
+        rc = irid_exr_write_rgba_half(exr_path, &box, &box, rgba, err);
+    if (rc == 0 && png_path) {
+        uint8_t *px = malloc(3 * n);
+        if (!px) {
+            free(rgba);
+            return irid_fail(err, "out of memory");
+        }
+        irid_preview_image8(rgba, 4, n, exposure, px, 3);
+        rc = irid_png_write(png_path, px, width, height, 3, err);
+        free(px);
+    }
+    free(rgba);
+    return rc;
+}

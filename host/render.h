@@ -1,0 +1,75 @@
+/* irid: render.h -- the renderer's host side: a resolved render job (world
+ * geometry, stacks, lights, camera, settings), its device buffers, the tile
+ * loop with bounded launches, accumulation to XYZ and the output images. */
+#ifndef IRID_RENDER_H
+#define IRID_RENDER_H
+
+#include "cl_runtime.h"
+#include "patches.h"
+#include "stack.h"
+
+typedef struct irid_spec {
+    int kind;     /* 0 constant, 1 D65 (relative, 1 at 560 nm) x value, 2 blackbody */
+    double value; /* the constant, the D65 scale, or the temperature in K */
+} irid_spec;
+
+typedef struct irid_render_light {
+    int type;      /* 0 point, 1 directional, 2 sphere */
+    double pos[3]; /* position, or the direction towards the light */
+    double radius;
+    double intensity;
+    irid_spec spectrum;
+} irid_render_light;
+
+typedef struct irid_render_object {
+    irid_patch_model patches; /* world space */
+    int stack;                /* index into irid_render_job.stacks */
+    int base;                 /* 0 black, 1 diffuse, 2 thin dielectric */
+    irid_spec albedo;
+    double base_n;
+    double roughness;         /* GGX alpha; 0 = mirror-like film */
+    int one_sided;
+} irid_render_object;
+
+#define IRID_RENDER_MAX_LIGHTS 16
+#define IRID_RENDER_MAX_STACKS 16
+
+typedef struct irid_render_job {
+    double from[3], at[3], up[3], fov_deg;
+    int width, height;
+    irid_render_light lights[IRID_RENDER_MAX_LIGHTS];
+    int nlights;
+    int env_type; /* 0 uniform, 1 gradient (along +y) */
+    double env_intensity;
+    irid_spec env_zenith, env_horizon;
+    irid_render_object *objects;
+    int nobjects;
+    irid_stack *stacks[IRID_RENDER_MAX_STACKS]; /* not owned */
+    int nstacks;
+    int spp, wavelengths, max_depth, tile;
+    unsigned seed;
+    const char *modulation_code; /* generated OpenCL C (may be NULL) */
+} irid_render_job;
+
+typedef struct irid_render_stats {
+    double seconds;
+    double samples_per_s;
+    double rays_per_s;
+    long long rays;
+    long peak_rss_kb;
+    char features[1024]; /* the kernel specialisation, explained */
+} irid_render_stats;
+
+/* Render the job.  xyz receives width * height * 3 floats (CIE XYZ, Y = 1 for
+ * a white diffuse reflector under the D65 environment of intensity 1).
+ * Progress goes to stderr when it is a terminal. */
+int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_render_stats *st,
+                    irid_err *err);
+
+/* XYZ to linear sRGB RGBA half EXR and an sRGB PNG preview (exposure in
+ * stops; values above 1 clip), both written atomically.  Either path may be
+ * NULL. */
+int irid_render_write(const float *xyz, int width, int height, const char *exr_path,
+                      const char *png_path, double exposure, irid_err *err);
+
+#endif

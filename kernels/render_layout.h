@@ -1,0 +1,65 @@
+/* irid: render_layout.h -- the renderer's device buffers, shared by the host
+ * (host/render.c fills them) and kernels/render.cl.  Flat float/int arrays.
+ *
+ * camera   float[IRID_CAM_FLOATS]: origin xyz, forward xyz (unit), right xyz
+ *          and up xyz (scaled so that pixel (px, py) looks along
+ *          forward + (2 px/W - 1) right + (1 - 2 py/H) up), width, height.
+ * objects  float[IRID_OBJ_FLOATS] per object (fields below).
+ * patch_object int[patches]: the object of each patch.
+ * stacks   int[IRID_STACK_INTS] per stack: first medium, media count,
+ *          lossless (0/1), first material, material count.
+ * media    float[4] per medium: material (0.. count-1 within its stack),
+ *          d_nm, global layer index (for irid_mod_d), 0; the media of a
+ *          stack run from the ambient down to the substrate.
+ * mat_n550 float per material: n at 550 nm (the input of index chains).
+ * stack_n0 float per stack: the ambient's (real) index.
+ * mat_nk   float[2] (n, k) per material per nm, IRID_SPEC_COUNT entries from
+ *          IRID_SPEC_FIRST.
+ * lights   float[IRID_LIGHT_FLOATS] per light.
+ * env      float[IRID_ENV_FLOATS].
+ * spec     float[4 * IRID_SPEC_COUNT]: CIE 1931 x, y, z and D65 / 100 per nm.
+ * accum    float[4] per tile pixel: X, Y, Z, samples.
+ *
+ * Spectra (lights, environment, base albedo) are (kind, value) pairs:
+ * kind 0 constant value, 1 D65 (relative, 1 at 560 nm) times value, 2 a
+ * blackbody of temperature value, normalised to 1 at 560 nm.
+ */
+#ifndef IRID_RENDER_LAYOUT_H
+#define IRID_RENDER_LAYOUT_H
+
+#define IRID_SPEC_FIRST 380
+#define IRID_SPEC_LAST 780
+#define IRID_SPEC_COUNT 401
+
+#define IRID_CAM_FLOATS 16
+#define IRID_STACK_INTS 8
+
+#define IRID_OBJ_STACK 0     /* stack index */
+#define IRID_OBJ_BASE 1      /* 0 black, 1 diffuse, 2 dielectric */
+#define IRID_OBJ_ALBEDO_K 2  /* base albedo spectrum kind */
+#define IRID_OBJ_ALBEDO_V 3  /* ... and value */
+#define IRID_OBJ_BASE_N 4    /* dielectric base index */
+#define IRID_OBJ_ROUGH 5     /* GGX alpha of the film's specular lobe */
+#define IRID_OBJ_ONESIDED 6  /* 1: the back side shows the base only */
+#define IRID_OBJ_MARCH 7     /* 1: shape-modulated hypertexture, ray marched */
+#define IRID_OBJ_SOFT 8      /* hypertexture softness s */
+#define IRID_OBJ_LIPSCHITZ 9 /* Lipschitz bound of the density (<= 0: fixed step) */
+#define IRID_OBJ_FLOATS 12
+
+#define IRID_LIGHT_TYPE 0 /* 0 point, 1 directional, 2 sphere */
+#define IRID_LIGHT_POS 1  /* position, or direction towards the light */
+#define IRID_LIGHT_RADIUS 4
+#define IRID_LIGHT_INTENSITY 5
+#define IRID_LIGHT_SPEC_K 6
+#define IRID_LIGHT_SPEC_V 7
+#define IRID_LIGHT_FLOATS 8
+
+#define IRID_ENV_TYPE 0 /* 0 uniform, 1 gradient (horizon to zenith along +y) */
+#define IRID_ENV_INTENSITY 1
+#define IRID_ENV_ZENITH_K 2
+#define IRID_ENV_ZENITH_V 3
+#define IRID_ENV_HORIZON_K 4
+#define IRID_ENV_HORIZON_V 5
+#define IRID_ENV_FLOATS 8
+
+#endif

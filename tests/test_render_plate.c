@@ -1,0 +1,141 @@
+/* irid: test_render_plate -- image-level checks of the renderer on tiny
+ * renders of a flat plate:
+ *  - a uniform film seen at angle theta under a uniform D65 environment
+ *    (black base, mirror-like film): the rendered colour equals the colour of
+ *    the film's reflectance at theta through the same colour pipeline
+ *    (irid_film_reference -> irid_reflectance_to_xyz -> linear sRGB), within
+ *    1e-3 in linear sRGB (a narrow field of view keeps every pixel's angle
+ *    within 0.1 degree of theta);
+ *  - the same seed gives bitwise-identical output; another seed does not;
+ *  - every pixel is finite. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "film_eval.h"
+#include "harness.h"
+#include "render.h"
+#include "spectrum.h"
+
+static void plate(irid_patch_model *m)
+{
+    double pts[48];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double *p = pts + 3 * (4 * i + j);
+            p[0] = -1.0 + 2.0 * i / 3.0;
+            p[1] = -1.0 + 2.0 * j / 3.0;
+            p[2] = 0.0;
+        }
+    irid_err err;
+    irid_patches_init(m);
+    irid_patches_add(m, 3, 3, pts, &err);
+}
+
+static void job_init(irid_render_job *job, irid_render_object *ob, irid_stack *st, double theta)
+{
+    memset(job, 0, sizeof *job);
+    memset(ob, 0, sizeof *ob);
+    plate(&ob->patches);
+    ob->stack = 0;
+    ob->base = 0;
+    job->objects = ob;
+    job->nobjects = 1;
+    job->stacks[0] = st;
+    job->nstacks = 1;
+    double r = 4.0;
+    job->from[0] = 0;
+    job->from[1] = -r * sin(theta);
+    job->from[2] = r * cos(theta);
+    job->up[2] = 1.0;
+    job->fov_deg = 1.0;
+    job->width = 8;
+    job->height = 8;
+    job->env_type = 0;
+    job->env_intensity = 1.0;
+    job->env_zenith.kind = 1;
+    job->env_zenith.value = 1.0;
+    job->env_horizon = job->env_zenith;
+    job->nlights = 1; /* a directional light: a mirror-like film shows none of it */
+    job->lights[0].type = 1;
+    job->lights[0].pos[0] = 0.3;
+    job->lights[0].pos[2] = 1.0;
+    job->lights[0].intensity = 2.0;
+    job->lights[0].spectrum.kind = 1;
+    job->lights[0].spectrum.value = 1.0;
+    job->spp = 64;
+    job->wavelengths = 32;
+    job->max_depth = 4;
+    job->tile = 8;
+    job->seed = 7;
+}
+
+int main(void)
+{
+    irid_cl cl;
+    th_open(&cl);
+    irid_err err;
+    irid_stack st;
+    if (irid_stack_preset("buprestid", &st, &err) != 0) {
+        fprintf(stderr, "FAIL: %s\n", err.msg);
+        return 1;
+    }
+    const double angles_deg[] = {0.5, 30.0, 60.0};
+    for (int a = 0; a < 3; a++) {
+        double theta = angles_deg[a] * (3.14159265358979323846 / 180.0);
+        irid_render_job job;
+        irid_render_object ob;
+        job_init(&job, &ob, &st, theta);
+        float *xyz = malloc(sizeof(float) * 3 * 64);
+        irid_render_stats rs;
+        int rc = irid_render_run(&cl, &job, xyz, &rs, &err);
+        if (!CHECK(rc == 0, "render at %g deg: %s", angles_deg[a], rc ? err.msg : "")) {
+            free(xyz);
+            irid_patches_free(&ob.patches);
+            continue;
+        }
+        double mean[3] = {0, 0, 0};
+        int finite = 1;
+        for (int i = 0; i < 64; i++)
+            for (int c = 0; c < 3; c++) {
+                finite &= isfinite(xyz[3 * i + c]);
+                mean[c] += xyz[3 * i + c] / 64.0;
+            }
+        CHECK(finite, "every pixel finite at %g deg", angles_deg[a]);
+        double rgb[3], want_rgb[3], want_xyz[3];
+        irid_xyz_to_linear_srgb(mean, rgb);
+        /* the reference: unpolarised R at theta on the 1 nm grid */
+        double lam[401], R[401], out[4 * 401];
+        for (int i = 0; i < 401; i++)
+            lam[i] = 380.0 + i;
+        irid_film_reference(&st, theta, lam, 401, out, &err);
+        for (int i = 0; i < 401; i++)
+            R[i] = 0.5 * (out[4 * i] + out[4 * i + 1]);
+        irid_reflectance_to_xyz(lam, R, 401, want_xyz);
+        irid_xyz_to_linear_srgb(want_xyz, want_rgb);
+        double e = fmax(fabs(rgb[0] - want_rgb[0]), fmax(fabs(rgb[1] - want_rgb[1]), fabs(rgb[2] - want_rgb[2])));
+        printf("plate at %4.1f deg: rendered rgb %.5f %.5f %.5f, film colour %.5f %.5f %.5f, "
+               "max diff %.2e (%.2f s)\n",
+               angles_deg[a], rgb[0], rgb[1], rgb[2], want_rgb[0], want_rgb[1], want_rgb[2], e,
+               rs.seconds);
+        CHECK(e <= 1e-3, "plate colour at %g deg within 1e-3 of the film colour (%.2e)",
+              angles_deg[a], e);
+
+        if (a == 1) { /* determinism */
+            float *again = malloc(sizeof(float) * 3 * 64);
+            irid_render_run(&cl, &job, again, &rs, &err);
+            CHECK(memcmp(xyz, again, sizeof(float) * 3 * 64) == 0,
+                  "the same seed gives bitwise-identical output");
+            job.seed = 8;
+            irid_render_run(&cl, &job, again, &rs, &err);
+            CHECK(memcmp(xyz, again, sizeof(float) * 3 * 64) != 0,
+                  "another seed gives different samples");
+            free(again);
+        }
+        free(xyz);
+        irid_patches_free(&ob.patches);
+    }
+    irid_stack_free(&st);
+    irid_cl_close(&cl);
+    return th_finish("test_render_plate");
+}
