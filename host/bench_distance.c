@@ -1,13 +1,254 @@
-/* irid: bench_distance.c -- `irid bench distance` (not implemented yet). */
+/* irid: bench_distance.c -- `irid bench distance PATCHES [--points N]
+ * [--seconds S] [...]`: point-query throughput of the distance kernel and
+ * its error against the double reference, as one key=value line:
+ *   impl=... patches=P queries=N seconds=T queries_per_s=X max_abs_err=E
+ *   bytes_per_patch=B, then diag, err_over_diag, wrong (the fraction of
+ *   the checked sample off by more than 1e-5 of the diagonal) and the
+ *   method's settings.
+ * Points: half uniform in the model's box inflated by 10% of its diagonal
+ * on every side, half within 5% of the diagonal of the surface (a random
+ * patch, (u, v) and offset along the normal); fixed seed, so runs compare.
+ * The clock is wall time around the batched kernel runs, after one warm-up
+ * run (program build and first launch excluded); it includes the small
+ * transfers of points and results. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
 
+#include "bezier_device.h"
+#include "bezier_ref.h"
 #include "cli.h"
+#include "patch_layout.h"
+#include "patches.h"
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* CPU time of the whole process (all PoCL threads): with other work on the
+ * machine, queries per CPU second is the steadier figure. */
+static double cpu_s(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+           1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
+static uint64_t rng_state(uint64_t seed) { return seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL; }
+
+static double rng_unit(uint64_t *s)
+{
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    return (double)((*s * 2685821657736338717ULL) >> 11) * 0x1.0p-53;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: irid bench distance PATCHES [--points N] [--seconds S]\n"
+               "         [--method clip|newton|sample] [--tol-uv X] [--newton K] [--iters K]\n"
+               "         [--samples S] [--brute] [--check K] [--seed N]\n"
+               "  PATCHES   a .bpt or .json file, or synth:NAME (e.g. synth:random:1000)\n"
+               "  --points  query points (default 100000)\n"
+               "  --seconds minimum timed duration (default 2)\n"
+               "  --method  clip: Bezier clipping (default); newton: Newton from the nearest\n"
+               "            control point of every patch the BVH keeps; sample: dense grid\n"
+               "  --tol-uv  clip region size that ends a search; --newton polish steps;\n"
+               "  --iters   Newton steps (method newton); --samples grid size (method sample)\n"
+               "  --brute   every patch instead of the BVH\n"
+               "  --check   points compared with the double reference (default 200)\n");
+}
+
+static int parse_int(const char *s, int lo, int hi, int *out)
+{
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (*end || v < lo || v > hi)
+        return -1;
+    *out = (int)v;
+    return 0;
+}
 
 int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
 {
-    (void)cli;
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "irid: 'bench distance' is not implemented yet\n");
-    return 2;
+    const char *path = NULL;
+    int npoints = 100000, check = 200, seed = 1;
+    double seconds = 2.0;
+    irid_bz_options opt = irid_bz_options_default();
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int bad = 0;
+        if (strcmp(a, "--brute") == 0) {
+            opt.brute = 1;
+            continue;
+        }
+        if (a[0] != '-') {
+            if (path) {
+                usage(stderr);
+                return 2;
+            }
+            path = a;
+            continue;
+        }
+        if (!v) {
+            bad = 1;
+        } else if (strcmp(a, "--points") == 0) {
+            bad = parse_int(v, 1, 100000000, &npoints);
+        } else if (strcmp(a, "--check") == 0) {
+            bad = parse_int(v, 0, 1000000, &check);
+        } else if (strcmp(a, "--seed") == 0) {
+            bad = parse_int(v, 0, 1000000000, &seed);
+        } else if (strcmp(a, "--newton") == 0) {
+            bad = parse_int(v, 0, 64, &opt.newton);
+        } else if (strcmp(a, "--iters") == 0) {
+            bad = parse_int(v, 1, 256, &opt.seed_iters);
+        } else if (strcmp(a, "--samples") == 0) {
+            bad = parse_int(v, 2, 256, &opt.samples);
+        } else if (strcmp(a, "--seconds") == 0 || strcmp(a, "--tol-uv") == 0) {
+            char *end;
+            double x = strtod(v, &end);
+            bad = *end || !(x > 0) || x > 1e6;
+            if (!bad && a[2] == 's')
+                seconds = x;
+            else if (!bad)
+                opt.tol_uv = x;
+        } else if (strcmp(a, "--method") == 0) {
+            if (strcmp(v, "clip") == 0)
+                opt.method = 0;
+            else if (strcmp(v, "newton") == 0)
+                opt.method = 1;
+            else if (strcmp(v, "sample") == 0)
+                opt.method = 2;
+            else
+                bad = 1;
+        } else {
+            bad = 1;
+        }
+        if (bad) {
+            fprintf(stderr, "irid bench distance: bad option '%s%s%s'\n", a, v ? " " : "", v ? v : "");
+            usage(stderr);
+            return 2;
+        }
+        i++;
+    }
+    if (!path) {
+        usage(stderr);
+        return 2;
+    }
+    irid_err err;
+    irid_patch_model m;
+    if (irid_patches_load(path, &m, &err) != 0) {
+        fprintf(stderr, "irid bench distance: %s\n", err.msg);
+        return 1;
+    }
+    /* The reference sees the kernels' float geometry. */
+    irid_patches_round_to_float(&m);
+    double lo[3], hi[3];
+    irid_patches_bounds(&m, lo, hi);
+    double diag = irid_patches_diagonal(&m);
+    float *pts = malloc(sizeof(float) * 3 * (size_t)npoints);
+    float *outf = malloc(sizeof(float) * IRID_DIST_OUT_FLOATS * (size_t)npoints);
+    int *outi = malloc(sizeof(int) * IRID_DIST_OUT_INTS * (size_t)npoints);
+    int status = 1;
+    irid_cl cl;
+    int have_cl = 0, have_scene = 0;
+    irid_bz_scene scene;
+    if (!pts || !outf || !outi) {
+        fprintf(stderr, "irid bench distance: out of memory for %d points\n", npoints);
+        goto done;
+    }
+    uint64_t st = rng_state((uint64_t)seed);
+    for (int k = 0; k < npoints; k++) {
+        double q[3];
+        if (k % 2 == 0) {
+            for (int c = 0; c < 3; c++)
+                q[c] = lo[c] - 0.1 * diag + (hi[c] - lo[c] + 0.2 * diag) * rng_unit(&st);
+        } else {
+            int p = (int)(rng_unit(&st) * m.count);
+            p = p >= m.count ? m.count - 1 : p;
+            double u = rng_unit(&st), v = rng_unit(&st), s[3], su[3], sv[3];
+            irid_ref_eval(&m, p, u, v, s, su, sv);
+            double n[3] = {su[1] * sv[2] - su[2] * sv[1], su[2] * sv[0] - su[0] * sv[2],
+                           su[0] * sv[1] - su[1] * sv[0]};
+            double ln = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            double off = (rng_unit(&st) - 0.5) * 0.1 * diag;
+            for (int c = 0; c < 3; c++)
+                q[c] = s[c] + (ln > 0 ? n[c] / ln * off : 0.0);
+        }
+        for (int c = 0; c < 3; c++)
+            pts[3 * k + c] = (float)q[c];
+    }
+    if (irid_cl_open(&cl, cli->device, &err) != 0) {
+        fprintf(stderr, "irid bench distance: %s\n", err.msg);
+        goto done;
+    }
+    have_cl = 1;
+    cl.verbose = cli->verbose;
+    if (irid_bz_scene_open(&cl, &m, &opt, &scene, &err) != 0) {
+        fprintf(stderr, "irid bench distance: %s: %s\n", path, err.msg);
+        goto done;
+    }
+    have_scene = 1;
+    /* Warm-up: builds the program and runs the kernel once. */
+    int warm = npoints < 1024 ? npoints : 1024;
+    if (irid_bz_device_distance(&scene.dev, pts, warm, outf, outi, NULL, &err) != 0) {
+        fprintf(stderr, "irid bench distance: %s\n", err.msg);
+        goto done;
+    }
+    long long queries = 0;
+    double t0 = now_s(), t = 0, c0 = cpu_s();
+    do {
+        if (irid_bz_device_distance(&scene.dev, pts, npoints, outf, outi, NULL, &err) != 0) {
+            fprintf(stderr, "irid bench distance: %s\n", err.msg);
+            goto done;
+        }
+        queries += npoints;
+        t = now_s() - t0;
+    } while (t < seconds);
+    double cpu = cpu_s() - c0;
+    /* Error on a sample, against the double reference. */
+    double max_err = 0;
+    int wrong = 0, nchk = check < npoints ? check : npoints;
+    for (int k = 0; k < nchk; k++) {
+        int idx = (int)((long long)k * npoints / (nchk ? nchk : 1));
+        double q[3] = {pts[3 * idx], pts[3 * idx + 1], pts[3 * idx + 2]};
+        irid_ref_dist r;
+        irid_ref_distance(&m, q, &r);
+        const float *f = outf + IRID_DIST_OUT_FLOATS * idx;
+        double dx = f[3] - q[0], dy = f[4] - q[1], dz = f[5] - q[2];
+        double e = fabs(sqrt(dx * dx + dy * dy + dz * dz) - r.dist);
+        if (!isfinite(f[0]))
+            e = INFINITY;
+        max_err = e > max_err ? e : max_err;
+        wrong += e > 1e-5 * diag;
+    }
+    static const char *const names[] = {"clip", "newton", "sample"};
+    printf("impl=%s-%s-%s patches=%d queries=%lld seconds=%.3f queries_per_s=%.0f max_abs_err=%.3g "
+           "bytes_per_patch=%.1f diag=%.4g err_over_diag=%.3g wrong=%d/%d tol_uv=%g newton=%d iters=%d "
+           "samples=%d cpu_s=%.3f queries_per_cpu_s=%.0f\n",
+           names[opt.method], scene.dev.general ? "general" : "bicubic", opt.brute ? "brute" : "bvh", m.count,
+           queries, t, (double)queries / t, max_err, (double)scene.dev.model_bytes / m.count, diag,
+           max_err / diag, wrong, nchk, opt.tol_uv, opt.newton, opt.seed_iters, opt.samples, cpu,
+           (double)queries / cpu);
+    status = 0;
+done:
+    if (have_scene)
+        irid_bz_scene_close(&scene);
+    if (have_cl)
+        irid_cl_close(&cl);
+    free(pts);
+    free(outf);
+    free(outi);
+    irid_patches_free(&m);
+    return status;
 }

@@ -1,0 +1,40 @@
+/* irid: bezier_distance.cl -- one work item per query point: the distance
+ * to the patch set (bezier_distance.h), through the BVH when `nodes` > 0,
+ * else over every patch.
+ *   points  float[3 n]
+ *   outf    float[IRID_DIST_OUT_FLOATS n]: distance, u, v, closest point,
+ *           normal (patch_layout.h)
+ *   outi    int[IRID_DIST_OUT_INTS n]: patch, normal undefined, side
+ * Specialization: IRID_BZ_GENERAL=K for models with degrees other than 3x3,
+ * and the tolerances and method of bezier_distance.h. */
+#include "bezier_distance.h"
+
+__kernel void irid_distance_points(__global const float *ctrl, __global const int *table,
+                                   __global const float *pbox, int npatches,
+                                   __global const float *bvh_box, __global const int *bvh_link,
+                                   __global const int *bvh_prim, int nodes,
+                                   __global const float *points, int n, __global float *outf,
+                                   __global int *outi)
+{
+    int g = (int)get_global_id(0);
+    if (g >= n)
+        return;
+    irid_patchset s = irid_patchset_make(ctrl, table, pbox, npatches);
+    irid_bvh b = irid_bvh_make(bvh_box, bvh_link, bvh_prim, nodes);
+    irid_v3 q = irid_v3_make(points[3 * g], points[3 * g + 1], points[3 * g + 2]);
+    irid_bz_dist r = irid_bz_distance(&s, &b, q);
+    __global float *f = outf + IRID_DIST_OUT_FLOATS * g;
+    f[0] = r.dist;
+    f[1] = r.u;
+    f[2] = r.v;
+    f[3] = r.point.x;
+    f[4] = r.point.y;
+    f[5] = r.point.z;
+    f[6] = r.normal.x;
+    f[7] = r.normal.y;
+    f[8] = r.normal.z;
+    __global int *o = outi + IRID_DIST_OUT_INTS * g;
+    o[0] = r.patch;
+    o[1] = r.normal_undefined;
+    o[2] = r.side;
+}

@@ -1,0 +1,756 @@
+/* irid: bezier_distance.h -- the distance from a point Q to a set of Bezier
+ * patches (Hirayama et al. 2000, section 3.2.3, eqs. 10-19, with the
+ * corrections of shared/paper-notes.md), per query and per patch, as plain
+ * functions over the global buffers so that a renderer can call them.
+ *
+ * Per patch (method 0, Bezier clipping):
+ *   1. the four corners are candidates;
+ *   2. the face: g_u = S_u.(S - Q) and g_v = S_v.(S - Q) must vanish
+ *      together.  Both are taken from one net: h = |S - Q|^2 is a Bezier
+ *      function of degree 2N x 2M, and g_u = (1/2) dh/du, g_v = (1/2) dh/dv,
+ *      so the g_u net of the corrected eq. 18 (degree (2N-1) x 2M) is
+ *      N (H_{i+1,j} - H_ij), and the g_v net (degree 2N x (2M-1)) is
+ *      M (H_{i,j+1} - H_ij).  (tests/test_bezier_nets.c checks this
+ *      identity against eq. 18 summed term by term.)  Keeping H rather than
+ *      the two g nets costs one net to subdivide instead of two, and H adds
+ *      a bound the g nets lack: its smallest coefficient bounds h from
+ *      below on the sub-region, so sub-regions (and whole patches) that
+ *      cannot beat the best distance so far are dropped.
+ *      The search clips u and v alternately: the kept interval is where the
+ *      hulls of the g_u and g_v nets both reach zero and the hull of H
+ *      reaches below the best h; a clip that removes less than 20% twice
+ *      in a row halves the region instead (the half with the lower bound is
+ *      searched first, the other goes on an explicit stack).
+ *      A region ends as a candidate when it is smaller than IRID_BZ_TOL_UV
+ *      in u and v, or when h is flat on it (its distance varies by less
+ *      than IRID_BZ_TOL_D of the patch size, or by less than the rounding
+ *      of H): every candidate is polished by a few safeguarded Newton steps
+ *      on the surface itself, in float, before its distance is measured.
+ *   3. the four edges: the boundary rows of H are the nets of |C(t) - Q|^2
+ *      for the edge curves, whose differences are the corrected eq. 13; the
+ *      same clipping in one variable, then a Newton polish along the edge.
+ * The closest candidate wins.  Any candidate is a real surface point, so
+ * the reported distance is never below the true one by more than the
+ * rounding of one evaluation.  Where a point has infinitely many closest
+ * points (centre of a sphere) H is flat, the first region that is flat
+ * ends the search, and the distance is right whatever (u, v) is returned.
+ *
+ * Float cancellation.  The net is formed relative to the patch's box
+ * centre C: it is the net of h^ = |S - C|^2 + 2 (C - Q).(S - C) =
+ * h - |C - Q|^2, whose rounding scales with |S - C| (|S - C| + |C - Q|)
+ * rather than with |S - Q|^2, so a query 1000 patch sizes away still
+ * resolves the shape of the distance function.  The nets only prune and
+ * clip (with a rounding allowance); candidates are compared exactly
+ * enough by the sign of |r_a|^2 - |r_b|^2 = (S_a - S_b).(r_a + r_b),
+ * r = S - Q, where S_a - S_b is a difference of nearby surface points,
+ * not of squared distances: near the surface d^2 itself is below the
+ * rounding of h^, far from it the common part |Q|^2 never appears.
+ *
+ * Bounded work: at most IRID_BZ_MAX_STEPS clips on a face and
+ * IRID_BZ_MAX_EDGE_STEPS on an edge, IRID_BZ_STACK pending regions; when a
+ * bound is reached, the regions still open become candidates as they are.
+ *
+ * Methods for the benchmark (IRID_BZ_METHOD): 0 Bezier clipping (above);
+ * 1 Newton from the patch's nearest control point, for every patch the BVH
+ * does not prune (fast, may converge to a local minimum); 2 dense sampling
+ * on an IRID_BZ_SAMPLES^2 grid per patch, no polish.
+ */
+#ifndef IRID_BEZIER_DISTANCE_H
+#define IRID_BEZIER_DISTANCE_H
+
+#include "bezier.h"
+#include "bezier_clip.h"
+#include "bvh.h"
+
+#ifndef IRID_BZ_METHOD
+#define IRID_BZ_METHOD 0
+#endif
+#ifndef IRID_BZ_TOL_UV /* region size (parameter units) that ends a clip search */
+#define IRID_BZ_TOL_UV 1e-1
+#endif
+#ifndef IRID_BZ_NEWTON /* Newton steps that polish each candidate */
+#define IRID_BZ_NEWTON 3
+#endif
+#ifndef IRID_BZ_TOL_D /* flatness tolerance, relative to the patch box diagonal */
+#define IRID_BZ_TOL_D 1e-6
+#endif
+#ifndef IRID_BZ_MAX_STEPS /* clips per face */
+#define IRID_BZ_MAX_STEPS 64
+#endif
+#ifndef IRID_BZ_MAX_EDGE_STEPS /* clips per edge */
+#define IRID_BZ_MAX_EDGE_STEPS 24
+#endif
+#ifndef IRID_BZ_STACK /* pending sub-regions per face or edge */
+#define IRID_BZ_STACK 8
+#endif
+#ifndef IRID_BZ_SEED_ITERS /* method 1: Newton steps per patch */
+#define IRID_BZ_SEED_ITERS 6
+#endif
+#ifndef IRID_BZ_SAMPLES /* method 2: samples per direction per patch */
+#define IRID_BZ_SAMPLES 16
+#endif
+/* Newton steps that polish the winner once per query: candidates only need
+ * to be good enough to pick the winning patch and basin. */
+#ifndef IRID_BZ_FINAL_NEWTON
+#if IRID_BZ_METHOD == 2
+#define IRID_BZ_FINAL_NEWTON 0
+#else
+#define IRID_BZ_FINAL_NEWTON 3
+#endif
+#endif
+/* Rounding allowances, in units of IRID_REAL_EPS times the scale
+ * |S - C| (|S - C| + 2 |C - Q|) of h^: SLACK bounds the error of a
+ * coefficient after subdivision (it widens every prune and clip, so it is
+ * generous); NOISE is the typical error (below it h^ is called flat and a
+ * Newton step that does not raise h^ by more is accepted). */
+#define IRID_BZ_SLACK_ULPS 256
+#define IRID_BZ_NOISE_ULPS 16
+
+/* One query's result. */
+typedef struct irid_bz_dist {
+    real dist;      /* |Q - S(u, v)|, unsigned; IRID_REAL_MAX without patches */
+    real u, v;      /* in [0, 1] */
+    irid_v3 point;  /* S(u, v) */
+    irid_v3 normal; /* unit S_u x S_v (see irid_bz_normal) */
+    int patch;      /* -1 without patches */
+    int normal_undefined;
+    int side; /* sign of (Q - S).n: +1 on the normal's side, -1 behind, 0 on it */
+} irid_bz_dist;
+
+/* The best candidate over the patches tried so far. */
+typedef struct irid_bz_best {
+    irid_v3 q; /* the query point */
+    int patch; /* -1 while none */
+    real u, v;
+    irid_v3 c; /* box centre of its patch */
+    irid_v3 s; /* its point minus c */
+    irid_v3 r; /* its point minus q */
+} irid_bz_best;
+
+/* Per-patch search state. */
+typedef struct irid_bz_dctx {
+    irid_bz_patch p; /* control points minus the box centre C */
+    irid_v3 w;       /* C - Q */
+    int has;         /* a best exists (from this patch or an earlier one) */
+    irid_v3 bs, br;  /* the best point minus C, and minus Q */
+    real thr;        /* h^ of the best: prunes nets, never compares candidates */
+    real slack, noise, told;
+    real bu, bv;
+    int found; /* this patch improved the best */
+} irid_bz_dctx;
+
+/* h^ = |S - C|^2 + 2 (C - Q).(S - C) for a point s = S - C. */
+IRID_FN real irid_bz_hhat(const irid_bz_dctx *c, irid_v3 s)
+{
+    return irid_v3_dot(s, irid_v3_add(s, irid_v3_scale(c->w, IRID_R(2))));
+}
+
+/* Sign of |S_a - Q|^2 - |S_b - Q|^2 for points given minus C: negative
+ * when a is nearer. */
+IRID_FN real irid_bz_compare(const irid_bz_dctx *c, irid_v3 sa, irid_v3 sb)
+{
+    irid_v3 ra = irid_v3_add(sa, c->w), rb = irid_v3_add(sb, c->w);
+    return irid_v3_dot(irid_v3_sub(sa, sb), irid_v3_add(ra, rb));
+}
+
+/* Candidate point s = S(u, v) - C. */
+IRID_FN void irid_bz_offer(irid_bz_dctx *c, real u, real v, irid_v3 s)
+{
+    irid_v3 r = irid_v3_add(s, c->w);
+    if (!c->has || irid_v3_dot(irid_v3_sub(s, c->bs), irid_v3_add(r, c->br)) < IRID_R(0)) {
+        c->has = 1;
+        c->bs = s;
+        c->br = r;
+        c->thr = irid_bz_hhat(c, s);
+        c->bu = u;
+        c->bv = v;
+        c->found = 1;
+    }
+}
+
+/* A descent step for h = |S - Q|^2 from jet j (r = S - Q), moving only the
+ * free coordinates: Newton where the Hessian is positive definite (returns
+ * 1), else Gauss-Newton (the foot of Q on the tangent plane), else a step
+ * along the one well-defined direction (next to a collapsed edge). */
+IRID_FN int irid_bz_descent_step(const irid_bz_jet *j, irid_v3 r, int fu, int fv, real *du, real *dv)
+{
+    real gu = irid_v3_dot(j->su, r), gv = irid_v3_dot(j->sv, r);
+    real auu = irid_v3_dot(j->su, j->su), auv = irid_v3_dot(j->su, j->sv),
+         avv = irid_v3_dot(j->sv, j->sv);
+    real huu = auu + irid_v3_dot(j->suu, r), huv = auv + irid_v3_dot(j->suv, r),
+         hvv = avv + irid_v3_dot(j->svv, r);
+    *du = IRID_R(0);
+    *dv = IRID_R(0);
+    if (fu && fv) {
+        real det = huu * hvv - huv * huv;
+        if (huu > IRID_R(0) && hvv > IRID_R(0) && det > IRID_R(1e-4) * huu * hvv) {
+            *du = -(hvv * gu - huv * gv) / det;
+            *dv = -(huu * gv - huv * gu) / det;
+            return 1;
+        }
+        det = auu * avv - auv * auv;
+        if (det > IRID_R(1e-6) * auu * avv && det > IRID_R(0)) {
+            *du = -(avv * gu - auv * gv) / det;
+            *dv = -(auu * gv - auv * gu) / det;
+        } else if (auu >= avv && auu > IRID_R(0)) {
+            *du = -gu / auu;
+        } else if (avv > IRID_R(0)) {
+            *dv = -gv / avv;
+        }
+    } else if (fu) {
+        real hh = huu > IRID_R(0) ? huu : auu;
+        if (hh > IRID_R(0))
+            *du = -gu / hh;
+        return huu > IRID_R(0);
+    } else if (fv) {
+        real hh = hvv > IRID_R(0) ? hvv : avv;
+        if (hh > IRID_R(0))
+            *dv = -gv / hh;
+        return hvv > IRID_R(0);
+    }
+    return 0;
+}
+
+/* |grad h|^2 / 4 over the free coordinates. */
+IRID_FN real irid_bz_grad2(const irid_bz_jet *j, irid_v3 r, int fu, int fv)
+{
+    real gu = fu ? irid_v3_dot(j->su, r) : IRID_R(0), gv = fv ? irid_v3_dot(j->sv, r) : IRID_R(0);
+    return gu * gu + gv * gv;
+}
+
+/* Polish (u, v) by up to `iters` safeguarded descent steps: a step is kept
+ * when it does not move away from Q (compared exactly enough, see the top)
+ * or, for a Newton step on a convex h, when it halves the gradient (near
+ * the minimum, where the change of distance is below the rounding of a
+ * float evaluation but the gradient is still resolved); else the step is
+ * shortened fourfold.  Returns S - C at the final point. */
+IRID_FN irid_v3 irid_bz_polish(const irid_bz_dctx *c, real *pu, real *pv, int fu, int fv, int iters)
+{
+    real u = *pu, v = *pv;
+    irid_bz_jet j = irid_bz_eval(&c->p, u, v);
+    real du = IRID_R(0), dv = IRID_R(0), scale = IRID_R(1);
+    int fresh = 1, newton = 0;
+    for (int it = 0; it < iters; it++) {
+        if (fresh) {
+            newton = irid_bz_descent_step(&j, irid_v3_add(j.s, c->w), fu, fv, &du, &dv);
+            scale = IRID_R(1);
+            fresh = 0;
+        }
+        real un = irid_clamp01(u + scale * du), vn = irid_clamp01(v + scale * dv);
+        if (un == u && vn == v)
+            break;
+        irid_bz_jet jn = irid_bz_eval(&c->p, un, vn);
+        if (irid_bz_compare(c, jn.s, j.s) <= IRID_R(0) ||
+            (newton && irid_bz_grad2(&jn, irid_v3_add(jn.s, c->w), fu, fv) <
+                           IRID_R(0.25) * irid_bz_grad2(&j, irid_v3_add(j.s, c->w), fu, fv))) {
+            u = un;
+            v = vn;
+            j = jn;
+            fresh = 1;
+        } else {
+            scale *= IRID_R(0.25);
+        }
+    }
+    *pu = u;
+    *pv = v;
+    return j.s;
+}
+
+IRID_FN void irid_bz_candidate(irid_bz_dctx *c, real u, real v, int fu, int fv)
+{
+    irid_v3 s = irid_bz_polish(c, &u, &v, fu, fv, IRID_BZ_NEWTON);
+    irid_bz_offer(c, u, v, s);
+}
+
+/* The h^ net of degree 2N x 2M.  With weighted points T_a = C(N,k) C(M,l)
+ * (P_kl - C) and their weights c_a, the product rule
+ * B_k^N B_n^N = C(N,k) C(N,n) / C(2N,k+n) B_{k+n}^{2N} gives
+ *   H_ij = sum over k+n = i, l+m = j of
+ *          [T_a.T_b + (w.T_a) c_b + (w.T_b) c_a] / (C(2N,i) C(2M,j)),
+ * a = (k,l), b = (n,m), w = C - Q: the first term is |S - C|^2, the others
+ * 2 w.(S - C) multiplied by the partition of unity.  The summand is
+ * symmetric in a and b, so each unordered pair is formed once. */
+IRID_FN void irid_bz_hnet(const irid_bz_dctx *c, real *H)
+{
+    const int N = c->p.du, M = c->p.dv, nv = 2 * M;
+    real tx[IRID_BZ_NPTS], ty[IRID_BZ_NPTS], tz[IRID_BZ_NPTS], ts[IRID_BZ_NPTS],
+        tw[IRID_BZ_NPTS];
+    for (int k = 0; k <= N; k++) {
+        real bk = irid_bz_binom(N, k);
+        for (int l = 0; l <= M; l++) {
+            int a = k * (M + 1) + l;
+            real wt = bk * irid_bz_binom(M, l);
+            tx[a] = wt * c->p.x[a];
+            ty[a] = wt * c->p.y[a];
+            tz[a] = wt * c->p.z[a];
+            tw[a] = wt;
+            ts[a] = c->w.x * tx[a] + c->w.y * ty[a] + c->w.z * tz[a];
+        }
+    }
+    const int nh = (2 * N + 1) * (nv + 1);
+    for (int k = 0; k < nh; k++)
+        H[k] = IRID_R(0);
+    for (int ka = 0; ka <= N; ka++) {
+        for (int la = 0; la <= M; la++) {
+            int a = ka * (M + 1) + la;
+            for (int kb = ka; kb <= N; kb++) {
+                for (int lb = (kb == ka ? la : 0); lb <= M; lb++) {
+                    int b = kb * (M + 1) + lb;
+                    real x = tx[a] * tx[b] + ty[a] * ty[b] + tz[a] * tz[b] + ts[a] * tw[b] +
+                             ts[b] * tw[a];
+                    H[(ka + kb) * (nv + 1) + la + lb] += b == a ? x : IRID_R(2) * x;
+                }
+            }
+        }
+    }
+    for (int i = 0; i <= 2 * N; i++) {
+        real ri = IRID_R(1) / irid_bz_binom(2 * N, i);
+        for (int j = 0; j <= nv; j++)
+            H[i * (nv + 1) + j] *= ri / irid_bz_binom(nv, j);
+    }
+}
+
+/* True when h varies too little over a net's region to be worth clipping:
+ * by less than the rounding of h^, or by less than told in distance. */
+IRID_FN int irid_bz_flat(const irid_bz_dctx *c, real hmin, real hmax)
+{
+    real spread = hmax - hmin;
+    if (spread <= c->noise)
+        return 1;
+    real w2 = irid_v3_dot(c->w, c->w);
+    real dsum = sqrt(fmax(hmax + w2, IRID_R(0))) + sqrt(fmax(hmin + w2, IRID_R(0)));
+    return spread <= c->told * dsum;
+}
+
+/* The interval of the current region (unit parameter along dir) that may
+ * hold a closest point: the hull of H must reach below thr, and those of
+ * g_u and g_v (differences of H) must reach zero.  Returns 0 if none. */
+IRID_FN int irid_bz_clip_face(const irid_bz_dctx *c, const real *net, int nu, int nv, int dir,
+                              real *a, real *b)
+{
+    real lo[IRID_BZ_HCOLS], hi[IRID_BZ_HCOLS], g[IRID_BZ_HN];
+    *a = IRID_R(0);
+    *b = IRID_R(1);
+    irid_clip_columns(net, nu, nv, dir, lo, hi);
+    if (!irid_clip_below(lo, dir == 0 ? nu : nv, c->thr + c->slack, a, b))
+        return 0;
+    /* g_u: degree (nu - 1) x nv */
+    irid_bz_net_diff(net, nu, nv, 0, g);
+    irid_clip_columns(g, nu - 1, nv, dir, lo, hi);
+    if (!irid_clip_band(lo, hi, dir == 0 ? nu - 1 : nv, -c->slack, c->slack, a, b))
+        return 0;
+    /* g_v: degree nu x (nv - 1) */
+    irid_bz_net_diff(net, nu, nv, 1, g);
+    irid_clip_columns(g, nu, nv - 1, dir, lo, hi);
+    return irid_clip_band(lo, hi, dir == 0 ? nu : nv - 1, -c->slack, c->slack, a, b);
+}
+
+typedef struct irid_bz_face_item {
+    real u0, u1, v0, v1;
+    real net[IRID_BZ_HN];
+} irid_bz_face_item;
+
+/* Critical points of h on the face, by alternate clipping (see the top). */
+IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H)
+{
+    const int nu = 2 * c->p.du, nv = 2 * c->p.dv, nh = (nu + 1) * (nv + 1);
+    const real tol = IRID_R(IRID_BZ_TOL_UV);
+    irid_bz_face_item stack[IRID_BZ_STACK];
+    int top = 0;
+    real net[IRID_BZ_HN], other[IRID_BZ_HN];
+    for (int k = 0; k < nh; k++)
+        net[k] = H[k];
+    real u0 = IRID_R(0), u1 = IRID_R(1), v0 = IRID_R(0), v1 = IRID_R(1);
+    int dir = 0, stall = 0, steps = 0;
+    for (;;) {
+        int done = 0;
+        real hmin, hmax;
+        irid_clip_minmax(net, nh, &hmin, &hmax);
+        if (hmin >= c->thr + c->slack) {
+            done = 1;
+        } else if (steps >= IRID_BZ_MAX_STEPS || (u1 - u0 <= tol && v1 - v0 <= tol) ||
+                   irid_bz_flat(c, hmin, hmax)) {
+            irid_bz_candidate(c, IRID_R(0.5) * (u0 + u1), IRID_R(0.5) * (v0 + v1), 1, 1);
+            done = 1;
+        } else {
+            steps++;
+            real a, b;
+            if (!irid_bz_clip_face(c, net, nu, nv, dir, &a, &b)) {
+                done = 1;
+            } else {
+                if (a > IRID_R(0) || b < IRID_R(1)) {
+                    irid_bz_net_restrict(net, nu, nv, dir, a, b);
+                    if (dir == 0) {
+                        real w = u1 - u0;
+                        u1 = u0 + b * w;
+                        u0 = u0 + a * w;
+                    } else {
+                        real w = v1 - v0;
+                        v1 = v0 + b * w;
+                        v0 = v0 + a * w;
+                    }
+                }
+                stall = b - a > IRID_R(0.8) ? stall + 1 : 0;
+                if (stall >= 2) {
+                    /* Two clips in a row removed less than 20%: halve the
+                     * wider side, search the half with the lower bound
+                     * first. */
+                    int sd = (u1 - u0 >= v1 - v0) ? 0 : 1;
+                    irid_bz_net_halve(net, other, nu, nv, sd);
+                    real m0, m1, x0, x1;
+                    irid_clip_minmax(net, nh, &m0, &x0);
+                    irid_clip_minmax(other, nh, &m1, &x1);
+                    real su0 = u0, su1 = u1, sv0 = v0, sv1 = v1; /* the pushed half */
+                    real um = IRID_R(0.5) * (u0 + u1), vm = IRID_R(0.5) * (v0 + v1);
+                    int keep_first = m0 <= m1;
+                    if (sd == 0) {
+                        if (keep_first) {
+                            su0 = um;
+                            u1 = um;
+                        } else {
+                            su1 = um;
+                            u0 = um;
+                        }
+                    } else {
+                        if (keep_first) {
+                            sv0 = vm;
+                            v1 = vm;
+                        } else {
+                            sv1 = vm;
+                            v0 = vm;
+                        }
+                    }
+                    const real *pushed = keep_first ? other : net;
+                    if (top < IRID_BZ_STACK) {
+                        irid_bz_face_item *s = &stack[top++];
+                        s->u0 = su0;
+                        s->u1 = su1;
+                        s->v0 = sv0;
+                        s->v1 = sv1;
+                        for (int k = 0; k < nh; k++)
+                            s->net[k] = pushed[k];
+                    } else {
+                        irid_bz_candidate(c, IRID_R(0.5) * (su0 + su1), IRID_R(0.5) * (sv0 + sv1),
+                                          1, 1);
+                    }
+                    if (!keep_first)
+                        for (int k = 0; k < nh; k++)
+                            net[k] = other[k];
+                    stall = 0;
+                }
+                dir ^= 1;
+            }
+        }
+        if (done) {
+            if (top == 0)
+                break;
+            irid_bz_face_item *s = &stack[--top];
+            u0 = s->u0;
+            u1 = s->u1;
+            v0 = s->v0;
+            v1 = s->v1;
+            for (int k = 0; k < nh; k++)
+                net[k] = s->net[k];
+            dir = 0;
+            stall = 0;
+        }
+    }
+}
+
+typedef struct irid_bz_edge_item {
+    real t0, t1;
+    real e[IRID_BZ_HCOLS];
+} irid_bz_edge_item;
+
+/* Minima of h along one edge: 0 is v = 0, 1 is v = 1, 2 is u = 0, 3 is
+ * u = 1.  The edge's net is the matching boundary row of H; its
+ * differences are the corrected eq. 13 for the edge curve. */
+IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, int edge)
+{
+    const int nu = 2 * c->p.du, nv = 2 * c->p.dv;
+    const int n = edge < 2 ? nu : nv;
+    const real tol = IRID_R(IRID_BZ_TOL_UV);
+    real e[IRID_BZ_HCOLS], g[IRID_BZ_HCOLS], other[IRID_BZ_HCOLS];
+    for (int i = 0; i <= n; i++) {
+        int at = edge == 0 ? i * (nv + 1) : edge == 1 ? i * (nv + 1) + nv : edge == 2 ? i : nu * (nv + 1) + i;
+        e[i] = H[at];
+    }
+    irid_bz_edge_item stack[IRID_BZ_STACK];
+    int top = 0, steps = 0;
+    real t0 = IRID_R(0), t1 = IRID_R(1);
+    for (;;) {
+        int done = 0;
+        real emin, emax;
+        irid_clip_minmax(e, n + 1, &emin, &emax);
+        if (emin >= c->thr + c->slack) {
+            done = 1;
+        } else if (steps >= IRID_BZ_MAX_EDGE_STEPS || t1 - t0 <= tol || irid_bz_flat(c, emin, emax)) {
+            real t = IRID_R(0.5) * (t0 + t1);
+            if (edge < 2)
+                irid_bz_candidate(c, t, edge == 0 ? IRID_R(0) : IRID_R(1), 1, 0);
+            else
+                irid_bz_candidate(c, edge == 2 ? IRID_R(0) : IRID_R(1), t, 0, 1);
+            done = 1;
+        } else {
+            steps++;
+            real a = IRID_R(0), b = IRID_R(1);
+            for (int i = 0; i < n; i++)
+                g[i] = e[i + 1] - e[i];
+            int ok = irid_clip_below(e, n, c->thr + c->slack, &a, &b) &&
+                     irid_clip_band(g, g, n - 1, -c->slack, c->slack, &a, &b);
+            if (!ok) {
+                done = 1;
+            } else {
+                if (a > IRID_R(0) || b < IRID_R(1)) {
+                    irid_bz_segment(e, n, 1, a, b);
+                    real w = t1 - t0;
+                    t1 = t0 + b * w;
+                    t0 = t0 + a * w;
+                }
+                if (b - a > IRID_R(0.8)) {
+                    for (int i = 0; i <= n; i++)
+                        other[i] = e[i];
+                    irid_bz_keep_left(e, n, 1, IRID_R(0.5));
+                    irid_bz_keep_right(other, n, 1, IRID_R(0.5));
+                    real tm = IRID_R(0.5) * (t0 + t1);
+                    if (top < IRID_BZ_STACK) {
+                        irid_bz_edge_item *s = &stack[top++];
+                        s->t0 = tm;
+                        s->t1 = t1;
+                        for (int i = 0; i <= n; i++)
+                            s->e[i] = other[i];
+                    } else {
+                        real t = IRID_R(0.5) * (tm + t1);
+                        if (edge < 2)
+                            irid_bz_candidate(c, t, edge == 0 ? IRID_R(0) : IRID_R(1), 1, 0);
+                        else
+                            irid_bz_candidate(c, edge == 2 ? IRID_R(0) : IRID_R(1), t, 0, 1);
+                    }
+                    t1 = tm;
+                }
+            }
+        }
+        if (done) {
+            if (top == 0)
+                break;
+            irid_bz_edge_item *s = &stack[--top];
+            t0 = s->t0;
+            t1 = s->t1;
+            for (int i = 0; i <= n; i++)
+                e[i] = s->e[i];
+        }
+    }
+}
+
+/* The four corners: exact values of h^ at the control points they
+ * interpolate. */
+IRID_FN void irid_bz_corners(irid_bz_dctx *c)
+{
+    const int du = c->p.du, dv = c->p.dv;
+    for (int k = 0; k < 4; k++) {
+        int i = (k & 1) ? du : 0, j = (k & 2) ? dv : 0;
+        int a = i * (dv + 1) + j;
+        irid_v3 s = irid_v3_make(c->p.x[a], c->p.y[a], c->p.z[a]);
+        irid_bz_offer(c, (k & 1) ? IRID_R(1) : IRID_R(0), (k & 2) ? IRID_R(1) : IRID_R(0), s);
+    }
+}
+
+/* Method 0: corners, face, edges. */
+IRID_FN void irid_bz_solve_clip(irid_bz_dctx *c)
+{
+    real H[IRID_BZ_HN];
+    irid_bz_corners(c);
+    irid_bz_hnet(c, H);
+    real hmin, hmax;
+    const int nh = (2 * c->p.du + 1) * (2 * c->p.dv + 1);
+    irid_clip_minmax(H, nh, &hmin, &hmax);
+    if (hmin >= c->thr + c->slack)
+        return; /* the whole patch is farther than the best so far */
+    irid_bz_face_search(c, H);
+    for (int e = 0; e < 4; e++)
+        irid_bz_edge_search(c, H, e);
+}
+
+/* Method 1: Newton from the nearest control point's parameters. */
+IRID_FN void irid_bz_solve_seeded(irid_bz_dctx *c)
+{
+    const int du = c->p.du, dv = c->p.dv;
+    irid_bz_corners(c);
+    int best = 0;
+    irid_v3 bs = irid_v3_make(c->p.x[0], c->p.y[0], c->p.z[0]);
+    for (int a = 1; a < (du + 1) * (dv + 1); a++) {
+        irid_v3 s = irid_v3_make(c->p.x[a], c->p.y[a], c->p.z[a]);
+        if (irid_bz_compare(c, s, bs) < IRID_R(0)) {
+            bs = s;
+            best = a;
+        }
+    }
+    real u = (real)(best / (dv + 1)) / (real)du, v = (real)(best % (dv + 1)) / (real)dv;
+    irid_v3 s = irid_bz_polish(c, &u, &v, 1, 1, IRID_BZ_SEED_ITERS);
+    irid_bz_offer(c, u, v, s);
+}
+
+/* Bernstein values only. */
+IRID_FN void irid_bz_basis(int n, real t, real *b)
+{
+    real s = IRID_R(1) - t;
+    b[0] = IRID_R(1);
+    for (int r = 1; r <= n; r++) {
+        b[r] = t * b[r - 1];
+        for (int i = r - 1; i > 0; i--)
+            b[i] = s * b[i] + t * b[i - 1];
+        b[0] = s * b[0];
+    }
+}
+
+/* Method 2: the best of an IRID_BZ_SAMPLES^2 grid, no polish. */
+IRID_FN void irid_bz_solve_sampled(irid_bz_dctx *c)
+{
+    const int du = c->p.du, dv = c->p.dv, ns = IRID_BZ_SAMPLES;
+    const real step = IRID_R(1) / (real)(ns - 1);
+    real bv[IRID_BZ_SAMPLES * (IRID_BZ_MAXDEG + 1)], bu[IRID_BZ_MAXDEG + 1];
+    for (int s = 0; s < ns; s++)
+        irid_bz_basis(dv, (real)s * step, bv + s * (IRID_BZ_MAXDEG + 1));
+    for (int si = 0; si < ns; si++) {
+        real u = (real)si * step;
+        irid_bz_basis(du, u, bu);
+        real rx[IRID_BZ_MAXDEG + 1], ry[IRID_BZ_MAXDEG + 1], rz[IRID_BZ_MAXDEG + 1];
+        for (int j = 0; j <= dv; j++) {
+            rx[j] = ry[j] = rz[j] = IRID_R(0);
+            for (int i = 0; i <= du; i++) {
+                int a = i * (dv + 1) + j;
+                rx[j] += bu[i] * c->p.x[a];
+                ry[j] += bu[i] * c->p.y[a];
+                rz[j] += bu[i] * c->p.z[a];
+            }
+        }
+        for (int sj = 0; sj < ns; sj++) {
+            const real *b = bv + sj * (IRID_BZ_MAXDEG + 1);
+            irid_v3 s = irid_v3_make(IRID_R(0), IRID_R(0), IRID_R(0));
+            for (int j = 0; j <= dv; j++)
+                s = irid_v3_add(s, irid_v3_make(b[j] * rx[j], b[j] * ry[j], b[j] * rz[j]));
+            irid_bz_offer(c, u, (real)sj * step, s);
+        }
+    }
+}
+
+/* Try patch p against the best so far. */
+IRID_FN void irid_bz_try_patch(const irid_patchset *s, int p, irid_bz_best *best)
+{
+    IRID_GLOBAL const float *box = s->pbox + IRID_BOX_FLOATS * p;
+    irid_v3 cp = irid_bz_box_centre(s, p);
+    irid_bz_dctx c;
+    c.w = irid_v3_sub(cp, best->q);
+    c.has = best->patch >= 0;
+    c.bs = irid_v3_add(irid_v3_sub(best->c, cp), best->s);
+    c.br = best->r;
+    c.thr = c.has ? irid_bz_hhat(&c, c.bs) : IRID_REAL_MAX;
+    c.found = 0;
+    c.bu = c.bv = IRID_R(0);
+    irid_bz_load(s, p, cp, &c.p);
+    real r2 = IRID_R(0);
+    for (int a = 0; a < (c.p.du + 1) * (c.p.dv + 1); a++)
+        r2 = fmax(r2, c.p.x[a] * c.p.x[a] + c.p.y[a] * c.p.y[a] + c.p.z[a] * c.p.z[a]);
+    real r = sqrt(r2);
+    real scale = r * (r + IRID_R(2) * irid_v3_len(c.w)) + IRID_R(1e-30);
+    c.slack = IRID_R(IRID_BZ_SLACK_ULPS) * IRID_REAL_EPS * scale;
+    c.noise = IRID_R(IRID_BZ_NOISE_ULPS) * IRID_REAL_EPS * scale;
+    irid_v3 ext = irid_v3_make((real)box[3] - (real)box[0], (real)box[4] - (real)box[1],
+                               (real)box[5] - (real)box[2]);
+    c.told = IRID_R(IRID_BZ_TOL_D) * irid_v3_len(ext);
+#if IRID_BZ_METHOD == 1
+    irid_bz_solve_seeded(&c);
+#elif IRID_BZ_METHOD == 2
+    irid_bz_solve_sampled(&c);
+#else
+    irid_bz_solve_clip(&c);
+#endif
+    if (c.found) {
+        best->patch = p;
+        best->u = c.bu;
+        best->v = c.bv;
+        best->c = cp;
+        best->s = c.bs;
+        best->r = c.br;
+    }
+}
+
+/* Squared distance of the best so far (for pruning boxes). */
+IRID_FN real irid_bz_best_d2(const irid_bz_best *b)
+{
+    return b->patch < 0 ? IRID_REAL_MAX : irid_v3_dot(b->r, b->r);
+}
+
+IRID_FN void irid_bz_best_init(irid_bz_best *b, irid_v3 q)
+{
+    irid_v3 zero = irid_v3_make(IRID_R(0), IRID_R(0), IRID_R(0));
+    b->q = q;
+    b->patch = -1;
+    b->u = b->v = IRID_R(0);
+    b->c = b->s = b->r = zero;
+}
+
+/* The full result for the winning candidate: point, distance, normal, side. */
+IRID_FN irid_bz_dist irid_bz_finish(const irid_patchset *s, const irid_bz_best *b)
+{
+    irid_bz_dist r;
+    r.patch = b->patch;
+    r.u = b->u;
+    r.v = b->v;
+    r.normal_undefined = 1;
+    r.side = 0;
+    r.point = b->q;
+    r.normal = irid_v3_make(IRID_R(0), IRID_R(0), IRID_R(0));
+    r.dist = IRID_REAL_MAX;
+    if (b->patch < 0)
+        return r;
+    irid_v3 cp = irid_bz_box_centre(s, b->patch);
+    irid_bz_dctx c;
+    irid_bz_load(s, b->patch, cp, &c.p);
+    c.w = irid_v3_sub(cp, b->q);
+    c.has = 1;
+    c.bs = b->s;
+    c.br = b->r;
+    c.bu = b->u;
+    c.bv = b->v;
+    c.found = 0;
+    c.thr = c.slack = c.noise = c.told = IRID_R(0);
+    if (IRID_BZ_FINAL_NEWTON > 0) {
+        real u = b->u, v = b->v;
+        irid_v3 sp = irid_bz_polish(&c, &u, &v, 1, 1, IRID_BZ_FINAL_NEWTON);
+        irid_bz_offer(&c, u, v, sp);
+    }
+    r.u = c.bu;
+    r.v = c.bv;
+    irid_bz_jet j = irid_bz_eval(&c.p, r.u, r.v);
+    irid_v3 rel = irid_v3_add(j.s, c.w); /* S - Q */
+    r.dist = irid_v3_len(rel);
+    r.point = irid_v3_add(cp, j.s);
+    r.normal = irid_bz_normal(&c.p, r.u, r.v, &r.normal_undefined);
+    real side = -irid_v3_dot(rel, r.normal);
+    r.side = side > IRID_R(0) ? 1 : side < IRID_R(0) ? -1 : 0;
+    return r;
+}
+
+/* Distance from q to the patch set, through the BVH when b has nodes, else
+ * over every patch (brute force). */
+IRID_FN irid_bz_dist irid_bz_distance(const irid_patchset *s, const irid_bvh *b, irid_v3 q)
+{
+    irid_bz_best best;
+    irid_bz_best_init(&best, q);
+    if (b->nodes > 0) {
+        irid_bvh_iter it;
+        irid_bvh_point_begin(&it, b, q);
+        int p;
+        while ((p = irid_bvh_point_next(&it, b, q, irid_bz_best_d2(&best))) >= 0)
+            if (irid_box_dist2(s->pbox + IRID_BOX_FLOATS * p, q) <= irid_bz_best_d2(&best))
+                irid_bz_try_patch(s, p, &best);
+    } else {
+        for (int p = 0; p < s->count; p++)
+            if (irid_box_dist2(s->pbox + IRID_BOX_FLOATS * p, q) <= irid_bz_best_d2(&best))
+                irid_bz_try_patch(s, p, &best);
+    }
+    return irid_bz_finish(s, &best);
+}
+
+#endif /* IRID_BEZIER_DISTANCE_H */

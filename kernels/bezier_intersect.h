@@ -1,0 +1,356 @@
+/* irid: bezier_intersect.h -- the nearest intersection of a ray with a set
+ * of Bezier patches by Bezier clipping (Nishita, Sederberg & Kakimoto 1990,
+ * "Ray tracing trimmed rational surface patches", SIGGRAPH '90), as plain
+ * functions over the global buffers.
+ *
+ * The ray o + t d is the intersection of two planes through it.  In an
+ * orthonormal frame (e1, e2, d/|d|) a control point P has coordinates
+ * a = e1.(P - o), b = e2.(P - o), c = (d/|d|).(P - o): the patch meets the
+ * ray where a(u, v) = b(u, v) = 0, at t = c / |d|.  A sub-region keeps its
+ * (a, b, c) net.  To clip u, the control points are measured from the line
+ * through the origin of the (a, b) plane along the net's mean v direction
+ * (so that the distance varies mostly with u): that distance is a scalar
+ * Bezier function, and the hull of its columns must reach zero; the hull of
+ * c must also reach [t_min, t_best] (t_best: the nearest hit so far).  v is
+ * clipped the same way with the line along the mean u direction.  A clip
+ * that removes less than 20% twice in a row halves the region (the half
+ * whose c starts nearer first).  A region smaller than IRID_BZ_RAY_TOL_UV
+ * becomes a candidate: Newton on (a, b) = 0 from its centre, accepted when
+ * the ray passes within IRID_BZ_RAY_EPS of the patch size (or the rounding
+ * of the frame) of S(u, v), with (u, v) in [0, 1]^2.
+ * Bounded work: IRID_BZ_RAY_MAX_STEPS clips per patch, IRID_BZ_STACK
+ * pending regions.
+ */
+#ifndef IRID_BEZIER_INTERSECT_H
+#define IRID_BEZIER_INTERSECT_H
+
+#include "bezier.h"
+#include "bezier_clip.h"
+#include "bvh.h"
+
+#ifndef IRID_BZ_RAY_TOL_UV
+#define IRID_BZ_RAY_TOL_UV 1e-3
+#endif
+#ifndef IRID_BZ_RAY_NEWTON
+#define IRID_BZ_RAY_NEWTON 5
+#endif
+#ifndef IRID_BZ_RAY_EPS
+#define IRID_BZ_RAY_EPS 1e-6
+#endif
+#ifndef IRID_BZ_RAY_MAX_STEPS
+#define IRID_BZ_RAY_MAX_STEPS 96
+#endif
+#ifndef IRID_BZ_STACK
+#define IRID_BZ_STACK 8
+#endif
+#define IRID_BZ_RAY_SLACK_ULPS 64
+
+typedef struct irid_bz_hit {
+    real t; /* -1 on a miss */
+    real u, v;
+    irid_v3 normal; /* unit S_u x S_v, as oriented by the patch */
+    int patch;      /* -1 on a miss */
+    int normal_undefined;
+} irid_bz_hit;
+
+typedef struct irid_bz_rctx {
+    irid_bz_patch p; /* the whole patch in ray coordinates: x = a, y = b, z = c */
+    real tlo, thi;   /* the c range a hit must fall in */
+    real sigma;      /* rounding of the ray coordinates */
+    real eps_hit;    /* residual below which a Newton solution is a hit */
+    real bc, bu, bv;
+    int found;
+} irid_bz_rctx;
+
+typedef struct irid_bz_ray_item {
+    real u0, u1, v0, v1;
+    irid_bz_patch n;
+} irid_bz_ray_item;
+
+/* Newton on (a, b) = 0 from (u, v); records the hit if it is one. */
+IRID_FN void irid_bz_ray_candidate(irid_bz_rctx *c, real u, real v)
+{
+    irid_bz_jet j = irid_bz_eval(&c->p, u, v);
+    for (int it = 0; it < IRID_BZ_RAY_NEWTON; it++) {
+        real f0 = j.s.x, f1 = j.s.y;
+        real j00 = j.su.x, j01 = j.sv.x, j10 = j.su.y, j11 = j.sv.y;
+        real det = j00 * j11 - j01 * j10;
+        real nrm = j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11;
+        real du, dv;
+        if (fabs(det) > IRID_R(1e-6) * nrm) {
+            du = -(j11 * f0 - j01 * f1) / det;
+            dv = -(j00 * f1 - j10 * f0) / det;
+        } else {
+            /* Near a silhouette or a collapsed edge: damped least squares. */
+            real a00 = j00 * j00 + j10 * j10, a01 = j00 * j01 + j10 * j11, a11 = j01 * j01 + j11 * j11;
+            real lam = IRID_R(1e-3) * (a00 + a11) + IRID_R(1e-30);
+            a00 += lam;
+            a11 += lam;
+            real r0 = -(j00 * f0 + j10 * f1), r1 = -(j01 * f0 + j11 * f1);
+            real d2 = a00 * a11 - a01 * a01;
+            du = (a11 * r0 - a01 * r1) / d2;
+            dv = (a00 * r1 - a01 * r0) / d2;
+        }
+        real un = irid_clamp01(u + du), vn = irid_clamp01(v + dv);
+        if (un == u && vn == v)
+            break;
+        u = un;
+        v = vn;
+        j = irid_bz_eval(&c->p, u, v);
+    }
+    real res = sqrt(j.s.x * j.s.x + j.s.y * j.s.y);
+    if (res <= c->eps_hit && j.s.z > c->tlo && j.s.z < c->thi) {
+        c->thi = j.s.z;
+        c->bc = j.s.z;
+        c->bu = u;
+        c->bv = v;
+        c->found = 1;
+    }
+}
+
+/* The kept interval of a clip along dir; 0 when the region cannot hold a
+ * hit in [tlo, thi]. */
+IRID_FN int irid_bz_ray_clip(const irid_bz_rctx *c, const irid_bz_patch *n, int dir, real *a, real *b)
+{
+    const int du = n->du, dv = n->dv, np = (du + 1) * (dv + 1);
+    const int k00 = 0, k01 = dv, k10 = du * (dv + 1), k11 = du * (dv + 1) + dv;
+    real vx = (n->x[k01] - n->x[k00]) + (n->x[k11] - n->x[k10]);
+    real vy = (n->y[k01] - n->y[k00]) + (n->y[k11] - n->y[k10]);
+    real ux = (n->x[k10] - n->x[k00]) + (n->x[k11] - n->x[k01]);
+    real uy = (n->y[k10] - n->y[k00]) + (n->y[k11] - n->y[k01]);
+    /* The line runs along v to clip u, along u to clip v; if that direction
+     * has collapsed, perpendicular to the other one. */
+    real lx = dir == 0 ? vx : ux, ly = dir == 0 ? vy : uy;
+    real ll = sqrt(lx * lx + ly * ly);
+    if (!(ll > c->sigma)) {
+        lx = dir == 0 ? -uy : -vy;
+        ly = dir == 0 ? ux : vx;
+        ll = sqrt(lx * lx + ly * ly);
+        if (!(ll > c->sigma)) {
+            lx = IRID_R(1);
+            ly = IRID_R(0);
+            ll = IRID_R(1);
+        }
+    }
+    lx /= ll;
+    ly /= ll;
+    real f[IRID_BZ_NPTS], lo[IRID_BZ_MAXDEG + 1], hi[IRID_BZ_MAXDEG + 1];
+    for (int k = 0; k < np; k++)
+        f[k] = lx * n->y[k] - ly * n->x[k];
+    *a = IRID_R(0);
+    *b = IRID_R(1);
+    const int deg = dir == 0 ? du : dv;
+    irid_clip_columns(f, du, dv, dir, lo, hi);
+    if (!irid_clip_band(lo, hi, deg, -c->sigma, c->sigma, a, b))
+        return 0;
+    irid_clip_columns(n->z, du, dv, dir, lo, hi);
+    return irid_clip_band(lo, hi, deg, c->tlo - c->sigma, c->thi + c->sigma, a, b);
+}
+
+IRID_FN void irid_bz_ray_restrict(irid_bz_patch *n, int dir, real a, real b)
+{
+    irid_bz_net_restrict(n->x, n->du, n->dv, dir, a, b);
+    irid_bz_net_restrict(n->y, n->du, n->dv, dir, a, b);
+    irid_bz_net_restrict(n->z, n->du, n->dv, dir, a, b);
+}
+
+/* All hits of the prepared patch with c in (tlo, thi); keeps the nearest. */
+IRID_FN void irid_bz_ray_search(irid_bz_rctx *c)
+{
+    const int np = (c->p.du + 1) * (c->p.dv + 1);
+    const real tol = IRID_R(IRID_BZ_RAY_TOL_UV);
+    irid_bz_ray_item stack[IRID_BZ_STACK];
+    int top = 0;
+    irid_bz_patch n = c->p, other;
+    real u0 = IRID_R(0), u1 = IRID_R(1), v0 = IRID_R(0), v1 = IRID_R(1);
+    int dir = 0, stall = 0, steps = 0;
+    for (;;) {
+        int done = 0;
+        real amin, amax, bmin, bmax, cmin, cmax;
+        irid_clip_minmax(n.x, np, &amin, &amax);
+        irid_clip_minmax(n.y, np, &bmin, &bmax);
+        irid_clip_minmax(n.z, np, &cmin, &cmax);
+        if (amin > c->sigma || amax < -c->sigma || bmin > c->sigma || bmax < -c->sigma ||
+            cmax < c->tlo - c->sigma || cmin > c->thi + c->sigma) {
+            done = 1;
+        } else if (steps >= IRID_BZ_RAY_MAX_STEPS || (u1 - u0 <= tol && v1 - v0 <= tol)) {
+            irid_bz_ray_candidate(c, IRID_R(0.5) * (u0 + u1), IRID_R(0.5) * (v0 + v1));
+            done = 1;
+        } else {
+            steps++;
+            real a, b;
+            if (!irid_bz_ray_clip(c, &n, dir, &a, &b)) {
+                done = 1;
+            } else {
+                if (a > IRID_R(0) || b < IRID_R(1)) {
+                    irid_bz_ray_restrict(&n, dir, a, b);
+                    if (dir == 0) {
+                        real w = u1 - u0;
+                        u1 = u0 + b * w;
+                        u0 = u0 + a * w;
+                    } else {
+                        real w = v1 - v0;
+                        v1 = v0 + b * w;
+                        v0 = v0 + a * w;
+                    }
+                }
+                stall = b - a > IRID_R(0.8) ? stall + 1 : 0;
+                if (stall >= 2) {
+                    int sd = (u1 - u0 >= v1 - v0) ? 0 : 1;
+                    other = n;
+                    irid_bz_ray_restrict(&n, sd, IRID_R(0), IRID_R(0.5));
+                    irid_bz_ray_restrict(&other, sd, IRID_R(0.5), IRID_R(1));
+                    real c0, c1, x0, x1;
+                    irid_clip_minmax(n.z, np, &c0, &x0);
+                    irid_clip_minmax(other.z, np, &c1, &x1);
+                    int keep_first = c0 <= c1;
+                    real um = IRID_R(0.5) * (u0 + u1), vm = IRID_R(0.5) * (v0 + v1);
+                    real su0 = u0, su1 = u1, sv0 = v0, sv1 = v1;
+                    if (sd == 0) {
+                        if (keep_first) {
+                            su0 = um;
+                            u1 = um;
+                        } else {
+                            su1 = um;
+                            u0 = um;
+                        }
+                    } else {
+                        if (keep_first) {
+                            sv0 = vm;
+                            v1 = vm;
+                        } else {
+                            sv1 = vm;
+                            v0 = vm;
+                        }
+                    }
+                    if (top < IRID_BZ_STACK) {
+                        irid_bz_ray_item *s = &stack[top++];
+                        s->u0 = su0;
+                        s->u1 = su1;
+                        s->v0 = sv0;
+                        s->v1 = sv1;
+                        s->n = keep_first ? other : n;
+                    } else {
+                        irid_bz_ray_candidate(c, IRID_R(0.5) * (su0 + su1), IRID_R(0.5) * (sv0 + sv1));
+                    }
+                    if (!keep_first)
+                        n = other;
+                    stall = 0;
+                }
+                dir ^= 1;
+            }
+        }
+        if (done) {
+            if (top == 0)
+                break;
+            irid_bz_ray_item *s = &stack[--top];
+            u0 = s->u0;
+            u1 = s->u1;
+            v0 = s->v0;
+            v1 = s->v1;
+            n = s->n;
+            dir = 0;
+            stall = 0;
+        }
+    }
+}
+
+/* A ray frame: unit direction and two unit vectors across it. */
+typedef struct irid_bz_frame {
+    irid_v3 e1, e2, dn;
+    real len; /* |d| */
+} irid_bz_frame;
+
+IRID_FN irid_bz_frame irid_bz_frame_make(irid_v3 d)
+{
+    irid_bz_frame f;
+    f.len = irid_v3_len(d);
+    f.dn = irid_v3_scale(d, IRID_R(1) / f.len);
+    real ax = fabs(f.dn.x), ay = fabs(f.dn.y), az = fabs(f.dn.z);
+    irid_v3 axis = (ax <= ay && ax <= az) ? irid_v3_make(IRID_R(1), IRID_R(0), IRID_R(0))
+                   : (ay <= az)           ? irid_v3_make(IRID_R(0), IRID_R(1), IRID_R(0))
+                                          : irid_v3_make(IRID_R(0), IRID_R(0), IRID_R(1));
+    irid_v3 e1 = irid_v3_cross(f.dn, axis);
+    f.e1 = irid_v3_scale(e1, IRID_R(1) / irid_v3_len(e1));
+    f.e2 = irid_v3_cross(f.dn, f.e1);
+    return f;
+}
+
+/* Intersect patch p; tbest (in t units) shrinks on a nearer hit. */
+IRID_FN int irid_bz_ray_patch(const irid_patchset *s, int p, irid_v3 o, const irid_bz_frame *f,
+                              real tmin, real *tbest, real *pu, real *pv)
+{
+    irid_bz_rctx c;
+    irid_bz_patch rel;
+    irid_bz_load(s, p, o, &rel);
+    c.p.du = rel.du;
+    c.p.dv = rel.dv;
+    const int np = (rel.du + 1) * (rel.dv + 1);
+    real r2 = IRID_R(0);
+    for (int k = 0; k < np; k++) {
+        irid_v3 q = irid_v3_make(rel.x[k], rel.y[k], rel.z[k]);
+        c.p.x[k] = irid_v3_dot(f->e1, q);
+        c.p.y[k] = irid_v3_dot(f->e2, q);
+        c.p.z[k] = irid_v3_dot(f->dn, q);
+        r2 = fmax(r2, irid_v3_dot(q, q));
+    }
+    IRID_GLOBAL const float *box = s->pbox + IRID_BOX_FLOATS * p;
+    irid_v3 ext = irid_v3_make((real)box[3] - (real)box[0], (real)box[4] - (real)box[1],
+                               (real)box[5] - (real)box[2]);
+    c.sigma = IRID_R(IRID_BZ_RAY_SLACK_ULPS) * IRID_REAL_EPS * sqrt(r2) + IRID_R(1e-30);
+    c.eps_hit = fmax(IRID_R(IRID_BZ_RAY_EPS) * irid_v3_len(ext), c.sigma);
+    c.tlo = tmin * f->len;
+    c.thi = *tbest >= IRID_REAL_MAX ? IRID_REAL_MAX : *tbest * f->len;
+    c.found = 0;
+    c.bc = c.bu = c.bv = IRID_R(0);
+    irid_bz_ray_search(&c);
+    if (!c.found)
+        return 0;
+    *tbest = c.bc / f->len;
+    *pu = c.bu;
+    *pv = c.bv;
+    return 1;
+}
+
+/* Nearest hit with t > tmin of the ray o + t d, through the BVH when b has
+ * nodes, else over every patch. */
+IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,
+                                      real tmin)
+{
+    irid_bz_hit h;
+    h.t = IRID_R(-1);
+    h.u = h.v = IRID_R(0);
+    h.normal = irid_v3_make(IRID_R(0), IRID_R(0), IRID_R(0));
+    h.patch = -1;
+    h.normal_undefined = 1;
+    if (!(irid_v3_dot(d, d) > IRID_R(0)))
+        return h;
+    irid_bz_frame f = irid_bz_frame_make(d);
+    irid_ray ray = irid_ray_make(o, d);
+    real tbest = IRID_REAL_MAX, u = IRID_R(0), v = IRID_R(0), te;
+    if (b->nodes > 0) {
+        irid_bvh_iter it;
+        irid_bvh_ray_begin(&it, b, &ray, tmin, tbest);
+        int p;
+        while ((p = irid_bvh_ray_next(&it, b, &ray, tmin, tbest)) >= 0)
+            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, tbest, &te) &&
+                irid_bz_ray_patch(s, p, o, &f, tmin, &tbest, &u, &v))
+                h.patch = p;
+    } else {
+        for (int p = 0; p < s->count; p++)
+            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, tbest, &te) &&
+                irid_bz_ray_patch(s, p, o, &f, tmin, &tbest, &u, &v))
+                h.patch = p;
+    }
+    if (h.patch < 0)
+        return h;
+    h.t = tbest;
+    h.u = u;
+    h.v = v;
+    irid_bz_patch pp;
+    irid_bz_load(s, h.patch, irid_bz_box_centre(s, h.patch), &pp);
+    h.normal = irid_bz_normal(&pp, u, v, &h.normal_undefined);
+    return h;
+}
+
+#endif /* IRID_BEZIER_INTERSECT_H */

@@ -1,0 +1,232 @@
+/* irid: bvh.h -- traversal of the flattened BVH (layout in patch_layout.h)
+ * with a small fixed stack, as iterators: a query asks for the next patch
+ * worth testing, tests it, tightens its bound and asks again.  That keeps
+ * the per-patch work (distance, intersection, a renderer's own test) out of
+ * the traversal and needs no function pointers.
+ *
+ *   point queries   nodes come nearest box first; a node whose box is
+ *                   farther than the caller's current best distance is
+ *                   skipped, when it is reached and again when it is popped;
+ *   ray queries     nodes come in order of entry t; a node entered beyond
+ *                   the caller's current nearest hit, or left before t_min,
+ *                   is skipped.
+ * The host never builds a tree deeper than IRID_BVH_MAX_DEPTH, and each
+ * level pushes at most one sibling, so IRID_BVH_STACK entries suffice.
+ * Node boxes may be inflated by a margin (host/bvh.h); that only weakens
+ * the pruning, never the result.
+ */
+#ifndef IRID_BVH_H
+#define IRID_BVH_H
+
+#include "bezier.h"
+
+/* Squared distance from (x, y, z) to a box (0 inside). */
+IRID_FN real irid_box_dist2(IRID_GLOBAL const float *b, irid_v3 q)
+{
+    real dx = fmax(fmax((real)b[0] - q.x, q.x - (real)b[3]), IRID_R(0));
+    real dy = fmax(fmax((real)b[1] - q.y, q.y - (real)b[4]), IRID_R(0));
+    real dz = fmax(fmax((real)b[2] - q.z, q.z - (real)b[5]), IRID_R(0));
+    return dx * dx + dy * dy + dz * dz;
+}
+
+/* A ray prepared for slab tests: origin and reciprocal direction, with
+ * zero components replaced by a tiny one of the same sign so that no
+ * 0 * inf appears. */
+typedef struct irid_ray {
+    irid_v3 o, d, inv;
+} irid_ray;
+
+IRID_FN real irid_safe_recip(real x)
+{
+    real tiny = IRID_R(1e-30);
+    return IRID_R(1) / (fabs(x) > tiny ? x : (x < IRID_R(0) ? -tiny : tiny));
+}
+
+IRID_FN irid_ray irid_ray_make(irid_v3 o, irid_v3 d)
+{
+    irid_ray r;
+    r.o = o;
+    r.d = d;
+    r.inv = irid_v3_make(irid_safe_recip(d.x), irid_safe_recip(d.y), irid_safe_recip(d.z));
+    return r;
+}
+
+/* Slab test: the ray's parameter interval inside the box, clipped to
+ * [tmin, tmax].  Returns 1 with the entry t in *tenter when it is not
+ * empty. */
+IRID_FN int irid_box_ray(IRID_GLOBAL const float *b, const irid_ray *r, real tmin, real tmax,
+                         real *tenter)
+{
+    real t0x = ((real)b[0] - r->o.x) * r->inv.x, t1x = ((real)b[3] - r->o.x) * r->inv.x;
+    real t0y = ((real)b[1] - r->o.y) * r->inv.y, t1y = ((real)b[4] - r->o.y) * r->inv.y;
+    real t0z = ((real)b[2] - r->o.z) * r->inv.z, t1z = ((real)b[5] - r->o.z) * r->inv.z;
+    real tn = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), tmin));
+    real tf = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmin(fmax(t0z, t1z), tmax));
+    /* A little slack for rounding in the products: a ray that grazes a face
+     * of a flat box (a planar patch has a box of zero thickness) must pass. */
+    real slack = IRID_R(1e-6) * fmax(fabs(tn), fabs(tf)) + IRID_R(1e-30);
+    *tenter = tn;
+    return tn <= tf + slack;
+}
+
+typedef struct irid_bvh_iter {
+    int node[IRID_BVH_STACK];
+    real key[IRID_BVH_STACK]; /* squared box distance or entry t when pushed */
+    int top;
+    int slot, end; /* patches of the current leaf still to hand out */
+} irid_bvh_iter;
+
+IRID_FN void irid_bvh_iter_push(irid_bvh_iter *it, int node, real key)
+{
+    if (it->top < IRID_BVH_STACK) {
+        it->node[it->top] = node;
+        it->key[it->top] = key;
+        it->top++;
+    }
+}
+
+/* ------------------------------------------------------- point queries */
+IRID_FN void irid_bvh_point_begin(irid_bvh_iter *it, const irid_bvh *b, irid_v3 q)
+{
+    it->top = 0;
+    it->slot = it->end = 0;
+    if (b->nodes > 0)
+        irid_bvh_iter_push(it, 0, irid_box_dist2(b->box, q));
+}
+
+/* The next patch whose leaf box is within sqrt(best2) of q, or -1 when
+ * there is none left. */
+IRID_FN int irid_bvh_point_next(irid_bvh_iter *it, const irid_bvh *b, irid_v3 q, real best2)
+{
+    for (;;) {
+        if (it->slot < it->end)
+            return b->prim[it->slot++];
+        int node = -1;
+        while (it->top > 0) {
+            it->top--;
+            if (it->key[it->top] <= best2) {
+                node = it->node[it->top];
+                break;
+            }
+        }
+        if (node < 0)
+            return -1;
+        /* Descend toward the nearer child, pushing the farther one. */
+        for (;;) {
+            int first = b->link[IRID_BVH_LINK_INTS * node];
+            int count = b->link[IRID_BVH_LINK_INTS * node + 1];
+            if (count > 0) {
+                it->slot = first;
+                it->end = first + count;
+                break;
+            }
+            real k0 = irid_box_dist2(b->box + IRID_BOX_FLOATS * first, q);
+            real k1 = irid_box_dist2(b->box + IRID_BOX_FLOATS * (first + 1), q);
+            int nc = k0 <= k1 ? first : first + 1;
+            real kn = fmin(k0, k1), kf = fmax(k0, k1);
+            if (kf <= best2)
+                irid_bvh_iter_push(it, nc == first ? first + 1 : first, kf);
+            if (kn > best2)
+                break;
+            node = nc;
+        }
+    }
+}
+
+/* --------------------------------------------------------- ray queries */
+IRID_FN void irid_bvh_ray_begin(irid_bvh_iter *it, const irid_bvh *b, const irid_ray *r, real tmin,
+                                real tmax)
+{
+    it->top = 0;
+    it->slot = it->end = 0;
+    real te;
+    if (b->nodes > 0 && irid_box_ray(b->box, r, tmin, tmax, &te))
+        irid_bvh_iter_push(it, 0, te);
+}
+
+/* The next patch whose leaf box the ray enters within [tmin, tbest], or -1. */
+IRID_FN int irid_bvh_ray_next(irid_bvh_iter *it, const irid_bvh *b, const irid_ray *r, real tmin,
+                              real tbest)
+{
+    for (;;) {
+        if (it->slot < it->end)
+            return b->prim[it->slot++];
+        int node = -1;
+        while (it->top > 0) {
+            it->top--;
+            if (it->key[it->top] <= tbest) {
+                node = it->node[it->top];
+                break;
+            }
+        }
+        if (node < 0)
+            return -1;
+        for (;;) {
+            int first = b->link[IRID_BVH_LINK_INTS * node];
+            int count = b->link[IRID_BVH_LINK_INTS * node + 1];
+            if (count > 0) {
+                it->slot = first;
+                it->end = first + count;
+                break;
+            }
+            real t0, t1;
+            int h0 = irid_box_ray(b->box + IRID_BOX_FLOATS * first, r, tmin, tbest, &t0);
+            int h1 = irid_box_ray(b->box + IRID_BOX_FLOATS * (first + 1), r, tmin, tbest, &t1);
+            if (h0 && h1) {
+                int nc = t0 <= t1 ? first : first + 1;
+                irid_bvh_iter_push(it, nc == first ? first + 1 : first, fmax(t0, t1));
+                node = nc;
+            } else if (h0) {
+                node = first;
+            } else if (h1) {
+                node = first + 1;
+            } else {
+                break;
+            }
+        }
+    }
+}
+
+/* The smallest t >= tmin at which the ray is inside some leaf box (boxes as
+ * stored, so inflated by the build margin): where a ray marcher may start.
+ * Returns 0 when the ray meets no leaf box before tmax. */
+IRID_FN int irid_bvh_ray_enter(const irid_bvh *b, const irid_ray *r, real tmin, real tmax, real *tenter)
+{
+    irid_bvh_iter it;
+    irid_bvh_ray_begin(&it, b, r, tmin, tmax);
+    real best = tmax;
+    int hit = 0;
+    while (it.top > 0) {
+        it.top--;
+        int node = it.node[it.top];
+        if (it.key[it.top] > best)
+            continue;
+        int first = b->link[IRID_BVH_LINK_INTS * node];
+        int count = b->link[IRID_BVH_LINK_INTS * node + 1];
+        real te;
+        if (!irid_box_ray(b->box + IRID_BOX_FLOATS * node, r, tmin, best, &te))
+            continue;
+        if (count > 0) {
+            best = te;
+            hit = 1;
+            continue;
+        }
+        real t0, t1;
+        int h0 = irid_box_ray(b->box + IRID_BOX_FLOATS * first, r, tmin, best, &t0);
+        int h1 = irid_box_ray(b->box + IRID_BOX_FLOATS * (first + 1), r, tmin, best, &t1);
+        /* Push the farther child first so the nearer one is popped next. */
+        if (h0 && h1 && t0 <= t1) {
+            irid_bvh_iter_push(&it, first + 1, t1);
+            irid_bvh_iter_push(&it, first, t0);
+        } else {
+            if (h0)
+                irid_bvh_iter_push(&it, first, t0);
+            if (h1)
+                irid_bvh_iter_push(&it, first + 1, t1);
+        }
+    }
+    *tenter = best;
+    return hit;
+}
+
+#endif /* IRID_BVH_H */
