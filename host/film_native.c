@@ -60,16 +60,19 @@ void irid_film_native_eval(int nmedia, const float *media, float n0, int lossles
                 irid_film_state st = st0;
                 float inv_lam = 1.0f / lam[i];
                 /* the seed (eqs. 1-2), then eqs. 3-4 upwards */
-                cplx gs = f[sub - 1].rs, gp = f[sub - 1].rp, ts = f[sub - 1].ts, tp = f[sub - 1].tp;
+                cplx ns = f[sub - 1].rs, np = f[sub - 1].rp, ts = f[sub - 1].ts, tp = f[sub - 1].tp;
+                cplx ds = cplx_real(1.0f), dp = ds;
                 for (int b = sub - 1; b >= 1; b--) {
                     cplx e = irid_film_phase_parts(ph[3 * b], ph[3 * b + 1], ph[3 * b + 2], lam[i],
                                                    inv_lam, 1);
                     cplx e2 = cplx_mul(e, e);
-                    irid_film_step1(f[b - 1].rs, f[b - 1].ts, e, e2, &gs, &ts);
-                    irid_film_step1(f[b - 1].rp, f[b - 1].tp, e, e2, &gp, &tp);
+                    irid_film_step1(f[b - 1].rs, f[b - 1].ts, e, e2, &ns, &ds, &ts);
+                    irid_film_step1(f[b - 1].rp, f[b - 1].tp, e, e2, &np, &dp, &tp);
                 }
-                st.gs = gs;
-                st.gp = gp;
+                st.ns = ns;
+                st.ds = ds;
+                st.np = np;
+                st.dp = dp;
                 st.ts = ts;
                 st.tp = tp;
                 irid_film_rt rt = irid_film_finish(&st, lossless);

@@ -22,7 +22,8 @@ typedef struct parse_ctx {
     irid_stack *s;
     const char *what; /* file name for messages */
     char dir[1024];   /* directory of the stack file, for relative tables */
-    int cap;
+    int cap;          /* media allocated */
+    int mat_cap;      /* materials allocated */
 } parse_ctx;
 
 static int add_material(parse_ctx *c, const irid_material *m, irid_err *err)
@@ -37,6 +38,14 @@ static int add_material(parse_ctx *c, const irid_material *m, irid_err *err)
     if (s->nmaterials >= IRID_STACK_MAX_MATERIALS)
         return irid_fail(err, "%s: more than %d distinct materials", c->what,
                          IRID_STACK_MAX_MATERIALS);
+    if (s->nmaterials == c->mat_cap) {
+        int cap = c->mat_cap ? 2 * c->mat_cap : 8;
+        irid_material *nm = realloc(s->materials, sizeof *nm * (size_t)cap);
+        if (!nm)
+            return irid_fail(err, "out of memory");
+        s->materials = nm;
+        c->mat_cap = cap;
+    }
     s->materials[s->nmaterials] = *m;
     return s->nmaterials++;
 }
@@ -264,6 +273,8 @@ int irid_stack_load(const char *path, irid_stack *out, irid_err *err)
 {
     json_error_t je;
     json_t *root = json_load_file(path, JSON_REJECT_DUPLICATES, &je);
+    if (!root && je.line < 1) /* the file could not be read: no position */
+        return irid_fail(err, "%s: %s", path, je.text);
     if (!root)
         return irid_fail(err, "%s:%d:%d: %s", path, je.line, je.column, je.text);
     int rc = parse_json(root, path, path, out, err);
@@ -437,6 +448,8 @@ void irid_stack_free(irid_stack *s)
 {
     for (int i = 0; i < s->nmaterials; i++)
         irid_material_free(&s->materials[i]);
+    free(s->materials);
+    s->materials = NULL;
     free(s->media);
     s->media = NULL;
     s->nmedia = 0;

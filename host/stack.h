@@ -7,7 +7,7 @@
 #include "materials.h"
 
 #define IRID_STACK_MAX_MEDIA 4098 /* up to 4096 films */
-#define IRID_STACK_MAX_MATERIALS 64
+#define IRID_STACK_MAX_MATERIALS 4098
 
 typedef struct irid_medium {
     int material;   /* index into irid_stack.materials */
@@ -15,7 +15,7 @@ typedef struct irid_medium {
 } irid_medium;
 
 typedef struct irid_stack {
-    irid_material materials[IRID_STACK_MAX_MATERIALS];
+    irid_material *materials; /* nmaterials distinct materials */
     int nmaterials;
     irid_medium *media; /* nmedia = nlayers + 2 */
     int nmedia;

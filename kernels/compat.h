@@ -60,6 +60,8 @@ typedef int16 ivec;
 
 #define RV(x) ((rvec)(x))
 #define IRID_SEL(c, a, b) select((b), (a), (c))
+/* 1/x where any value near it will do (scale factors that cancel) */
+#define IRID_RECIP(x) native_recip(x)
 #define IRID_REAL_MAX FLT_MAX
 #define IRID_REAL_EPS FLT_EPSILON
 
@@ -86,6 +88,7 @@ typedef real rvec;
 typedef int ivec;
 #define RV(x) ((rvec)(x))
 #define IRID_SEL(c, a, b) ((c) ? (a) : (b))
+#define IRID_RECIP(x) (RV(1) / (x))
 #define IRID_VLOAD(i, p) ((p)[(i)])
 #define IRID_VSTORE(v, i, p) ((p)[(i)] = (v))
 #endif

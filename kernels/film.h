@@ -63,8 +63,9 @@ typedef struct irid_fresnel {
 } irid_fresnel;
 
 typedef struct irid_film_state {
-    cplx gs, gp;       /* composite reflectivities gamma, s and p */
-    cplx ts, tp;       /* composite transmissivities tau, s and p' */
+    cplx ns, ds;       /* gamma_s = ns / ds (projective, see irid_film_step1) */
+    cplx np, dp;       /* gamma_p = np / dp */
+    cplx ts, tp;       /* tau_s = ts / ds and tau'_p = tp / dp */
     cplx q_below;      /* q of the medium below the next boundary */
     cplx n2_below;     /* N^2 of that medium */
     cplx e_below;      /* exp(i phi) of that medium (unused for the substrate) */
@@ -188,17 +189,28 @@ IRID_FN irid_fresnel irid_film_fresnel(cplx n2a, cplx qa, cplx n2b, cplx qb)
     return f;
 }
 
-/* One step of eqs. 3-4 for one polarisation: the boundary (r, t) above a
- * layer with phase factors e = exp(i phi) and e2 = e^2, over the composite
- * (g, tau).  1/den by irid_film_recip: one division where Smith's algorithm
- * would need several. */
-IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx e2, cplx *g, cplx *tau)
+/* One step of eqs. 3-4 for one polarisation, in projective form: gamma is
+ * carried as a pair (N, D) with gamma = N / D, and tau as T with tau = T / D.
+ * With e = exp(i phi), E = e^2:
+ *   (N, D) <- (r D + N E, D + r N E) s,   T <- T t e s,
+ * where s rescales the pair to unit size.  Nothing is divided by the
+ * recurrence's denominator 1 + r gamma E, which evanescent layers drive close
+ * to 0 (|gamma| > 2000 inside a frustrated guide was seen): as a quotient
+ * that loses 11 bits in float; as a pair the result stays accurate to a few
+ * ulps in the projective sense, and R = |N|^2 / |D|^2 is formed once at the
+ * top.  Any positive s works (it cancels in N / D and T / D), so it need not
+ * be exact. */
+IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx e2, cplx *n, cplx *d, cplx *tau)
 {
-    cplx ge2 = cplx_mul(*g, e2);
-    cplx inv = irid_film_recip(cplx_add(cplx_real(RV(1)), cplx_mul(r, ge2)));
-    *g = cplx_mul(cplx_add(r, ge2), inv);
+    cplx ne = cplx_mul(*n, e2);
+    cplx n1 = cplx_add(cplx_mul(r, *d), ne);
+    cplx d1 = cplx_add(*d, cplx_mul(r, ne));
+    rvec m = fmax(fmax(fabs(n1.re), fabs(n1.im)), fmax(fabs(d1.re), fabs(d1.im)));
+    rvec sc = IRID_RECIP(fmax(m, RV(1e-30)));
+    *n = cplx_scale(n1, sc);
+    *d = cplx_scale(d1, sc);
 #if IRID_FILM_TRANSMIT
-    *tau = cplx_mul(cplx_mul(t, *tau), cplx_mul(e, inv));
+    *tau = cplx_scale(cplx_mul(*tau, cplx_mul(t, e)), sc);
 #else
     (void)t;
     (void)tau;
@@ -207,18 +219,19 @@ IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx e2, cplx *g, cplx *tau
 }
 
 /* Fold in boundary f.  `first` marks the lowest boundary (the seed, eqs.
- * 1-2), where e is not used. */
+ * 1-2: gamma = r, tau = t), where e is not used. */
 IRID_FN void irid_film_step(irid_film_state *st, irid_fresnel f, cplx e, int first)
 {
     if (first) {
-        st->gs = f.rs;
-        st->gp = f.rp;
+        st->ns = f.rs;
+        st->np = f.rp;
+        st->ds = st->dp = cplx_real(RV(1));
         st->ts = f.ts;
         st->tp = f.tp;
     } else {
         cplx e2 = cplx_mul(e, e);
-        irid_film_step1(f.rs, f.ts, e, e2, &st->gs, &st->ts);
-        irid_film_step1(f.rp, f.tp, e, e2, &st->gp, &st->tp);
+        irid_film_step1(f.rs, f.ts, e, e2, &st->ns, &st->ds, &st->ts);
+        irid_film_step1(f.rp, f.tp, e, e2, &st->np, &st->dp, &st->tp);
     }
     st->nboundaries++;
 }
@@ -235,7 +248,8 @@ IRID_FN void irid_film_begin(irid_film_state *st, cplx a_sub, rvec n0, rvec q0, 
     st->q_sub = st->q_below = irid_film_q(a_sub, st->q02);
     st->n2_sub = st->n2_below = n2_sub;
     st->e_below = cplx_real(RV(1));
-    st->gs = st->gp = st->ts = st->tp = cplx_real(RV(0));
+    st->ns = st->np = st->ts = st->tp = cplx_real(RV(0));
+    st->ds = st->dp = cplx_real(RV(1));
     st->nboundaries = 0;
 }
 
@@ -262,16 +276,17 @@ IRID_FN irid_film_rt irid_film_finish(const irid_film_state *st, int lossless)
 {
     rvec n0 = st->n0, q0 = st->q0;
     irid_film_rt o;
-    o.Rs = cplx_abs2(st->gs);
-    o.Rp = cplx_abs2(st->gp);
+    rvec ids = RV(1) / cplx_abs2(st->ds), idp = RV(1) / cplx_abs2(st->dp);
+    o.Rs = cplx_abs2(st->ns) * ids;
+    o.Rp = cplx_abs2(st->np) * idp;
 #if IRID_FILM_TRANSMIT
     cplx ns2 = st->n2_sub;
     rvec inv_q0 = RV(1) / q0;
-    o.Ts = cplx_abs2(st->ts) * st->q_sub.re * inv_q0;
+    o.Ts = cplx_abs2(st->ts) * ids * st->q_sub.re * inv_q0;
     /* Re(N^2 conj q) = N2.re q.re + N2.im q.im */
     rvec num = ns2.re * st->q_sub.re + ns2.im * st->q_sub.im;
     rvec a2 = cplx_abs2(ns2); /* |N_sub^2|^2; overflows only for |N_sub| > 1e9 */
-    o.Tp = cplx_abs2(st->tp) * n0 * n0 * num / a2 * inv_q0;
+    o.Tp = cplx_abs2(st->tp) * idp * n0 * n0 * num / a2 * inv_q0;
     if (lossless) {
         ivec ks = o.Rs <= o.Ts, kp = o.Rp <= o.Tp;
         rvec rs = IRID_SEL(ks, o.Rs, RV(1) - o.Ts), ts = IRID_SEL(ks, RV(1) - o.Rs, o.Ts);
