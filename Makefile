@@ -20,10 +20,11 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# The main job: render the default scene (Fig. 6(a) plates) to EXR and PNG.
 demo: build
 	./$(BUILD)/irid devices
-	./$(BUILD)/irid selftest
-	./$(BUILD)/irid film --preset buprestid --lambda 400:700:20 --chart $(BUILD)/buprestid-chart.png
+	./$(BUILD)/irid render scenes/plates-uniform.json -o $(BUILD)/plates-uniform.exr --png $(BUILD)/plates-uniform.png
+	./$(BUILD)/irid film --preset buprestid --chart $(BUILD)/buprestid-chart.png > $(BUILD)/buprestid.csv
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -13,6 +13,7 @@ int irid_cmd_film(const irid_cli *cli, int argc, char **argv);      /* cmd_film.
 int irid_cmd_distance(const irid_cli *cli, int argc, char **argv);  /* cmd_distance.c */
 int irid_cmd_intersect(const irid_cli *cli, int argc, char **argv); /* cmd_intersect.c */
 int irid_cmd_bench(const irid_cli *cli, int argc, char **argv);     /* cmd_bench.c */
+int irid_cmd_render(const irid_cli *cli, int argc, char **argv);    /* cmd_render.c */
 
 /* Benchmarks behind `irid bench NAME`, each printing one key=value line. */
 int irid_bench_film(const irid_cli *cli, int argc, char **argv);     /* bench_film.c */

@@ -21,6 +21,7 @@ static const command commands[] = {
     {"film", irid_cmd_film, "reflectance and transmittance of a multilayer stack (CSV, chart)"},
     {"distance", irid_cmd_distance, "point-to-Bezier-surface distances (CSV)"},
     {"intersect", irid_cmd_intersect, "ray-Bezier-patch intersections (CSV)"},
+    {"render", irid_cmd_render, "render a scene to EXR (and a PNG preview)"},
     {"bench", irid_cmd_bench, "benchmarks: bench film | bench distance"},
 };
 #define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))

@@ -239,6 +239,11 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     d->env[IRID_ENV_ZENITH_V] = (float)job->env_zenith.value;
     d->env[IRID_ENV_HORIZON_K] = (float)job->env_horizon.kind;
     d->env[IRID_ENV_HORIZON_V] = (float)job->env_horizon.value;
+    double up[3] = {job->env_up[0], job->env_up[1], job->env_up[2]};
+    if (v3_normalize(up) != 0)
+        up[0] = 0, up[1] = 1, up[2] = 0;
+    for (int i = 0; i < 3; i++)
+        d->env[IRID_ENV_UP + i] = (float)up[i];
 
     /* CIE 1931 and D65/100 per nm; Y of the D65 environment normalises to 1 */
     double ysum = 0;

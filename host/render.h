@@ -39,7 +39,8 @@ typedef struct irid_render_job {
     int width, height;
     irid_render_light lights[IRID_RENDER_MAX_LIGHTS];
     int nlights;
-    int env_type; /* 0 uniform, 1 gradient (along +y) */
+    int env_type; /* 0 uniform, 1 gradient (horizon to zenith along env_up) */
+    double env_up[3];
     double env_intensity;
     irid_spec env_zenith, env_horizon;
     irid_render_object *objects;

@@ -216,7 +216,8 @@ IRID_FN rvec environment(const rscene *s, irid_v3 d, rvec lam)
     rvec z = spectrum_at(s, e[IRID_ENV_ZENITH_K], e[IRID_ENV_ZENITH_V], lam);
     if (e[IRID_ENV_TYPE] == 1.0f) {
         rvec hz = spectrum_at(s, e[IRID_ENV_HORIZON_K], e[IRID_ENV_HORIZON_V], lam);
-        float t = fmax(d.y, 0.0f);
+        float t = fmax(d.x * e[IRID_ENV_UP] + d.y * e[IRID_ENV_UP + 1] + d.z * e[IRID_ENV_UP + 2],
+                       0.0f);
         z = hz + RV(t) * (z - hz);
     }
     return RV(e[IRID_ENV_INTENSITY]) * z;

@@ -54,12 +54,13 @@
 #define IRID_LIGHT_SPEC_V 7
 #define IRID_LIGHT_FLOATS 8
 
-#define IRID_ENV_TYPE 0 /* 0 uniform, 1 gradient (horizon to zenith along +y) */
+#define IRID_ENV_TYPE 0 /* 0 uniform, 1 gradient (horizon to zenith along "up") */
 #define IRID_ENV_INTENSITY 1
 #define IRID_ENV_ZENITH_K 2
 #define IRID_ENV_ZENITH_V 3
 #define IRID_ENV_HORIZON_K 4
 #define IRID_ENV_HORIZON_V 5
-#define IRID_ENV_FLOATS 8
+#define IRID_ENV_UP 6 /* unit vector: 6, 7, 8 */
+#define IRID_ENV_FLOATS 12
 
 #endif

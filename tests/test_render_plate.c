@@ -52,6 +52,7 @@ static void job_init(irid_render_job *job, irid_render_object *ob, irid_stack *s
     job->width = 8;
     job->height = 8;
     job->env_type = 0;
+    job->env_up[1] = 1.0;
     job->env_intensity = 1.0;
     job->env_zenith.kind = 1;
     job->env_zenith.value = 1.0;
