@@ -48,9 +48,10 @@ static int upload(irid_cl *cl, const void *data, size_t bytes, cl_mem *out, irid
 /* Host-side copies of every buffer of kernels/render_layout.h. */
 typedef struct render_data {
     float cam[IRID_CAM_FLOATS];
-    irid_patch_buffers pb;
-    irid_bvh_data bvh;
-    int *patch_object;
+    irid_patch_buffers pb, mpb; /* exact and marched objects */
+    irid_bvh_data bvh, mbvh;
+    int *patch_object, *mpatch_object;
+    int any_march;
     float *objects;
     int *stacks;
     float *media;
@@ -68,8 +69,11 @@ typedef struct render_data {
 static void render_data_free(render_data *d)
 {
     irid_patch_buffers_free(&d->pb);
+    irid_patch_buffers_free(&d->mpb);
     irid_bvh_free(&d->bvh);
+    irid_bvh_free(&d->mbvh);
     free(d->patch_object);
+    free(d->mpatch_object);
     free(d->objects);
     free(d->stacks);
     free(d->media);
@@ -124,27 +128,36 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     d->cam[12] = (float)job->width;
     d->cam[13] = (float)job->height;
 
-    /* geometry: every object's patches in one set, one BVH */
-    irid_patch_model all;
+    /* geometry: the exactly intersected objects' patches in one set with one
+     * BVH; the marched objects' in another, whose BVH boxes are inflated by
+     * the largest shell */
+    irid_patch_model all, mall;
     irid_patches_init(&all);
+    irid_patches_init(&mall);
     int total = 0;
     for (int o = 0; o < job->nobjects; o++)
         total += job->objects[o].patches.count;
     d->patch_object = malloc(sizeof(int) * at_least_one(total));
+    d->mpatch_object = malloc(sizeof(int) * at_least_one(total));
     d->objects = calloc(at_least_one(job->nobjects), sizeof(float) * IRID_OBJ_FLOATS);
-    if (!d->patch_object || !d->objects)
+    if (!d->patch_object || !d->mpatch_object || !d->objects)
         return irid_fail(err, "out of memory");
-    int k = 0;
+    int k = 0, mk = 0;
+    double shell = 0;
     for (int o = 0; o < job->nobjects; o++) {
         const irid_render_object *ob = &job->objects[o];
         const irid_patch_model *m = &ob->patches;
         for (int p = 0; p < m->count; p++) {
-            if (irid_patches_add(&all, m->deg[2 * p], m->deg[2 * p + 1], m->pts + 3 * m->first[p],
-                                 err) != 0) {
+            if (irid_patches_add(ob->march ? &mall : &all, m->deg[2 * p], m->deg[2 * p + 1],
+                                 m->pts + 3 * m->first[p], err) != 0) {
                 irid_patches_free(&all);
+                irid_patches_free(&mall);
                 return -1;
             }
-            d->patch_object[k++] = o;
+            if (ob->march)
+                d->mpatch_object[mk++] = o;
+            else
+                d->patch_object[k++] = o;
         }
         float *of = d->objects + IRID_OBJ_FLOATS * o;
         of[IRID_OBJ_STACK] = (float)ob->stack;
@@ -154,16 +167,39 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
         of[IRID_OBJ_BASE_N] = (float)ob->base_n;
         of[IRID_OBJ_ROUGH] = (float)ob->roughness;
         of[IRID_OBJ_ONESIDED] = (float)ob->one_sided;
+        of[IRID_OBJ_MARCH] = (float)ob->march;
+        of[IRID_OBJ_SOFT] = (float)(ob->softness > 0 ? ob->softness : 1.0);
+        of[IRID_OBJ_LIPSCHITZ] = (float)ob->lipschitz;
+        of[IRID_OBJ_DENSITY] = (float)ob->density_linear;
+        of[IRID_OBJ_THRESHOLD] = (float)ob->threshold;
+        of[IRID_OBJ_STEP] = (float)ob->step;
+        of[IRID_OBJ_TOL] = (float)ob->tol;
+        of[IRID_OBJ_GRAD_H] = (float)(ob->tol > 0 ? 4.0 * ob->tol : 1e-4);
         d->any_base |= ob->base != 0;
+        if (ob->march) {
+            d->any_march = 1;
+            shell = ob->softness > shell ? ob->softness : shell;
+        }
     }
-    double lo[3], hi[3];
+    double lo[3], hi[3], mlo[3], mhi[3];
     irid_patches_bounds(&all, lo, hi);
+    if (mall.count) {
+        irid_patches_bounds(&mall, mlo, mhi);
+        for (int i = 0; i < 3; i++) {
+            lo[i] = all.count ? fmin(lo[i], mlo[i]) : mlo[i];
+            hi[i] = all.count ? fmax(hi[i], mhi[i]) : mhi[i];
+        }
+    }
     double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
-    d->eps = 1e-5 * (diag > 0 ? diag : 1.0);
+    d->eps = 1e-5 * (diag > 0 && isfinite(diag) ? diag : 1.0);
     int rc = irid_patches_to_buffers(&all, &d->pb, err);
+    if (rc == 0)
+        rc = irid_patches_to_buffers(&mall, &d->mpb, err);
     irid_patches_free(&all);
-    if (rc != 0 || irid_bvh_build(d->pb.pbox, d->pb.count, 0.0, &d->bvh, err) != 0)
+    irid_patches_free(&mall);
+    if (rc != 0 || irid_bvh_build(d->pb.pbox, d->pb.count, 0.0, &d->bvh, err) != 0 ||
+        irid_bvh_build(d->mpb.pbox, d->mpb.count, shell, &d->mbvh, err) != 0)
         return -1;
 
     /* stacks: media, and the n, k of each stack's materials per nm */
@@ -260,6 +296,41 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     return 0;
 }
 
+/* The RSCENE_PARAMS of render.cl, from argument *a on. */
+static int set_scene_args(cl_kernel k, cl_uint *a, const render_data *d, cl_mem *bufs,
+                          const irid_render_job *job, irid_err *err)
+{
+#define SARG(v) IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof(v), &(v)))
+    int np = d->pb.count, nodes = d->bvh.nodes, mnp = d->mpb.count, mnodes = d->mbvh.nodes;
+    int nl = job->nlights;
+    SARG(bufs[1]);
+    SARG(bufs[2]);
+    SARG(bufs[3]);
+    SARG(np);
+    SARG(bufs[4]);
+    SARG(bufs[5]);
+    SARG(bufs[6]);
+    SARG(nodes);
+    SARG(bufs[7]);
+    SARG(bufs[17]);
+    SARG(bufs[18]);
+    SARG(bufs[19]);
+    SARG(mnp);
+    SARG(bufs[20]);
+    SARG(bufs[21]);
+    SARG(bufs[22]);
+    SARG(mnodes);
+    SARG(bufs[23]);
+    for (int b = 8; b <= 13; b++)
+        SARG(bufs[b]);
+    SARG(bufs[14]);
+    SARG(nl);
+    SARG(bufs[15]);
+    SARG(bufs[16]);
+#undef SARG
+    return 0;
+}
+
 static void progress(int done, int total, double t0, long long samples)
 {
     double el = now_s() - t0;
@@ -273,20 +344,37 @@ static void progress(int done, int total, double t0, long long samples)
     fflush(stderr);
 }
 
-int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_render_stats *st,
-                    irid_err *err)
-{
-    memset(st, 0, sizeof *st);
-    double t0 = now_s();
+/* Everything a launch needs: host data, device buffers, the program. */
+typedef struct render_ctx {
     render_data d;
-    int status = -1;
-    cl_mem bufs[18] = {0};
-    cl_mem accum = NULL;
-    cl_kernel k = NULL;
-    irid_program prog = {0};
-    float *acc = NULL;
-    if (build_data(job, &d, err) != 0)
+    cl_mem bufs[26];
+    irid_program prog;
+    int have_data;
+} render_ctx;
+
+static void ctx_close(render_ctx *c)
+{
+    for (int i = 0; i < 26; i++)
+        if (c->bufs[i])
+            clReleaseMemObject(c->bufs[i]);
+    irid_program_release(&c->prog);
+    if (c->have_data)
+        render_data_free(&c->d);
+    memset(c, 0, sizeof *c);
+}
+
+/* Build the data, the specialised program and the device buffers. */
+static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char *features,
+                    size_t fcap, irid_err *err)
+{
+    memset(c, 0, sizeof *c);
+    render_data *dp = &c->d;
+    cl_mem *bufs = c->bufs;
+    cl_int rc = CL_SUCCESS;
+    c->have_data = 1;
+    if (build_data(job, dp, err) != 0)
         goto done;
+#define d (*dp)
     int w = irid_cl_preferred_width(cl);
     if (job->wavelengths < w)
         w = job->wavelengths >= 16 ? 16 : job->wavelengths >= 8 ? 8 : job->wavelengths >= 4 ? 4 : 1;
@@ -301,24 +389,42 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
     if (!bicubic) /* the general-degree Bezier code only when a model needs it */
         snprintf(general, sizeof general, " -DIRID_BZ_GENERAL=%d", maxdeg);
     snprintf(opts, sizeof opts,
-             "-DIRID_WIDTH=%d -DIRID_RENDER_GROUPS=%d -DIRID_FILM_TRANSMIT=%d%s%s", w, groups,
-             d.any_base, job->modulation_code ? " -DIRID_RENDER_HAVE_MOD=1" : "", general);
-    snprintf(st->features, sizeof st->features,
+             "-DIRID_WIDTH=%d -DIRID_RENDER_GROUPS=%d -DIRID_FILM_TRANSMIT=%d%s%s%s", w, groups,
+             d.any_base, job->modulation_code ? " -DIRID_RENDER_HAVE_MOD=1" : "", general,
+             d.any_march ? " -DIRID_RENDER_MARCH=1" : "");
+    if (d.any_march) {
+        size_t n = strlen(opts);
+        snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_MARCH_MAX_STEPS=%d -DIRID_RENDER_NORMAL_CENTRAL=%d%s",
+                 job->march_max_steps > 0 ? job->march_max_steps : 512, job->normal_central,
+                 job->shape_code ? " -DIRID_RENDER_HAVE_SHAPE=1" : "");
+    }
+    snprintf(features, fcap,
              "render kernel: %d wavelengths per sample as %d x %d lanes; transmission %s; "
-             "exact Bezier-clipping intersection, no ray marching (no shape modulation); "
+             "exact Bezier-clipping intersection%s; "
              "patches %s%s",
              groups * w, groups, w,
              d.any_base ? "on (a base under a film)" : "off (every base is black)",
+             d.any_march ? ", plus ray marching of the shape-modulated hypertextures in their "
+                           "inflated boxes"
+                         : "; no ray marching (no shape modulation)",
              bicubic ? "all bicubic (fast path)" : "of general degree",
              job->modulation_code ? "; generated film modulation functions" : "");
-    if (irid_program_build_ex(cl, "render.cl", job->modulation_code, opts, &prog, err) != 0)
-        goto done;
-    cl_int rc;
-    k = clCreateKernel(prog.program, "render_tile", &rc);
-    if (rc != CL_SUCCESS) {
-        irid_cl_fail(err, "clCreateKernel", rc);
-        goto done;
+    char *prelude = NULL;
+    size_t pl = (job->modulation_code ? strlen(job->modulation_code) : 0) +
+                (job->shape_code ? strlen(job->shape_code) : 0);
+    if (pl) {
+        prelude = malloc(pl + 2);
+        if (!prelude) {
+            irid_fail(err, "out of memory");
+            goto done;
+        }
+        snprintf(prelude, pl + 2, "%s\n%s", job->modulation_code ? job->modulation_code : "",
+                 job->shape_code ? job->shape_code : "");
     }
+    rc = irid_program_build_ex(cl, "render.cl", prelude, opts, &c->prog, err);
+    free(prelude);
+    if (rc != 0)
+        goto done;
     if (upload(cl, d.cam, sizeof d.cam, &bufs[0], err) || upload(cl, d.pb.ctrl, sizeof(float) * 3 * d.pb.npts, &bufs[1], err) ||
         upload(cl, d.pb.table, sizeof(int) * 4 * d.pb.count, &bufs[2], err) ||
         upload(cl, d.pb.pbox, sizeof(float) * 6 * d.pb.count, &bufs[3], err) ||
@@ -334,8 +440,44 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
         upload(cl, d.stack_n0, sizeof(float) * job->nstacks, &bufs[13], err) ||
         upload(cl, d.lights, sizeof d.lights, &bufs[14], err) ||
         upload(cl, d.env, sizeof d.env, &bufs[15], err) ||
-        upload(cl, d.spec, sizeof d.spec, &bufs[16], err))
+        upload(cl, d.spec, sizeof d.spec, &bufs[16], err) ||
+        upload(cl, d.mpb.ctrl, sizeof(float) * 3 * d.mpb.npts, &bufs[17], err) ||
+        upload(cl, d.mpb.table, sizeof(int) * 4 * d.mpb.count, &bufs[18], err) ||
+        upload(cl, d.mpb.pbox, sizeof(float) * 6 * d.mpb.count, &bufs[19], err) ||
+        upload(cl, d.mbvh.box, sizeof(float) * 6 * d.mbvh.nodes, &bufs[20], err) ||
+        upload(cl, d.mbvh.link, sizeof(int) * 2 * d.mbvh.nodes, &bufs[21], err) ||
+        upload(cl, d.mbvh.prim, sizeof(int) * d.mbvh.count, &bufs[22], err) ||
+        upload(cl, d.mpatch_object, sizeof(int) * d.mpb.count, &bufs[23], err))
         goto done;
+#undef d
+    return 0;
+done:
+    (void)rc;
+    ctx_close(c);
+    return -1;
+}
+
+int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_render_stats *st,
+                    irid_err *err)
+{
+    memset(st, 0, sizeof *st);
+    double t0 = now_s();
+    int status = -1;
+    cl_int rc = CL_SUCCESS;
+    cl_mem accum = NULL;
+    cl_kernel k = NULL;
+    float *acc = NULL;
+    render_ctx c;
+    if (ctx_open(&c, cl, job, st->features, sizeof st->features, err) != 0)
+        return -1;
+    render_data *dp = &c.d;
+    cl_mem *bufs = c.bufs;
+#define d (*dp)
+    k = clCreateKernel(c.prog.program, "render_tile", &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clCreateKernel", rc);
+        goto done;
+    }
     int tile = job->tile > 0 ? job->tile : 32;
     accum = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 4 * tile * tile, NULL, &rc);
     acc = malloc(sizeof(float) * 4 * tile * tile);
@@ -349,7 +491,7 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
     double ms_per_sample = -1;
     long long samples = 0;
     float eps = (float)d.eps, inv_ynorm = (float)d.inv_ynorm;
-    int nodes = d.bvh.nodes, np = d.pb.count, nl = job->nlights;
+
     for (int ty = 0; ty < tiles_y; ty++)
         for (int tx = 0; tx < tiles_x; tx++) {
             int x0 = tx * tile, y0 = ty * tile;
@@ -386,20 +528,8 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
                 ARG(depth);
                 ARG(eps);
                 ARG(inv_ynorm);
-                ARG(bufs[1]);
-                ARG(bufs[2]);
-                ARG(bufs[3]);
-                ARG(np);
-                ARG(bufs[4]);
-                ARG(bufs[5]);
-                ARG(bufs[6]);
-                ARG(nodes);
-                for (int b = 7; b <= 13; b++)
-                    ARG(bufs[b]);
-                ARG(bufs[14]);
-                ARG(nl);
-                ARG(bufs[15]);
-                ARG(bufs[16]);
+                if (set_scene_args(k, &a, &d, bufs, job, err) != 0)
+                    goto done;
                 ARG(accum);
 #undef ARG
                 size_t local = 16, global = ((size_t)(tw * th) + local - 1) / local * local;
@@ -450,16 +580,68 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
     st->peak_rss_kb = ru.ru_maxrss;
     status = 0;
 done:
-    for (int i = 0; i < 18; i++)
-        if (bufs[i])
-            clReleaseMemObject(bufs[i]);
+#undef d
     if (accum)
         clReleaseMemObject(accum);
     if (k)
         clReleaseKernel(k);
-    irid_program_release(&prog);
     free(acc);
-    render_data_free(&d);
+    ctx_close(&c);
+    return status;
+}
+
+int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays, int n,
+                      float *out, irid_err *err)
+{
+    render_ctx c;
+    char features[1024];
+    if (ctx_open(&c, cl, job, features, sizeof features, err) != 0)
+        return -1;
+    int status = -1;
+    cl_int rc;
+    cl_mem br = NULL, bo = NULL;
+    cl_kernel k = clCreateKernel(c.prog.program, "render_probe", &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clCreateKernel", rc);
+        goto done;
+    }
+    br = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                        sizeof(float) * 6 * (size_t)(n > 0 ? n : 1), (void *)rays, &rc);
+    if (rc == CL_SUCCESS)
+        bo = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, sizeof(float) * 8 * (size_t)(n > 0 ? n : 1),
+                            NULL, &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clCreateBuffer", rc);
+        goto done;
+    }
+    cl_uint a = 0;
+    if (set_scene_args(k, &a, &c.d, c.bufs, job, err) != 0)
+        goto done;
+    float eps = (float)c.d.eps;
+#define ARG(v) IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(v), &(v)))
+    ARG(eps);
+    ARG(br);
+    ARG(n);
+    ARG(bo);
+#undef ARG
+    size_t local = 16, global = ((size_t)n + local - 1) / local * local;
+    rc = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, NULL);
+    if (rc == CL_SUCCESS)
+        rc = clEnqueueReadBuffer(cl->queue, bo, CL_TRUE, 0, sizeof(float) * 8 * (size_t)n, out, 0,
+                                 NULL, NULL);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clEnqueueNDRangeKernel/ReadBuffer", rc);
+        goto done;
+    }
+    status = 0;
+done:
+    if (br)
+        clReleaseMemObject(br);
+    if (bo)
+        clReleaseMemObject(bo);
+    if (k)
+        clReleaseKernel(k);
+    ctx_close(&c);
     return status;
 }
 

@@ -29,6 +29,13 @@ typedef struct irid_render_object {
     double base_n;
     double roughness;         /* GGX alpha; 0 = mirror-like film */
     int one_sided;
+    /* a shape-modulated hypertexture: ray marched instead of intersected */
+    int march;
+    double softness;          /* s: the density falls from 1 on the patches to 0 at d = s */
+    int density_linear;       /* 1 - d/s (1) or 1 - (d/s)^2 (0) */
+    double threshold;         /* the surface is H = threshold */
+    double lipschitz;         /* bound of |grad H| (> 0: sphere tracing), else fixed steps */
+    double step, tol;         /* fixed step; tolerance of the bisection and least step */
 } irid_render_object;
 
 #define IRID_RENDER_MAX_LIGHTS 16
@@ -48,8 +55,11 @@ typedef struct irid_render_job {
     irid_stack *stacks[IRID_RENDER_MAX_STACKS]; /* not owned */
     int nstacks;
     int spp, wavelengths, max_depth, tile;
+    int march_max_steps; /* per marched ray segment */
+    int normal_central;  /* gradient normals by central (1) or one-sided (0) differences */
     unsigned seed;
-    const char *modulation_code; /* generated OpenCL C (may be NULL) */
+    const char *modulation_code; /* generated OpenCL C: irid_mod_d, irid_mod_n (may be NULL) */
+    const char *shape_code;      /* generated OpenCL C: irid_mod_shape (may be NULL) */
 } irid_render_job;
 
 typedef struct irid_render_stats {
@@ -66,6 +76,11 @@ typedef struct irid_render_stats {
  * Progress goes to stderr when it is a terminal. */
 int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_render_stats *st,
                     irid_err *err);
+
+/* Scene hits for n rays (origin xyz, direction xyz each): out gets 8 floats
+ * per ray: t (-1 on a miss), normal xyz, object, u, v, 0.  For tests. */
+int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays, int n,
+                      float *out, irid_err *err);
 
 /* XYZ to linear sRGB RGBA half EXR and an sRGB PNG preview (exposure in
  * stops; values above 1 clip), both written atomically.  Either path may be

@@ -24,9 +24,15 @@
  */
 #include "bezier_intersect.h"
 #include "film.h"
+#if defined(IRID_RENDER_MARCH) && IRID_RENDER_MARCH
+#include "bezier_distance.h"
+#endif
 #include "render_layout.h"
 #include "rng.h"
 
+#ifndef IRID_RENDER_MARCH_MAX_STEPS
+#define IRID_RENDER_MARCH_MAX_STEPS 512
+#endif
 #ifndef IRID_RENDER_GROUPS
 #define IRID_RENDER_GROUPS 2
 #endif
@@ -60,9 +66,12 @@ IRID_FN float irid_mod_n(int material, float n, irid_v3 x, float u, float v)
 #define PI_F 3.14159265358979323846f
 
 typedef struct rscene {
-    irid_patchset ps;
+    irid_patchset ps;   /* objects hit exactly */
     irid_bvh bvh;
     __global const int *patch_object;
+    irid_patchset mps;  /* shape-modulated objects, ray marched */
+    irid_bvh mbvh;      /* over mps, boxes inflated by each object's shell */
+    __global const int *mpatch_object;
     __global const float *objects;
     __global const int *stacks;
     __global const float4 *media;
@@ -203,11 +212,151 @@ IRID_FN irid_v3 v3_local(irid_v3 n, float x, float y, float z)
     return irid_v3_add(irid_v3_add(irid_v3_scale(t, x), irid_v3_scale(b, y)), irid_v3_scale(n, z));
 }
 
-/* nearest hit with t in (tmin, tmax) */
-IRID_FN int trace(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, irid_bz_hit *h)
+/* A hit on either kind of object. */
+typedef struct rhit {
+    float t, u, v;
+    irid_v3 n;  /* unit; faces where the object's normal points */
+    int obj;
+    int n_undefined;
+} rhit;
+
+#ifndef IRID_RENDER_MARCH
+#define IRID_RENDER_MARCH 0
+#endif
+#ifndef IRID_RENDER_NORMAL_CENTRAL
+#define IRID_RENDER_NORMAL_CENTRAL 1
+#endif
+
+#if IRID_RENDER_MARCH
+#ifndef IRID_RENDER_HAVE_SHAPE
+IRID_FN float irid_mod_shape(int object, float D, irid_v3 x, float u, float v)
 {
-    *h = irid_bz_intersect(&s->ps, &s->bvh, o, d, tmin);
-    return h->patch >= 0 && h->t < tmax;
+    (void)object;
+    (void)x;
+    (void)u;
+    (void)v;
+    return D;
+}
+#endif
+
+/* The hypertexture at p (paper eqs. 5-6): the distance to the nearest
+ * marched patch, the density D (falling from 1 on the surface to 0 at the
+ * softness s), then the object's shape chain. */
+IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj)
+{
+    *dq = irid_bz_distance(&s->mps, &s->mbvh, p);
+    *obj = dq->patch >= 0 ? s->mpatch_object[dq->patch] : 0;
+    __global const float *ob = s->objects + IRID_OBJ_FLOATS * *obj;
+    float x = dq->dist / ob[IRID_OBJ_SOFT];
+    float D = ob[IRID_OBJ_DENSITY] == 1.0f ? fmax(1.0f - x, 0.0f) : fmax(1.0f - x * x, 0.0f);
+    return irid_mod_shape(*obj, D, p, dq->u, dq->v);
+}
+
+/* Ray marching through the inflated boxes of the marched objects only
+ * (paper 3.2.2): outside every shell the ray skips by the distance to the
+ * shell (the distance is 1-Lipschitz) and on to the next box; inside, it
+ * steps by (threshold - H) / L where the host knows a Lipschitz bound L of H
+ * (sphere tracing, Hart 1996), else by the fixed step; the first step past
+ * the threshold is refined by bisection. */
+IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h)
+{
+    if (s->mps.count == 0)
+        return 0;
+    irid_ray ray = irid_ray_make(o, d);
+    float t;
+    if (!irid_bvh_ray_enter(&s->mbvh, &ray, tmin, tmax, &t))
+        return 0;
+    t = fmax(t, tmin);
+    float t_prev = t;
+    irid_bz_dist dq;
+    int obj;
+    for (int i = 0; i < IRID_RENDER_MARCH_MAX_STEPS && t < tmax; i++) {
+        irid_v3 p = irid_v3_add(o, irid_v3_scale(d, t));
+        float H = hyper(s, p, &dq, &obj);
+        __global const float *ob = s->objects + IRID_OBJ_FLOATS * obj;
+        float soft = ob[IRID_OBJ_SOFT], thr = ob[IRID_OBJ_THRESHOLD], tol = ob[IRID_OBJ_TOL];
+        if (dq.patch < 0)
+            return 0;
+        if (dq.dist >= soft) { /* outside every shell: skip to it, or to the next box */
+            float tn = t + (dq.dist - soft) + tol;
+            float te;
+            if (!irid_bvh_ray_enter(&s->mbvh, &ray, tn, tmax, &te))
+                return 0;
+            t_prev = t;
+            t = fmax(tn, te);
+            continue;
+        }
+        if (H > thr) { /* crossed: bisect on [t_prev, t] */
+            float a = t_prev, b = t;
+            for (int k = 0; k < 24 && b - a > tol; k++) {
+                float m = 0.5f * (a + b);
+                if (hyper(s, irid_v3_add(o, irid_v3_scale(d, m)), &dq, &obj) > thr)
+                    b = m;
+                else
+                    a = m;
+            }
+            irid_v3 x = irid_v3_add(o, irid_v3_scale(d, b));
+            float Hx = hyper(s, x, &dq, &obj);
+            ob = s->objects + IRID_OBJ_FLOATS * obj;
+            float e = ob[IRID_OBJ_GRAD_H];
+            /* the normal from the density gradient (eq. 7): outward is -grad H */
+            int o2;
+            irid_bz_dist dd;
+            float gx, gy, gz;
+#if IRID_RENDER_NORMAL_CENTRAL
+            gx = hyper(s, irid_v3_add(x, irid_v3_make(e, 0, 0)), &dd, &o2) -
+                 hyper(s, irid_v3_add(x, irid_v3_make(-e, 0, 0)), &dd, &o2);
+            gy = hyper(s, irid_v3_add(x, irid_v3_make(0, e, 0)), &dd, &o2) -
+                 hyper(s, irid_v3_add(x, irid_v3_make(0, -e, 0)), &dd, &o2);
+            gz = hyper(s, irid_v3_add(x, irid_v3_make(0, 0, e)), &dd, &o2) -
+                 hyper(s, irid_v3_add(x, irid_v3_make(0, 0, -e)), &dd, &o2);
+#else
+            gx = Hx - hyper(s, irid_v3_add(x, irid_v3_make(-e, 0, 0)), &dd, &o2);
+            gy = Hx - hyper(s, irid_v3_add(x, irid_v3_make(0, -e, 0)), &dd, &o2);
+            gz = Hx - hyper(s, irid_v3_add(x, irid_v3_make(0, 0, -e)), &dd, &o2);
+#endif
+            irid_v3 g = irid_v3_make(-gx, -gy, -gz);
+            float gl = irid_v3_len(g);
+            h->t = b;
+            h->u = dq.u;
+            h->v = dq.v;
+            h->obj = obj;
+            h->n_undefined = !(gl > 0.0f);
+            h->n = gl > 0.0f ? irid_v3_scale(g, 1.0f / gl) : irid_v3_scale(d, -1.0f);
+            return 1;
+        }
+        float L = ob[IRID_OBJ_LIPSCHITZ];
+        float step = L > 0.0f ? fmax((thr - H) / L, tol) : ob[IRID_OBJ_STEP];
+        t_prev = t;
+        t += step;
+    }
+    return 0;
+}
+#endif
+
+/* The nearest hit with t in (tmin, tmax): exact on the unmodulated objects,
+ * marched on the shape-modulated ones (only up to the exact hit). */
+IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h)
+{
+    irid_bz_hit e = irid_bz_intersect(&s->ps, &s->bvh, o, d, tmin);
+    int found = e.patch >= 0 && e.t < tmax;
+    if (found) {
+        h->t = e.t;
+        h->u = e.u;
+        h->v = e.v;
+        h->obj = s->patch_object[e.patch];
+        h->n = e.normal;
+        h->n_undefined = e.normal_undefined;
+        tmax = e.t;
+    }
+#if IRID_RENDER_MARCH
+    rhit m;
+    if (march(s, o, d, tmin, tmax, &m)) {
+        *h = m;
+        found = 1;
+    }
+#endif
+    return found;
 }
 
 IRID_FN rvec environment(const rscene *s, irid_v3 d, rvec lam)
@@ -234,26 +383,28 @@ IRID_FN float ggx_g1(float nv, float a2)
     return 2.0f * nv / (nv + sqrt(a2 + (1.0f - a2) * nv * nv));
 }
 
-__kernel void render_tile(__global const float *cam, int img_w, int img_h, int tx0, int ty0, int tw,
-                          int th, int sample0, int nsamples, uint seed, int max_depth, float eps,
-                          float inv_ynorm, __global const float *ctrl, __global const int *table,
-                          __global const float *pbox, int npatches, __global const float *bvh_box,
-                          __global const int *bvh_link, __global const int *bvh_prim, int nodes,
-                          __global const int *patch_object, __global const float *objects,
-                          __global const int *stacks, __global const float4 *media,
-                          __global const float2 *mat_nk, __global const float *mat_n550,
-                          __global const float *stack_n0, __global const float *lights, int nlights,
-                          __global const float *env, __global const float *spec,
-                          __global float4 *accum)
+/* The scene's buffers, in the same order for every kernel of this file. */
+#define RSCENE_PARAMS                                                                              \
+    __global const float *ctrl, __global const int *table, __global const float *pbox,             \
+        int npatches, __global const float *bvh_box, __global const int *bvh_link,                 \
+        __global const int *bvh_prim, int nodes, __global const int *patch_object,                 \
+        __global const float *mctrl, __global const int *mtable, __global const float *mpbox,      \
+        int mnpatches, __global const float *mbvh_box, __global const int *mbvh_link,              \
+        __global const int *mbvh_prim, int mnodes, __global const int *mpatch_object,              \
+        __global const float *objects, __global const int *stacks, __global const float4 *media,   \
+        __global const float2 *mat_nk, __global const float *mat_n550,                             \
+        __global const float *stack_n0, __global const float *lights, int nlights,                 \
+        __global const float *env, __global const float *spec
+
+IRID_FN rscene rscene_make(RSCENE_PARAMS)
 {
-    int gid = (int)get_global_id(0);
-    if (gid >= tw * th)
-        return;
-    int px = tx0 + gid % tw, py = ty0 + gid / tw;
     rscene S;
     S.ps = irid_patchset_make(ctrl, table, pbox, npatches);
     S.bvh = irid_bvh_make(bvh_box, bvh_link, bvh_prim, nodes);
     S.patch_object = patch_object;
+    S.mps = irid_patchset_make(mctrl, mtable, mpbox, mnpatches);
+    S.mbvh = irid_bvh_make(mbvh_box, mbvh_link, mbvh_prim, mnodes);
+    S.mpatch_object = mpatch_object;
     S.objects = objects;
     S.stacks = stacks;
     S.media = media;
@@ -264,6 +415,46 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
     S.nlights = nlights;
     S.env = env;
     S.spec = spec;
+    return S;
+}
+#define RSCENE_ARGS                                                                                \
+    ctrl, table, pbox, npatches, bvh_box, bvh_link, bvh_prim, nodes, patch_object, mctrl, mtable,  \
+        mpbox, mnpatches, mbvh_box, mbvh_link, mbvh_prim, mnodes, mpatch_object, objects, stacks,  \
+        media, mat_nk, mat_n550, stack_n0, lights, nlights, env, spec
+
+/* Scene hits for a list of rays (origin xyz, direction xyz): t (-1 on a
+ * miss), the normal, the object.  For tests and tools. */
+__kernel void render_probe(RSCENE_PARAMS, float eps, __global const float *rays, int nrays,
+                           __global float *out)
+{
+    int i = (int)get_global_id(0);
+    if (i >= nrays)
+        return;
+    rscene S = rscene_make(RSCENE_ARGS);
+    __global const float *r = rays + 6 * i;
+    rhit h;
+    int hit = scene_hit(&S, irid_v3_make(r[0], r[1], r[2]), v3_norm(irid_v3_make(r[3], r[4], r[5])),
+                        eps, 3.0e38f, &h);
+    __global float *o = out + 8 * i;
+    o[0] = hit ? h.t : -1.0f;
+    o[1] = hit ? h.n.x : 0.0f;
+    o[2] = hit ? h.n.y : 0.0f;
+    o[3] = hit ? h.n.z : 0.0f;
+    o[4] = hit ? (float)h.obj : -1.0f;
+    o[5] = hit ? h.u : 0.0f;
+    o[6] = hit ? h.v : 0.0f;
+    o[7] = 0.0f;
+}
+
+__kernel void render_tile(__global const float *cam, int img_w, int img_h, int tx0, int ty0, int tw,
+                          int th, int sample0, int nsamples, uint seed, int max_depth, float eps,
+                          float inv_ynorm, RSCENE_PARAMS, __global float4 *accum)
+{
+    int gid = (int)get_global_id(0);
+    if (gid >= tw * th)
+        return;
+    int px = tx0 + gid % tw, py = ty0 + gid / tw;
+    rscene S = rscene_make(RSCENE_ARGS);
     irid_v3 origin = irid_v3_make(cam[0], cam[1], cam[2]);
     irid_v3 fwd = irid_v3_make(cam[3], cam[4], cam[5]);
     irid_v3 right = irid_v3_make(cam[6], cam[7], cam[8]);
@@ -287,15 +478,15 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                              irid_v3_scale(up, 1.0f - 2.0f * fy / (float)img_h))));
         irid_v3 o = origin;
         for (int depth = 0; depth < max_depth; depth++) {
-            irid_bz_hit h;
-            if (!trace(&S, o, d, eps, 3.0e38f, &h)) {
+            rhit h;
+            if (!scene_hit(&S, o, d, eps, 3.0e38f, &h)) {
                 for (int g = 0; g < IRID_RENDER_GROUPS; g++)
                     L[g] += thr[g] * environment(&S, d, lam[g]);
                 break;
             }
             irid_v3 x = irid_v3_add(o, irid_v3_scale(d, h.t));
-            __global const float *ob = objects + IRID_OBJ_FLOATS * patch_object[h.patch];
-            irid_v3 n = h.normal_undefined ? irid_v3_scale(d, -1.0f) : h.normal;
+            __global const float *ob = objects + IRID_OBJ_FLOATS * h.obj;
+            irid_v3 n = h.n_undefined ? irid_v3_scale(d, -1.0f) : h.n;
             int front = irid_v3_dot(n, d) < 0.0f;
             if (!front)
                 n = irid_v3_scale(n, -1.0f);
@@ -337,8 +528,8 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                 float cos_l = irid_v3_dot(n, wi);
                 if (cos_l <= 0.0f)
                     continue;
-                irid_bz_hit hs;
-                if (trace(&S, xo, wi, eps, dist, &hs))
+                rhit hs;
+                if (scene_hit(&S, xo, wi, eps, dist, &hs))
                     continue;
                 float scale = lt[IRID_LIGHT_INTENSITY] * fall * cos_l;
                 rvec Rl[IRID_RENDER_GROUPS], Tl[IRID_RENDER_GROUPS], Rx[IRID_RENDER_GROUPS];

@@ -5,7 +5,9 @@
  *          and up xyz (scaled so that pixel (px, py) looks along
  *          forward + (2 px/W - 1) right + (1 - 2 py/H) up), width, height.
  * objects  float[IRID_OBJ_FLOATS] per object (fields below).
- * patch_object int[patches]: the object of each patch.
+ * patch_object int[patches]: the object of each patch; the marched
+ *          (shape-modulated) objects have their own patch set, BVH (boxes
+ *          inflated by the shell) and mpatch_object.
  * stacks   int[IRID_STACK_INTS] per stack: first medium, media count,
  *          lossless (0/1), first material, material count.
  * media    float[4] per medium: material (0.. count-1 within its stack),
@@ -43,8 +45,13 @@
 #define IRID_OBJ_ONESIDED 6  /* 1: the back side shows the base only */
 #define IRID_OBJ_MARCH 7     /* 1: shape-modulated hypertexture, ray marched */
 #define IRID_OBJ_SOFT 8      /* hypertexture softness s */
-#define IRID_OBJ_LIPSCHITZ 9 /* Lipschitz bound of the density (<= 0: fixed step) */
-#define IRID_OBJ_FLOATS 12
+#define IRID_OBJ_LIPSCHITZ 9 /* Lipschitz bound of H in space (<= 0: fixed steps) */
+#define IRID_OBJ_DENSITY 10  /* 0 quadratic 1 - (d/s)^2, 1 linear 1 - d/s */
+#define IRID_OBJ_THRESHOLD 11 /* the surface is H = threshold */
+#define IRID_OBJ_STEP 12     /* fixed march step, scene units */
+#define IRID_OBJ_TOL 13      /* march tolerance (bisection, least step) */
+#define IRID_OBJ_GRAD_H 14   /* finite-difference step of the gradient normal */
+#define IRID_OBJ_FLOATS 16
 
 #define IRID_LIGHT_TYPE 0 /* 0 point, 1 directional, 2 sphere */
 #define IRID_LIGHT_POS 1  /* position, or direction towards the light */
