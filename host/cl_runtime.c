@@ -285,18 +285,19 @@ int irid_program_build_ex(irid_cl *cl, const char *entry, const char *prelude, c
     char *src = NULL;
     if (irid_kernel_source(cl->kernel_dir, entry, &src, err) != 0)
         return -1;
-    if (prelude && prelude[0]) {
+    if (prelude && prelude[0]) { /* generated code goes after the entry's text */
         size_t a = strlen(prelude), b = strlen(src);
-        static const char mark[] = "#line 1 \"generated\"\n";
-        char *joined = malloc(sizeof mark + a + b + 2);
+        static const char mark[] = "\n#line 1 \"generated\"\n";
+        char *joined = malloc(b + sizeof mark + a + 2);
         if (!joined) {
             free(src);
             return irid_fail(err, "out of memory");
         }
-        memcpy(joined, mark, sizeof mark - 1);
-        memcpy(joined + sizeof mark - 1, prelude, a);
-        joined[sizeof mark - 1 + a] = '\n';
-        memcpy(joined + sizeof mark + a, src, b + 1);
+        memcpy(joined, src, b);
+        memcpy(joined + b, mark, sizeof mark - 1);
+        memcpy(joined + b + sizeof mark - 1, prelude, a);
+        joined[b + sizeof mark - 1 + a] = '\n';
+        joined[b + sizeof mark + a] = '\0';
         free(src);
         src = joined;
     }

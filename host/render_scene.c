@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "render_scene.h"
+#include "specialize.h"
 
 static irid_spec spec_of(const irid_scene_spectrum *s)
 {
@@ -66,14 +67,6 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
         const irid_scene_object *so = &sc->objects[i];
         irid_render_object *o = &job->objects[job->nobjects++];
         irid_patches_init(&o->patches);
-        if (so->hypertexture.enabled && so->hypertexture.shape.json)
-            return irid_scene_fail_at(sc, err, so->hypertexture.shape.path,
-                                      "shape-modulated hypertextures (ray marching) are not "
-                                      "supported by the renderer yet");
-        if (so->film.nthickness || so->film.nindex)
-            return irid_scene_fail_at(sc, err, so->path,
-                                      "film modulation chains are not supported by the "
-                                      "renderer yet");
         irid_patch_model m;
         irid_patches_init(&m);
         if (irid_scene_object_patches(sc, i, &m, err) != 0)
@@ -105,6 +98,13 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
         o->one_sided = mt->one_sided;
     }
     const irid_scene_render *r = &sc->render;
+    char *film_code = NULL, *shape_code = NULL;
+    if (irid_specialize_scene(sc, job, &film_code, &shape_code, err) != 0)
+        return -1;
+    job->modulation_code = film_code;
+    job->shape_code = shape_code;
+    job->march_max_steps = r->march_max_steps;
+    job->normal_central = r->normal == IRID_NORMAL_CENTRAL;
     job->spp = r->spp;
     job->wavelengths = r->wavelengths;
     job->max_depth = r->max_depth;
@@ -115,6 +115,8 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
 
 void irid_render_job_free(irid_render_job *job)
 {
+    free((char *)job->modulation_code);
+    free((char *)job->shape_code);
     for (int i = 0; i < job->nobjects; i++)
         irid_patches_free(&job->objects[i].patches);
     free(job->objects);

@@ -1,5 +1,6 @@
 # Kernel-level and end-to-end tests.  Every test needs an OpenCL device and
 # fails (does not skip) when there is none.
+find_program(IRID_CLANG NAMES clang clang-14 clang-15 clang-16 REQUIRED)
 add_library(irid_test_harness STATIC harness.c film_golden.c)
 target_link_libraries(irid_test_harness PUBLIC irid_core)
 
@@ -8,7 +9,7 @@ function(irid_test name)
   target_link_libraries(${name} PRIVATE irid_test_harness)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES
-    ENVIRONMENT "IRID_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;IRID_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+    ENVIRONMENT "IRID_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;IRID_SOURCE_DIR=${CMAKE_SOURCE_DIR};IRID_CLANG=${IRID_CLANG}")
 endfunction()
 
 # Every tests/test_*.c is one ctest of the same name.
@@ -29,6 +30,5 @@ foreach(script ${IRID_CLI_TESTS})
 endforeach()
 
 
-find_program(IRID_CLANG NAMES clang clang-14 clang-15 clang-16 REQUIRED)
 add_test(NAME kernels_portable_spir64
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_portable.sh ${IRID_CLANG} ${CMAKE_SOURCE_DIR}/kernels)
