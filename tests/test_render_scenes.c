@@ -22,6 +22,19 @@ static int render_one(irid_cl *cl, const char *path)
     irid_scene sc;
     if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s parses: %s", path, err.msg))
         return -1;
+    /* the paper's models: the seashell has 12 patches, the beetle 176 */
+    int npatches = 0;
+    for (int o = 0; o < sc.nobjects; o++) {
+        irid_patch_model m;
+        irid_patches_init(&m);
+        if (irid_scene_object_patches(&sc, o, &m, &err) == 0)
+            npatches += m.count;
+        irid_patches_free(&m);
+    }
+    if (strstr(path, "seashell"))
+        CHECK(npatches == 12, "%s: 12 patches (%d)", path, npatches);
+    if (strstr(path, "beetle"))
+        CHECK(npatches == 176, "%s: 176 patches (%d)", path, npatches);
     sc.camera.width = 64;
     sc.camera.height = 48;
     sc.render.spp = 1;

@@ -16,6 +16,7 @@ packages=(
   libjansson-dev      # JSON scene and stack files
   libpng-dev          # PNG previews
   clang               # the spir64 portability check of the kernels
+  python3             # scenes/tools/gen_patches.py (the scene patch generator)
 )
 
 missing=()

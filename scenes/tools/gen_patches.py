@@ -5,14 +5,27 @@ Run from anywhere: `python3 scenes/tools/gen_patches.py` rewrites every file
 byte for byte (only the Python standard library is used; numbers are printed
 with a fixed format, so the output does not depend on the platform).
 
-  plate.bpt   a flat square plate [-1, 1]^2 in the z = 0 plane, normal +z,
-              made of 2 x 2 bicubic patches (Fig. 6 of Hirayama et al. 2000)
+  plate.bpt     a flat square plate [-1, 1]^2 in the z = 0 plane, normal +z,
+                made of 2 x 2 bicubic patches (Fig. 6 of Hirayama et al. 2000)
+  seashell.bpt  the inside of one valve of a bivalve shell, 12 bicubic patches
+                (paper 4.3): 4 sectors around the umbo x 3 rings (the dish
+                in two rings, then the rim); the umbo is a collapsed edge
+  beetle_elytra.bpt, beetle_body.bpt
+                a Chrysochroa fulgidissima-like buprestid (paper 4.4), 176
+                bicubic patches in all: two elytra of 8 x 6 patches (96, the
+                marched, shape-modulated part), and a pronotum (32), a head
+                (16), six legs (24) and two antennae (8)
+Every patch interpolates its parametric surface at the 4 x 4 points
+u, v in {0, 1/3, 2/3, 1}, so neighbouring patches share their edges exactly.
 """
+import math
 import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 OUT = os.path.join(HERE, "..", "patches")
+if len(sys.argv) == 3 and sys.argv[1] == "--out":  # for the reproducibility test
+    OUT = sys.argv[2]
 
 
 def fmt(v):
@@ -49,9 +62,167 @@ def plate():
     return patches
 
 
+# --- interpolating bicubic patches -------------------------------------------
+
+def _bern3(t):
+    s = 1.0 - t
+    return [s * s * s, 3 * t * s * s, 3 * t * t * s, t * t * t]
+
+
+def _inverse4(m):
+    """Gauss-Jordan inverse of a 4 x 4 matrix (exact enough in double)."""
+    a = [row[:] + [1.0 if i == j else 0.0 for j in range(4)] for i, row in enumerate(m)]
+    for c in range(4):
+        p = max(range(c, 4), key=lambda r: abs(a[r][c]))
+        a[c], a[p] = a[p], a[c]
+        d = a[c][c]
+        a[c] = [x / d for x in a[c]]
+        for r in range(4):
+            if r != c:
+                f = a[r][c]
+                a[r] = [x - f * y for x, y in zip(a[r], a[c])]
+    return [row[4:] for row in a]
+
+
+_T = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
+_MINV = _inverse4([_bern3(t) for t in _T])
+
+
+def interp_patch(f, u0, u1, v0, v1):
+    """The bicubic patch through f at the 4 x 4 points of [u0,u1] x [v0,v1]."""
+    q = [[f(u0 + (u1 - u0) * a, v0 + (v1 - v0) * b) for b in _T] for a in _T]
+    # control points P = Minv Q Minv^T, per coordinate
+    rows = [[None] * 4 for _ in range(4)]
+    for i in range(4):
+        for j in range(4):
+            p = [0.0, 0.0, 0.0]
+            for k in range(4):
+                for l in range(4):
+                    w = _MINV[i][k] * _MINV[j][l]
+                    for c in range(3):
+                        p[c] += w * q[k][l][c]
+            rows[i][j] = tuple(p)
+    return (3, 3, rows)
+
+
+def grid(f, nu, nv, u_range=(0.0, 1.0), v_range=(0.0, 1.0)):
+    ua, ub = u_range
+    va, vb = v_range
+    out = []
+    for i in range(nu):
+        for j in range(nv):
+            out.append(interp_patch(f, ua + (ub - ua) * i / nu, ua + (ub - ua) * (i + 1) / nu,
+                                    va + (vb - va) * j / nv, va + (vb - va) * (j + 1) / nv))
+    return out
+
+
+# --- the seashell (paper 4.3) --------------------------------------------------
+
+def seashell():
+    """Inside of a valve, in the xy plane, hollow side up (+z): an elliptic
+    dish z = depth (r/R)^2 out to r = 0.85, then a rim ring that rises and
+    rolls slightly outward.  u: from the umbo (0) to the lip (1) in three
+    rings [0, 0.45], [0.45, 0.85], [0.85, 1]; v: around, four sectors.  The
+    umbo sits towards -y, as the hinge of a clam does."""
+    A, B, depth = 1.15, 0.95, 0.55
+
+    def f(u, v):
+        th = 2 * math.pi * v
+        if u <= 0.85:
+            r = u / 0.85
+            z = depth * r * r
+            rr = r * 0.92
+        else:
+            w = (u - 0.85) / 0.15
+            rr = 0.92 + 0.08 * math.sin(0.5 * math.pi * w)
+            z = depth + 0.06 * math.sin(math.pi * w)
+        x = A * rr * math.cos(th)
+        y = B * rr * math.sin(th) - 0.25 * (1 - rr)  # umbo towards -y
+        return (x, y, z)
+
+    out = []
+    rings = [(0.0, 0.45), (0.45, 0.85), (0.85, 1.0)]
+    for a, b in rings:
+        for j in range(4):
+            out.append(interp_patch(f, a, b, j / 4.0, (j + 1) / 4.0))
+    return out
+
+
+# --- the buprestid beetle (paper 4.4) -----------------------------------------
+# Body axis along +y (head forward), back up (+z); length about 3 units.
+
+def elytron(side):
+    """One elytron: a long half-shell from the shoulder (u = 0) to the apex
+    (u = 1), across from the suture (v = 0) over the back to the side edge
+    turning under (v = 1).  side = -1 left, +1 right."""
+    def f(u, v):
+        y = 0.55 - 2.2 * u                                   # shoulder to tail
+        half_w = 0.62 * math.sqrt(max(1e-9, 1 - (u ** 2.2))) * (0.85 + 0.15 * math.cos(2.5 * u))
+        ang = 0.5 * math.pi * 1.15 * v                        # from the top to past the side
+        x = side * half_w * math.sin(ang)
+        z = 0.42 * math.sqrt(max(0.0, 1 - u ** 2.4)) * math.cos(ang) + 0.02
+        return (x, y, z)
+    return grid(f, 8, 6)
+
+
+def dome(cx, cy, cz, ax, ay, az, nu, nv, lat_max=0.5):
+    """The upper part of an ellipsoid: u from the front pole (0) to the back
+    pole (1) along y, v around the top from the -x side to the +x side."""
+    def f(u, v):
+        phi = math.pi * (0.02 + 0.96 * u)        # along y, avoiding exact poles
+        th = math.pi * (v * (1 + lat_max) - lat_max / 2)
+        y = cy + ay * math.cos(phi)
+        r = math.sin(phi)
+        x = cx - ax * r * math.cos(th)
+        z = cz + az * r * math.sin(th)
+        return (x, y, z)
+    return grid(f, nu, nv)
+
+
+def tube(p0, p1, p2, radius, n_around=4):
+    """A bent tube along the quadratic Bezier p0-p1-p2 (a leg or antenna):
+    one ring of patches around it (u along, v around)."""
+    def f(u, v):
+        s = 1 - u
+        c = [s * s * p0[k] + 2 * s * u * p1[k] + u * u * p2[k] for k in range(3)]
+        t = [2 * s * (p1[k] - p0[k]) + 2 * u * (p2[k] - p1[k]) for k in range(3)]
+        tl = math.sqrt(sum(x * x for x in t))
+        t = [x / tl for x in t]
+        a = [0.0, 0.0, 1.0] if abs(t[2]) < 0.9 else [1.0, 0.0, 0.0]
+        n = [a[1] * t[2] - a[2] * t[1], a[2] * t[0] - a[0] * t[2], a[0] * t[1] - a[1] * t[0]]
+        nl = math.sqrt(sum(x * x for x in n))
+        n = [x / nl for x in n]
+        b = [t[1] * n[2] - t[2] * n[1], t[2] * n[0] - t[0] * n[2], t[0] * n[1] - t[1] * n[0]]
+        th = 2 * math.pi * v
+        r = radius * (1 - 0.35 * u)
+        return tuple(c[k] + r * (math.cos(th) * n[k] + math.sin(th) * b[k]) for k in range(3))
+    return grid(f, 1, n_around)
+
+
+def beetle():
+    elytra = elytron(-1) + elytron(+1)
+    body = []
+    body += dome(0.0, 0.85, 0.0, 0.58, 0.36, 0.36, 4, 8, lat_max=0.3)     # pronotum, 32
+    body += dome(0.0, 1.38, -0.02, 0.33, 0.2, 0.22, 4, 4, lat_max=0.2)    # head, 16
+    for side in (-1, 1):                                                   # legs, 24
+        for k, y in enumerate((0.8, 0.2, -0.5)):
+            hip = (side * 0.35, y, -0.12)
+            knee = (side * (0.85 + 0.1 * k), y + 0.1 - 0.25 * k, -0.05)
+            foot = (side * (1.1 + 0.1 * k), y - 0.2 - 0.2 * k, -0.45)
+            body += tube(hip, knee, foot, 0.06)
+    for side in (-1, 1):                                                   # antennae, 8
+        body += tube((side * 0.12, 1.52, 0.02), (side * 0.45, 1.95, 0.12),
+                     (side * 0.7, 2.25, 0.02), 0.025)
+    return elytra, body
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     write_bpt("plate.bpt", plate(), "flat plate, 2 x 2 bicubic patches")
+    write_bpt("seashell.bpt", seashell(), "bivalve valve, inside up")
+    elytra, body = beetle()
+    write_bpt("beetle_elytra.bpt", elytra, "the two elytra")
+    write_bpt("beetle_body.bpt", body, "pronotum, head, legs, antennae")
     return 0
 
 
