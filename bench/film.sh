@@ -10,7 +10,7 @@ row() {
     line=$("$irid" bench film "$@" --seconds "$secs") || { echo "| $* | FAILED | | | |"; return; }
     impl=$(echo "$line" | sed -n 's/.*impl=\([^ ]*\).*/\1/p')
     layers=$(echo "$line" | sed -n 's/.*layers=\([^ ]*\).*/\1/p')
-    eps=$(echo "$line" | sed -n 's/.*evals_per_s=\([^ ]*\).*/\1/p')
+    eps=$(echo "$line" | sed -n 's/.* evals_per_s=\([^ ]*\).*/\1/p')
     keps=$(echo "$line" | sed -n 's/.*kernel_evals_per_s=\([^ ]*\).*/\1/p')
     err=$(echo "$line" | sed -n 's/.*max_abs_err=\([^ ]*\).*/\1/p')
     stack=$(echo "$line" | sed -n 's/.*stack="\([^"]*\)".*/\1/p')

@@ -202,7 +202,11 @@ __kernel void film_eval(__global const float4 *media, __global const float *plan
                 if (b <= nl)
                     e = irid_film_phase_parts(RV(qdh[b]), RV(qdl[b]), RV(qid[b]), lam, inv_lam,
                                               qid[b] != 0.0f);
-                irid_film_step(&st, f, e, b == sub);
+                if (b != sub && rsi[i] == 0.0f && tsi[i] == 0.0f && rpi[i] == 0.0f &&
+                    tpi[i] == 0.0f) /* both media lossless and propagating */
+                    irid_film_step_real(&st, RV(rsr[i]), RV(tsr[i]), RV(rpr[i]), RV(tpr[i]), e);
+                else
+                    irid_film_step(&st, f, e, b == sub);
             }
         } else {
             for (int m = nl; m >= 0; m--) {

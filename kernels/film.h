@@ -218,6 +218,26 @@ IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx e2, cplx *n, cplx *d, 
 #endif
 }
 
+/* The same step when r and t are real (a boundary between two lossless
+ * propagating media, the common case): a third of the multiplications. */
+IRID_FN void irid_film_step1_real(rvec r, rvec t, cplx e, cplx e2, cplx *n, cplx *d, cplx *tau)
+{
+    cplx ne = cplx_mul(*n, e2);
+    cplx n1 = cplx_add(cplx_scale(*d, r), ne);
+    cplx d1 = cplx_add(*d, cplx_scale(ne, r));
+    rvec m = fmax(fmax(fabs(n1.re), fabs(n1.im)), fmax(fabs(d1.re), fabs(d1.im)));
+    rvec sc = IRID_RECIP(fmax(m, RV(1e-30)));
+    *n = cplx_scale(n1, sc);
+    *d = cplx_scale(d1, sc);
+#if IRID_FILM_TRANSMIT
+    *tau = cplx_scale(cplx_mul(*tau, e), t * sc);
+#else
+    (void)t;
+    (void)tau;
+    (void)e;
+#endif
+}
+
 /* Fold in boundary f.  `first` marks the lowest boundary (the seed, eqs.
  * 1-2: gamma = r, tau = t), where e is not used. */
 IRID_FN void irid_film_step(irid_film_state *st, irid_fresnel f, cplx e, int first)
@@ -233,6 +253,15 @@ IRID_FN void irid_film_step(irid_film_state *st, irid_fresnel f, cplx e, int fir
         irid_film_step1(f.rs, f.ts, e, e2, &st->ns, &st->ds, &st->ts);
         irid_film_step1(f.rp, f.tp, e, e2, &st->np, &st->dp, &st->tp);
     }
+    st->nboundaries++;
+}
+
+/* irid_film_step for a boundary whose r and t are real (see above). */
+IRID_FN void irid_film_step_real(irid_film_state *st, rvec rs, rvec ts, rvec rp, rvec tp, cplx e)
+{
+    cplx e2 = cplx_mul(e, e);
+    irid_film_step1_real(rs, ts, e, e2, &st->ns, &st->ds, &st->ts);
+    irid_film_step1_real(rp, tp, e, e2, &st->np, &st->dp, &st->tp);
     st->nboundaries++;
 }
 
