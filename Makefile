@@ -7,7 +7,7 @@ ifneq ($(CI),)
 CMAKE_FLAGS += -DIRID_WERROR=ON
 endif
 
-.PHONY: all deps configure build demo test test-asan clean
+.PHONY: all deps configure build demo test test-asan gallery clean
 
 all: build
 
@@ -36,6 +36,10 @@ test-asan: deps
 	@cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 		ctest --output-on-failure -j $(JOBS)
+
+# Every scene at its documented size: docs/gallery/*.png and times.md.
+gallery: build
+	sh tools/gallery.sh ./$(BUILD)/irid
 
 clean:
 	rm -rf $(BUILD) build-asan

@@ -19,6 +19,27 @@
 
 #define SAMPLE_POINTS 64
 
+/* CPU seconds of this process, all threads (PoCL's included) */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* the 1-minute load average: other work on the machine skews wall times */
+static double loadavg(void)
+{
+    double l = -1;
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (f) {
+        if (fscanf(f, "%lf", &l) != 1)
+            l = -1;
+        fclose(f);
+    }
+    return l;
+}
+
 static double now_s(void)
 {
     struct timespec ts;
@@ -144,7 +165,8 @@ int irid_bench_film(const irid_cli *cli, int argc, char **argv)
     }
 
     /* One run: every point once. */
-    double kernel_s = 0, t0 = now_s(), elapsed = 0;
+    double load = loadavg();
+    double kernel_s = 0, t0 = now_s(), elapsed = 0, c0 = cpu_s();
     long long evals = 0;
     int lossless = !irid_stack_absorbs(&st, 380, 780);
     int first = 1;
@@ -171,12 +193,14 @@ int irid_bench_film(const irid_cli *cli, int argc, char **argv)
         if (first) { /* the first run includes set-up effects: do not time it */
             first = 0;
             t0 = now_s();
+            c0 = cpu_s();
             kernel_s = 0;
             continue;
         }
         evals += (long long)npoints * K;
         elapsed = now_s() - t0;
     } while (elapsed < seconds);
+    double cpu = cpu_s() - c0;
 
     /* Accuracy on a sample of points, against the double reference at the
      * same (float) wavelengths and angles. */
@@ -197,6 +221,7 @@ int irid_bench_film(const irid_cli *cli, int argc, char **argv)
            name, irid_stack_layers(&st), evals, elapsed, evals / elapsed, worst);
     if (is_cl)
         printf(" kernel_s=%.3f kernel_evals_per_s=%.4g", kernel_s, evals / kernel_s);
+    printf(" evals_per_cpu_s=%.4g load=%.2f", evals / cpu, load);
     printf(" stack=\"%s\"\n", st.name);
     status = 0;
 fail:
