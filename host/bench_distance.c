@@ -21,6 +21,7 @@
 #include <time.h>
 
 #include "bezier_device.h"
+#include "bezier_distance.h" /* the kernels' defaults, to print the settings in force */
 #include "bezier_ref.h"
 #include "cli.h"
 #include "patch_layout.h"
@@ -229,6 +230,11 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
         double e = fabs(sqrt(dx * dx + dy * dy + dz * dz) - r.dist);
         if (!isfinite(f[0]))
             e = INFINITY;
+        if (e > max_err && cli->verbose)
+            fprintf(stderr, "irid bench distance: worse point %.9g %.9g %.9g: kernel %.9g (patch %d, uv %.7g %.7g), "
+                            "reference %.9g (patch %d, uv %.7g %.7g)\n",
+                    q[0], q[1], q[2], e + r.dist, outi[IRID_DIST_OUT_INTS * idx], f[1], f[2], r.dist, r.patch, r.u,
+                    r.v);
         max_err = e > max_err ? e : max_err;
         wrong += e > 1e-5 * diag;
     }
@@ -238,7 +244,9 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
            "samples=%d cpu_s=%.3f queries_per_cpu_s=%.0f\n",
            names[opt.method], scene.dev.general ? "general" : "bicubic", opt.brute ? "brute" : "bvh", m.count,
            queries, t, (double)queries / t, max_err, (double)scene.dev.model_bytes / m.count, diag,
-           max_err / diag, wrong, nchk, opt.tol_uv, opt.newton, opt.seed_iters, opt.samples, cpu,
+           max_err / diag, wrong, nchk, opt.tol_uv > 0 ? opt.tol_uv : IRID_BZ_TOL_UV,
+           opt.newton > 0 ? opt.newton : IRID_BZ_NEWTON, opt.seed_iters > 0 ? opt.seed_iters : IRID_BZ_SEED_ITERS,
+           opt.samples > 1 ? opt.samples : IRID_BZ_SAMPLES, cpu,
            (double)queries / cpu);
     status = 0;
 done:

@@ -137,6 +137,9 @@ static int get_kernel(irid_bz_device *dev, int intersect, irid_err *err)
     IRID_CL_TRY(err, clSetKernelArg(*k, a++, sizeof(cl_mem), &dev->bvh_prim));
     IRID_CL_TRY(err, clSetKernelArg(*k, a++, sizeof(int), &nn));
     IRID_CL_TRY(err, clSetKernelArg(*k, a++, sizeof(cl_mem), &dev->in));
+    size_t wg = 0;
+    IRID_CL_TRY(err, clGetKernelWorkGroupInfo(*k, dev->cl->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof wg, &wg, NULL));
+    *(intersect ? &dev->ray_local : &dev->dist_local) = wg >= IRID_BZ_LOCAL ? IRID_BZ_LOCAL : (wg ? wg : 1);
     return 0;
 }
 
@@ -165,9 +168,12 @@ static int run_batches(irid_bz_device *dev, int intersect, const float *in, int 
             IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(float), &tmin));
         IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(cl_mem), &dev->outf));
         IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(cl_mem), &dev->outi));
-        size_t global = (size_t)m;
+        /* A fixed work-group size, so that every batch (the last one too)
+         * runs the same compiled work-group function: PoCL compiles one per
+         * local size, which would otherwise land inside a timed run. */
+        size_t local = intersect ? dev->ray_local : dev->dist_local, global = ((size_t)m + local - 1) / local * local;
         cl_event ev = NULL;
-        cl_int rc = clEnqueueNDRangeKernel(q, k, 1, NULL, &global, NULL, 0, NULL, &ev);
+        cl_int rc = clEnqueueNDRangeKernel(q, k, 1, NULL, &global, &local, 0, NULL, &ev);
         if (rc != CL_SUCCESS)
             return irid_cl_fail(err, "clEnqueueNDRangeKernel", rc);
         if (kernel_ms)

@@ -12,8 +12,9 @@
 #include "cl_runtime.h"
 #include "patches.h"
 
-/* Queries per kernel launch. */
+/* Queries per kernel launch, and work items per work group. */
 #define IRID_BZ_BATCH 65536
+#define IRID_BZ_LOCAL 64
 
 typedef struct irid_bz_options {
     int method;      /* 0 Bezier clipping, 1 Newton from the BVH's patches, 2 dense sampling */
@@ -33,6 +34,7 @@ typedef struct irid_bz_device {
     cl_mem in, outf, outi; /* one batch */
     int count, nodes;
     int general; /* 0: bicubic fast path; else the largest degree */
+    size_t dist_local, ray_local; /* work-group sizes */
     irid_bz_options opt;
     irid_program dist_prog, ray_prog;
     cl_kernel dist_kernel, ray_kernel;

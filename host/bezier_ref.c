@@ -182,6 +182,50 @@ static double newton_min(const irid_patch_model *m, int p, const double q[3], do
     return h;
 }
 
+/* Compass search from (u, v) over the free coordinates: try the eight
+ * (or two) neighbours at the current step, move to the best, halve the step
+ * when none is better.  Derivative-free and slow, but it cannot stall in a
+ * flat valley (near a centre of curvature) the way Newton's method does. */
+static double pattern_min(const irid_patch_model *m, int p, const double q[3], double *pu, double *pv,
+                          int free_u, int free_v, double step)
+{
+    double u = *pu, v = *pv, h = h_at(m, p, u, v, q);
+    for (int it = 0; it < 400 && step > 1e-11; it++) {
+        double bu = u, bv = v, bh = h;
+        for (int a = -1; a <= 1; a++)
+            for (int b = -1; b <= 1; b++) {
+                if ((!a && !b) || (a && !free_u) || (b && !free_v))
+                    continue;
+                double uu = clamp01(u + a * step), vv = clamp01(v + b * step);
+                double hh = h_at(m, p, uu, vv, q);
+                if (hh < bh) {
+                    bh = hh;
+                    bu = uu;
+                    bv = vv;
+                }
+            }
+        if (bh < h) {
+            u = bu;
+            v = bv;
+            h = bh;
+        } else {
+            step *= 0.5;
+        }
+    }
+    *pu = u;
+    *pv = v;
+    return h;
+}
+
+/* Newton, then compass search, then Newton again. */
+static double polish_min(const irid_patch_model *m, int p, const double q[3], double *pu, double *pv, int free_u,
+                         int free_v, double step)
+{
+    newton_min(m, p, q, pu, pv, free_u, free_v);
+    pattern_min(m, p, q, pu, pv, free_u, free_v, step);
+    return newton_min(m, p, q, pu, pv, free_u, free_v);
+}
+
 typedef struct best_t {
     double h, u, v;
     int patch;
@@ -230,8 +274,11 @@ static void patch_distance(const irid_patch_model *m, int p, const double q[3], 
         double u = k & 1, v = (k >> 1) & 1;
         offer(b, p, u, v, h_at(m, p, u, v, q));
     }
-    /* face: local minima of the grid, best first */
-    static const int nb8[8][2] = {{-1, -1}, {-1, 0}, {-1, 1}, {0, -1}, {0, 1}, {1, -1}, {1, 0}, {1, 1}};
+    /* face: every grid point that is a local minimum along u or along v
+     * seeds Newton's method (a narrow valley that runs diagonally between
+     * grid lines has no 2-D grid minimum near its floor, but each row
+     * across it has one); the 24 lowest seeds are polished, the 4 best
+     * results again by compass search. */
     double hg[(G + 1) * (G + 1)];
     for (int i = 0; i <= G; i++)
         for (int k = 0; k <= G; k++)
@@ -241,25 +288,38 @@ static void patch_distance(const irid_patch_model *m, int p, const double q[3], 
     for (int i = 0; i <= G; i++)
         for (int k = 0; k <= G; k++) {
             double x = hg[i * (G + 1) + k];
-            int ok = 1;
-            for (int n = 0; n < 8 && ok; n++) {
-                int a = i + nb8[n][0], c = k + nb8[n][1];
-                if (a >= 0 && a <= G && c >= 0 && c <= G && hg[a * (G + 1) + c] < x)
-                    ok = 0;
-            }
-            if (ok)
+            int min_u = (i == 0 || hg[(i - 1) * (G + 1) + k] >= x) && (i == G || hg[(i + 1) * (G + 1) + k] >= x);
+            int min_v = (k == 0 || hg[i * (G + 1) + k - 1] >= x) && (k == G || hg[i * (G + 1) + k + 1] >= x);
+            if (min_u || min_v)
                 cand[nc++] = i * (G + 1) + k;
         }
-    /* sort candidates by value (insertion sort; few) and polish the best 16 */
     for (int a = 1; a < nc; a++)
         for (int c = a; c > 0 && hg[cand[c]] < hg[cand[c - 1]]; c--) {
             int t = cand[c];
             cand[c] = cand[c - 1];
             cand[c - 1] = t;
         }
-    for (int a = 0; a < nc && a < 16; a++) {
+    double ru[24], rv[24], rh[24];
+    int nr = 0;
+    for (int a = 0; a < nc && a < 24; a++) {
         double u = (double)(cand[a] / (G + 1)) / G, v = (double)(cand[a] % (G + 1)) / G;
         double h = newton_min(m, p, q, &u, &v, 1, 1);
+        offer(b, p, u, v, h);
+        /* keep the results sorted */
+        int at = nr++;
+        while (at > 0 && rh[at - 1] > h) {
+            ru[at] = ru[at - 1];
+            rv[at] = rv[at - 1];
+            rh[at] = rh[at - 1];
+            at--;
+        }
+        ru[at] = u;
+        rv[at] = v;
+        rh[at] = h;
+    }
+    for (int a = 0; a < nr && a < 4; a++) {
+        double u = ru[a], v = rv[a];
+        double h = polish_min(m, p, q, &u, &v, 1, 1, 0.5 / G);
         offer(b, p, u, v, h);
     }
     /* edges */
@@ -275,7 +335,7 @@ static void patch_distance(const irid_patch_model *m, int p, const double q[3], 
                 continue;
             double t = (double)i / GE;
             double u = e < 2 ? t : (e == 2 ? 0 : 1), v = e < 2 ? (e == 0 ? 0 : 1) : t;
-            double h = newton_min(m, p, q, &u, &v, e < 2, e >= 2);
+            double h = polish_min(m, p, q, &u, &v, e < 2, e >= 2, 1.0 / GE);
             offer(b, p, u, v, h);
         }
     }

@@ -4,7 +4,9 @@
  * functions over the global buffers so that a renderer can call them.
  *
  * Per patch (method 0, Bezier clipping):
- *   1. the four corners are candidates;
+ *   1. the four corners are candidates, and so is a quick Newton descent
+ *      from the parameters of the control point nearest Q (it usually
+ *      lands in the winning basin, and the bound it sets prunes);
  *   2. the face: g_u = S_u.(S - Q) and g_v = S_v.(S - Q) must vanish
  *      together.  Both are taken from one net: h = |S - Q|^2 is a Bezier
  *      function of degree 2N x 2M, and g_u = (1/2) dh/du, g_v = (1/2) dh/dv,
@@ -23,13 +25,19 @@
  *      searched first, the other goes on an explicit stack).
  *      A region ends as a candidate when it is smaller than IRID_BZ_TOL_UV
  *      in u and v, or when h is flat on it (its distance varies by less
- *      than IRID_BZ_TOL_D of the patch size, or by less than the rounding
- *      of H): every candidate is polished by a few safeguarded Newton steps
- *      on the surface itself, in float, before its distance is measured.
+ *      than IRID_BZ_TOL_D of the patch size): every candidate is polished
+ *      by a few safeguarded Newton steps on the surface itself, in float,
+ *      before it is compared.  A region that is flat only to the rounding
+ *      of its net, while that rounding is still coarse in distance (a
+ *      valley near a centre of curvature, the neighbourhood of a collapsed
+ *      apex), gets its net formed afresh from the patch restricted to the
+ *      region and centred on it, whose rounding scales with the region's
+ *      own size, and the clipping goes on.
  *   3. the four edges: the boundary rows of H are the nets of |C(t) - Q|^2
  *      for the edge curves, whose differences are the corrected eq. 13; the
  *      same clipping in one variable, then a Newton polish along the edge.
- * The closest candidate wins.  Any candidate is a real surface point, so
+ * The closest candidate wins, and gets IRID_BZ_FINAL_NEWTON more Newton
+ * steps once per query.  Any candidate is a real surface point, so
  * the reported distance is never below the true one by more than the
  * rounding of one evaluation.  Where a point has infinitely many closest
  * points (centre of a sphere) H is flat, the first region that is flat
@@ -66,7 +74,7 @@
 #define IRID_BZ_METHOD 0
 #endif
 #ifndef IRID_BZ_TOL_UV /* region size (parameter units) that ends a clip search */
-#define IRID_BZ_TOL_UV 1e-1
+#define IRID_BZ_TOL_UV 3e-2
 #endif
 #ifndef IRID_BZ_NEWTON /* Newton steps that polish each candidate */
 #define IRID_BZ_NEWTON 3
@@ -133,17 +141,10 @@ typedef struct irid_bz_dctx {
     irid_v3 w;       /* C - Q */
     int has;         /* a best exists (from this patch or an earlier one) */
     irid_v3 bs, br;  /* the best point minus C, and minus Q */
-    real thr;        /* h^ of the best: prunes nets, never compares candidates */
-    real slack, noise, told;
+    real told;       /* flatness tolerance in distance */
     real bu, bv;
     int found; /* this patch improved the best */
 } irid_bz_dctx;
-
-/* h^ = |S - C|^2 + 2 (C - Q).(S - C) for a point s = S - C. */
-IRID_FN real irid_bz_hhat(const irid_bz_dctx *c, irid_v3 s)
-{
-    return irid_v3_dot(s, irid_v3_add(s, irid_v3_scale(c->w, IRID_R(2))));
-}
 
 /* Sign of |S_a - Q|^2 - |S_b - Q|^2 for points given minus C: negative
  * when a is nearer. */
@@ -161,7 +162,6 @@ IRID_FN void irid_bz_offer(irid_bz_dctx *c, real u, real v, irid_v3 s)
         c->has = 1;
         c->bs = s;
         c->br = r;
-        c->thr = irid_bz_hhat(c, s);
         c->bu = u;
         c->bv = v;
         c->found = 1;
@@ -262,29 +262,30 @@ IRID_FN void irid_bz_candidate(irid_bz_dctx *c, real u, real v, int fu, int fv)
     irid_bz_offer(c, u, v, s);
 }
 
-/* The h^ net of degree 2N x 2M.  With weighted points T_a = C(N,k) C(M,l)
- * (P_kl - C) and their weights c_a, the product rule
+/* The h^ net of degree 2N x 2M of a patch p given relative to a centre C,
+ * with w = C - Q.  With weighted points T_a = C(N,k) C(M,l) (P_kl - C) and
+ * their weights c_a, the product rule
  * B_k^N B_n^N = C(N,k) C(N,n) / C(2N,k+n) B_{k+n}^{2N} gives
  *   H_ij = sum over k+n = i, l+m = j of
  *          [T_a.T_b + (w.T_a) c_b + (w.T_b) c_a] / (C(2N,i) C(2M,j)),
- * a = (k,l), b = (n,m), w = C - Q: the first term is |S - C|^2, the others
+ * a = (k,l), b = (n,m): the first term is |S - C|^2, the others
  * 2 w.(S - C) multiplied by the partition of unity.  The summand is
- * symmetric in a and b, so each unordered pair is formed once. */
-IRID_FN void irid_bz_hnet(const irid_bz_dctx *c, real *H)
+ * symmetric in a and b, so each unordered pair is formed once.  A curve is
+ * the case M = 0 (p->dv = 0). */
+IRID_FN void irid_bz_hnet(const irid_bz_patch *p, irid_v3 w, real *H)
 {
-    const int N = c->p.du, M = c->p.dv, nv = 2 * M;
-    real tx[IRID_BZ_NPTS], ty[IRID_BZ_NPTS], tz[IRID_BZ_NPTS], ts[IRID_BZ_NPTS],
-        tw[IRID_BZ_NPTS];
+    const int N = p->du, M = p->dv, nv = 2 * M;
+    real tx[IRID_BZ_NPTS], ty[IRID_BZ_NPTS], tz[IRID_BZ_NPTS], ts[IRID_BZ_NPTS], tw[IRID_BZ_NPTS];
     for (int k = 0; k <= N; k++) {
         real bk = irid_bz_binom(N, k);
         for (int l = 0; l <= M; l++) {
             int a = k * (M + 1) + l;
             real wt = bk * irid_bz_binom(M, l);
-            tx[a] = wt * c->p.x[a];
-            ty[a] = wt * c->p.y[a];
-            tz[a] = wt * c->p.z[a];
+            tx[a] = wt * p->x[a];
+            ty[a] = wt * p->y[a];
+            tz[a] = wt * p->z[a];
             tw[a] = wt;
-            ts[a] = c->w.x * tx[a] + c->w.y * ty[a] + c->w.z * tz[a];
+            ts[a] = w.x * tx[a] + w.y * ty[a] + w.z * tz[a];
         }
     }
     const int nh = (2 * N + 1) * (nv + 1);
@@ -296,8 +297,7 @@ IRID_FN void irid_bz_hnet(const irid_bz_dctx *c, real *H)
             for (int kb = ka; kb <= N; kb++) {
                 for (int lb = (kb == ka ? la : 0); lb <= M; lb++) {
                     int b = kb * (M + 1) + lb;
-                    real x = tx[a] * tx[b] + ty[a] * ty[b] + tz[a] * tz[b] + ts[a] * tw[b] +
-                             ts[b] * tw[a];
+                    real x = tx[a] * tx[b] + ty[a] * ty[b] + tz[a] * tz[b] + ts[a] * tw[b] + ts[b] * tw[a];
                     H[(ka + kb) * (nv + 1) + la + lb] += b == a ? x : IRID_R(2) * x;
                 }
             }
@@ -310,48 +310,146 @@ IRID_FN void irid_bz_hnet(const irid_bz_dctx *c, real *H)
     }
 }
 
-/* True when h varies too little over a net's region to be worth clipping:
- * by less than the rounding of h^, or by less than told in distance. */
-IRID_FN int irid_bz_flat(const irid_bz_dctx *c, real hmin, real hmax)
+/* The frame a sub-region's net is formed in: its centre, as an offset from
+ * the patch centre C, and the radius of its control net about that centre.
+ * The rounding of the net scales with rad (rad + 2 |C + off - Q|). */
+typedef struct irid_bz_sub {
+    irid_v3 off;
+    real rad;
+} irid_bz_sub;
+
+/* What a sub-region's net is compared against, in its frame. */
+typedef struct irid_bz_level {
+    real thr;   /* h^ of the best (IRID_REAL_MAX without one) */
+    real slack; /* bound on the rounding of a coefficient */
+    real noise; /* typical rounding */
+    real w2;    /* |C + off - Q|^2: h = h^ + w2 */
+} irid_bz_level;
+
+IRID_FN irid_bz_level irid_bz_level_of(const irid_bz_dctx *c, irid_bz_sub f)
+{
+    irid_bz_level l;
+    irid_v3 w = irid_v3_add(c->w, f.off);
+    real scale = f.rad * (f.rad + IRID_R(2) * irid_v3_len(w)) + IRID_R(1e-30);
+    l.slack = IRID_R(IRID_BZ_SLACK_ULPS) * IRID_REAL_EPS * scale;
+    l.noise = IRID_R(IRID_BZ_NOISE_ULPS) * IRID_REAL_EPS * scale;
+    l.w2 = irid_v3_dot(w, w);
+    irid_v3 s = irid_v3_sub(c->bs, f.off);
+    l.thr = c->has ? irid_v3_dot(s, irid_v3_add(s, irid_v3_scale(w, IRID_R(2)))) : IRID_REAL_MAX;
+    return l;
+}
+
+/* How a region's net ends: 0 go on clipping; 1 flat, a candidate; 2 flat
+ * only at the rounding of this frame while that rounding is still coarse
+ * in distance (noise / 2d above told): worth forming the net afresh about
+ * the region itself. */
+IRID_FN int irid_bz_flatness(const irid_bz_dctx *c, const irid_bz_level *l, real hmin, real hmax)
 {
     real spread = hmax - hmin;
-    if (spread <= c->noise)
+    real dsum = sqrt(fmax(hmax + l->w2, IRID_R(0))) + sqrt(fmax(hmin + l->w2, IRID_R(0)));
+    if (spread <= c->told * dsum)
         return 1;
-    real w2 = irid_v3_dot(c->w, c->w);
-    real dsum = sqrt(fmax(hmax + w2, IRID_R(0))) + sqrt(fmax(hmin + w2, IRID_R(0)));
-    return spread <= c->told * dsum;
+    if (spread > l->noise)
+        return 0;
+    real d = fmax(irid_v3_len(c->br), IRID_R(1e-30));
+    return l->noise > IRID_R(2) * c->told * d ? 2 : 1;
+}
+
+/* Form a region's net afresh: the patch restricted to [u0,u1] x [v0,v1]
+ * (or, for an edge, the edge curve restricted to [u0,u1]), centred on its
+ * own box.  Returns 0, leaving net and f alone, unless the new frame is at
+ * most half the old one's radius (no progress otherwise). */
+IRID_FN int irid_bz_recentre(const irid_bz_dctx *c, int edge, real u0, real u1, real v0, real v1, real *net,
+                             irid_bz_sub *f)
+{
+    irid_bz_patch sp;
+    const int du = c->p.du, dv = c->p.dv;
+    if (edge < 0) {
+        sp = c->p;
+        irid_bz_net_restrict(sp.x, du, dv, 0, u0, u1);
+        irid_bz_net_restrict(sp.y, du, dv, 0, u0, u1);
+        irid_bz_net_restrict(sp.z, du, dv, 0, u0, u1);
+        irid_bz_net_restrict(sp.x, du, dv, 1, v0, v1);
+        irid_bz_net_restrict(sp.y, du, dv, 1, v0, v1);
+        irid_bz_net_restrict(sp.z, du, dv, 1, v0, v1);
+    } else {
+        /* the edge curve as a patch of degree n x 0 */
+        int n = edge < 2 ? du : dv;
+        sp.du = n;
+        sp.dv = 0;
+        for (int i = 0; i <= n; i++) {
+            int at = edge == 0 ? i * (dv + 1) : edge == 1 ? i * (dv + 1) + dv : edge == 2 ? i : du * (dv + 1) + i;
+            sp.x[i] = c->p.x[at];
+            sp.y[i] = c->p.y[at];
+            sp.z[i] = c->p.z[at];
+        }
+        irid_bz_segment(sp.x, n, 1, u0, u1);
+        irid_bz_segment(sp.y, n, 1, u0, u1);
+        irid_bz_segment(sp.z, n, 1, u0, u1);
+    }
+    const int np = (sp.du + 1) * (sp.dv + 1);
+    real lo[3], hi[3];
+    lo[0] = hi[0] = sp.x[0];
+    lo[1] = hi[1] = sp.y[0];
+    lo[2] = hi[2] = sp.z[0];
+    for (int k = 1; k < np; k++) {
+        lo[0] = fmin(lo[0], sp.x[k]);
+        hi[0] = fmax(hi[0], sp.x[k]);
+        lo[1] = fmin(lo[1], sp.y[k]);
+        hi[1] = fmax(hi[1], sp.y[k]);
+        lo[2] = fmin(lo[2], sp.z[k]);
+        hi[2] = fmax(hi[2], sp.z[k]);
+    }
+    irid_v3 cen = irid_v3_make(IRID_R(0.5) * (lo[0] + hi[0]), IRID_R(0.5) * (lo[1] + hi[1]),
+                               IRID_R(0.5) * (lo[2] + hi[2]));
+    real r2 = IRID_R(0);
+    for (int k = 0; k < np; k++) {
+        sp.x[k] -= cen.x;
+        sp.y[k] -= cen.y;
+        sp.z[k] -= cen.z;
+        r2 = fmax(r2, sp.x[k] * sp.x[k] + sp.y[k] * sp.y[k] + sp.z[k] * sp.z[k]);
+    }
+    real rad = sqrt(r2);
+    if (!(rad <= IRID_R(0.5) * f->rad))
+        return 0;
+    irid_bz_hnet(&sp, irid_v3_add(c->w, cen), net);
+    f->off = cen;
+    f->rad = rad;
+    return 1;
 }
 
 /* The interval of the current region (unit parameter along dir) that may
  * hold a closest point: the hull of H must reach below thr, and those of
  * g_u and g_v (differences of H) must reach zero.  Returns 0 if none. */
-IRID_FN int irid_bz_clip_face(const irid_bz_dctx *c, const real *net, int nu, int nv, int dir,
-                              real *a, real *b)
+IRID_FN int irid_bz_clip_face(const irid_bz_level *l, const real *net, int nu, int nv, int dir, real *a,
+                              real *b)
 {
     real lo[IRID_BZ_HCOLS], hi[IRID_BZ_HCOLS], g[IRID_BZ_HN];
     *a = IRID_R(0);
     *b = IRID_R(1);
     irid_clip_columns(net, nu, nv, dir, lo, hi);
-    if (!irid_clip_below(lo, dir == 0 ? nu : nv, c->thr + c->slack, a, b))
+    if (!irid_clip_below(lo, dir == 0 ? nu : nv, l->thr + l->slack, a, b))
         return 0;
     /* g_u: degree (nu - 1) x nv */
     irid_bz_net_diff(net, nu, nv, 0, g);
     irid_clip_columns(g, nu - 1, nv, dir, lo, hi);
-    if (!irid_clip_band(lo, hi, dir == 0 ? nu - 1 : nv, -c->slack, c->slack, a, b))
+    if (!irid_clip_band(lo, hi, dir == 0 ? nu - 1 : nv, -l->slack, l->slack, a, b))
         return 0;
     /* g_v: degree nu x (nv - 1) */
     irid_bz_net_diff(net, nu, nv, 1, g);
     irid_clip_columns(g, nu, nv - 1, dir, lo, hi);
-    return irid_clip_band(lo, hi, dir == 0 ? nu : nv - 1, -c->slack, c->slack, a, b);
+    return irid_clip_band(lo, hi, dir == 0 ? nu : nv - 1, -l->slack, l->slack, a, b);
 }
 
 typedef struct irid_bz_face_item {
     real u0, u1, v0, v1;
+    irid_bz_sub f;
     real net[IRID_BZ_HN];
 } irid_bz_face_item;
 
-/* Critical points of h on the face, by alternate clipping (see the top). */
-IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H)
+/* Critical points of h on the face, by alternate clipping (see the top).
+ * f0 is the frame of H (the patch's own). */
+IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0)
 {
     const int nu = 2 * c->p.du, nv = 2 * c->p.dv, nh = (nu + 1) * (nv + 1);
     const real tol = IRID_R(IRID_BZ_TOL_UV);
@@ -360,22 +458,30 @@ IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H)
     real net[IRID_BZ_HN], other[IRID_BZ_HN];
     for (int k = 0; k < nh; k++)
         net[k] = H[k];
+    irid_bz_sub f = f0;
     real u0 = IRID_R(0), u1 = IRID_R(1), v0 = IRID_R(0), v1 = IRID_R(1);
     int dir = 0, stall = 0, steps = 0;
     for (;;) {
         int done = 0;
         real hmin, hmax;
         irid_clip_minmax(net, nh, &hmin, &hmax);
-        if (hmin >= c->thr + c->slack) {
+        irid_bz_level l = irid_bz_level_of(c, f);
+        int flat = irid_bz_flatness(c, &l, hmin, hmax);
+        if (flat == 2 && steps < IRID_BZ_MAX_STEPS && irid_bz_recentre(c, -1, u0, u1, v0, v1, net, &f)) {
+            steps++;
+            dir = 0;
+            stall = 0;
+            continue;
+        }
+        if (hmin >= l.thr + l.slack) {
             done = 1;
-        } else if (steps >= IRID_BZ_MAX_STEPS || (u1 - u0 <= tol && v1 - v0 <= tol) ||
-                   irid_bz_flat(c, hmin, hmax)) {
+        } else if (flat || steps >= IRID_BZ_MAX_STEPS || (u1 - u0 <= tol && v1 - v0 <= tol)) {
             irid_bz_candidate(c, IRID_R(0.5) * (u0 + u1), IRID_R(0.5) * (v0 + v1), 1, 1);
             done = 1;
         } else {
             steps++;
             real a, b;
-            if (!irid_bz_clip_face(c, net, nu, nv, dir, &a, &b)) {
+            if (!irid_bz_clip_face(&l, net, nu, nv, dir, &a, &b)) {
                 done = 1;
             } else {
                 if (a > IRID_R(0) || b < IRID_R(1)) {
@@ -427,11 +533,11 @@ IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H)
                         s->u1 = su1;
                         s->v0 = sv0;
                         s->v1 = sv1;
+                        s->f = f;
                         for (int k = 0; k < nh; k++)
                             s->net[k] = pushed[k];
                     } else {
-                        irid_bz_candidate(c, IRID_R(0.5) * (su0 + su1), IRID_R(0.5) * (sv0 + sv1),
-                                          1, 1);
+                        irid_bz_candidate(c, IRID_R(0.5) * (su0 + su1), IRID_R(0.5) * (sv0 + sv1), 1, 1);
                     }
                     if (!keep_first)
                         for (int k = 0; k < nh; k++)
@@ -449,6 +555,7 @@ IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H)
             u1 = s->u1;
             v0 = s->v0;
             v1 = s->v1;
+            f = s->f;
             for (int k = 0; k < nh; k++)
                 net[k] = s->net[k];
             dir = 0;
@@ -459,13 +566,22 @@ IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H)
 
 typedef struct irid_bz_edge_item {
     real t0, t1;
+    irid_bz_sub f;
     real e[IRID_BZ_HCOLS];
 } irid_bz_edge_item;
+
+IRID_FN void irid_bz_edge_candidate(irid_bz_dctx *c, int edge, real t)
+{
+    if (edge < 2)
+        irid_bz_candidate(c, t, edge == 0 ? IRID_R(0) : IRID_R(1), 1, 0);
+    else
+        irid_bz_candidate(c, edge == 2 ? IRID_R(0) : IRID_R(1), t, 0, 1);
+}
 
 /* Minima of h along one edge: 0 is v = 0, 1 is v = 1, 2 is u = 0, 3 is
  * u = 1.  The edge's net is the matching boundary row of H; its
  * differences are the corrected eq. 13 for the edge curve. */
-IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, int edge)
+IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0, int edge)
 {
     const int nu = 2 * c->p.du, nv = 2 * c->p.dv;
     const int n = edge < 2 ? nu : nv;
@@ -476,28 +592,32 @@ IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, int edge)
         e[i] = H[at];
     }
     irid_bz_edge_item stack[IRID_BZ_STACK];
+    irid_bz_sub f = f0;
     int top = 0, steps = 0;
     real t0 = IRID_R(0), t1 = IRID_R(1);
     for (;;) {
         int done = 0;
         real emin, emax;
         irid_clip_minmax(e, n + 1, &emin, &emax);
-        if (emin >= c->thr + c->slack) {
+        irid_bz_level l = irid_bz_level_of(c, f);
+        int flat = irid_bz_flatness(c, &l, emin, emax);
+        if (flat == 2 && steps < IRID_BZ_MAX_EDGE_STEPS &&
+            irid_bz_recentre(c, edge, t0, t1, IRID_R(0), IRID_R(1), e, &f)) {
+            steps++;
+            continue;
+        }
+        if (emin >= l.thr + l.slack) {
             done = 1;
-        } else if (steps >= IRID_BZ_MAX_EDGE_STEPS || t1 - t0 <= tol || irid_bz_flat(c, emin, emax)) {
-            real t = IRID_R(0.5) * (t0 + t1);
-            if (edge < 2)
-                irid_bz_candidate(c, t, edge == 0 ? IRID_R(0) : IRID_R(1), 1, 0);
-            else
-                irid_bz_candidate(c, edge == 2 ? IRID_R(0) : IRID_R(1), t, 0, 1);
+        } else if (flat || steps >= IRID_BZ_MAX_EDGE_STEPS || t1 - t0 <= tol) {
+            irid_bz_edge_candidate(c, edge, IRID_R(0.5) * (t0 + t1));
             done = 1;
         } else {
             steps++;
             real a = IRID_R(0), b = IRID_R(1);
             for (int i = 0; i < n; i++)
                 g[i] = e[i + 1] - e[i];
-            int ok = irid_clip_below(e, n, c->thr + c->slack, &a, &b) &&
-                     irid_clip_band(g, g, n - 1, -c->slack, c->slack, &a, &b);
+            int ok = irid_clip_below(e, n, l.thr + l.slack, &a, &b) &&
+                     irid_clip_band(g, g, n - 1, -l.slack, l.slack, &a, &b);
             if (!ok) {
                 done = 1;
             } else {
@@ -517,14 +637,11 @@ IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, int edge)
                         irid_bz_edge_item *s = &stack[top++];
                         s->t0 = tm;
                         s->t1 = t1;
+                        s->f = f;
                         for (int i = 0; i <= n; i++)
                             s->e[i] = other[i];
                     } else {
-                        real t = IRID_R(0.5) * (tm + t1);
-                        if (edge < 2)
-                            irid_bz_candidate(c, t, edge == 0 ? IRID_R(0) : IRID_R(1), 1, 0);
-                        else
-                            irid_bz_candidate(c, edge == 2 ? IRID_R(0) : IRID_R(1), t, 0, 1);
+                        irid_bz_edge_candidate(c, edge, IRID_R(0.5) * (tm + t1));
                     }
                     t1 = tm;
                 }
@@ -536,6 +653,7 @@ IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, int edge)
             irid_bz_edge_item *s = &stack[--top];
             t0 = s->t0;
             t1 = s->t1;
+            f = s->f;
             for (int i = 0; i <= n; i++)
                 e[i] = s->e[i];
         }
@@ -555,27 +673,13 @@ IRID_FN void irid_bz_corners(irid_bz_dctx *c)
     }
 }
 
-/* Method 0: corners, face, edges. */
-IRID_FN void irid_bz_solve_clip(irid_bz_dctx *c)
-{
-    real H[IRID_BZ_HN];
-    irid_bz_corners(c);
-    irid_bz_hnet(c, H);
-    real hmin, hmax;
-    const int nh = (2 * c->p.du + 1) * (2 * c->p.dv + 1);
-    irid_clip_minmax(H, nh, &hmin, &hmax);
-    if (hmin >= c->thr + c->slack)
-        return; /* the whole patch is farther than the best so far */
-    irid_bz_face_search(c, H);
-    for (int e = 0; e < 4; e++)
-        irid_bz_edge_search(c, H, e);
-}
-
-/* Method 1: Newton from the nearest control point's parameters. */
-IRID_FN void irid_bz_solve_seeded(irid_bz_dctx *c)
+/* A quick candidate: Newton from the parameters of the control point
+ * nearest to Q.  It usually lands in the winning basin, and the bound it
+ * sets lets the clipping drop most other sub-regions (and patches) at
+ * once. */
+IRID_FN void irid_bz_seed(irid_bz_dctx *c, int iters)
 {
     const int du = c->p.du, dv = c->p.dv;
-    irid_bz_corners(c);
     int best = 0;
     irid_v3 bs = irid_v3_make(c->p.x[0], c->p.y[0], c->p.z[0]);
     for (int a = 1; a < (du + 1) * (dv + 1); a++) {
@@ -586,8 +690,36 @@ IRID_FN void irid_bz_solve_seeded(irid_bz_dctx *c)
         }
     }
     real u = (real)(best / (dv + 1)) / (real)du, v = (real)(best % (dv + 1)) / (real)dv;
-    irid_v3 s = irid_bz_polish(c, &u, &v, 1, 1, IRID_BZ_SEED_ITERS);
+    irid_v3 s = irid_bz_polish(c, &u, &v, 1, 1, iters);
     irid_bz_offer(c, u, v, s);
+}
+
+/* Method 0: corners, face, edges. */
+IRID_FN void irid_bz_solve_clip(irid_bz_dctx *c, real rad)
+{
+    real H[IRID_BZ_HN];
+    irid_bz_sub f0;
+    f0.off = irid_v3_make(IRID_R(0), IRID_R(0), IRID_R(0));
+    f0.rad = rad;
+    irid_bz_corners(c);
+    irid_bz_seed(c, IRID_BZ_NEWTON);
+    irid_bz_hnet(&c->p, c->w, H);
+    real hmin, hmax;
+    const int nh = (2 * c->p.du + 1) * (2 * c->p.dv + 1);
+    irid_clip_minmax(H, nh, &hmin, &hmax);
+    irid_bz_level l = irid_bz_level_of(c, f0);
+    if (hmin >= l.thr + l.slack)
+        return; /* the whole patch is farther than the best so far */
+    irid_bz_face_search(c, H, f0);
+    for (int e = 0; e < 4; e++)
+        irid_bz_edge_search(c, H, f0, e);
+}
+
+/* Method 1: Newton from the nearest control point's parameters only. */
+IRID_FN void irid_bz_solve_seeded(irid_bz_dctx *c)
+{
+    irid_bz_corners(c);
+    irid_bz_seed(c, IRID_BZ_SEED_ITERS);
 }
 
 /* Bernstein values only. */
@@ -644,17 +776,12 @@ IRID_FN void irid_bz_try_patch(const irid_patchset *s, int p, irid_bz_best *best
     c.has = best->patch >= 0;
     c.bs = irid_v3_add(irid_v3_sub(best->c, cp), best->s);
     c.br = best->r;
-    c.thr = c.has ? irid_bz_hhat(&c, c.bs) : IRID_REAL_MAX;
     c.found = 0;
     c.bu = c.bv = IRID_R(0);
     irid_bz_load(s, p, cp, &c.p);
     real r2 = IRID_R(0);
     for (int a = 0; a < (c.p.du + 1) * (c.p.dv + 1); a++)
         r2 = fmax(r2, c.p.x[a] * c.p.x[a] + c.p.y[a] * c.p.y[a] + c.p.z[a] * c.p.z[a]);
-    real r = sqrt(r2);
-    real scale = r * (r + IRID_R(2) * irid_v3_len(c.w)) + IRID_R(1e-30);
-    c.slack = IRID_R(IRID_BZ_SLACK_ULPS) * IRID_REAL_EPS * scale;
-    c.noise = IRID_R(IRID_BZ_NOISE_ULPS) * IRID_REAL_EPS * scale;
     irid_v3 ext = irid_v3_make((real)box[3] - (real)box[0], (real)box[4] - (real)box[1],
                                (real)box[5] - (real)box[2]);
     c.told = IRID_R(IRID_BZ_TOL_D) * irid_v3_len(ext);
@@ -663,7 +790,7 @@ IRID_FN void irid_bz_try_patch(const irid_patchset *s, int p, irid_bz_best *best
 #elif IRID_BZ_METHOD == 2
     irid_bz_solve_sampled(&c);
 #else
-    irid_bz_solve_clip(&c);
+    irid_bz_solve_clip(&c, sqrt(r2));
 #endif
     if (c.found) {
         best->patch = p;
@@ -714,11 +841,15 @@ IRID_FN irid_bz_dist irid_bz_finish(const irid_patchset *s, const irid_bz_best *
     c.bu = b->u;
     c.bv = b->v;
     c.found = 0;
-    c.thr = c.slack = c.noise = c.told = IRID_R(0);
+    c.told = IRID_R(0);
     if (IRID_BZ_FINAL_NEWTON > 0) {
+        /* Taken as it comes: the polish only keeps steps that approach Q or
+         * (for Newton on a convex h) shrink the gradient, where comparing
+         * the two distances would be below their rounding. */
         real u = b->u, v = b->v;
-        irid_v3 sp = irid_bz_polish(&c, &u, &v, 1, 1, IRID_BZ_FINAL_NEWTON);
-        irid_bz_offer(&c, u, v, sp);
+        irid_bz_polish(&c, &u, &v, 1, 1, IRID_BZ_FINAL_NEWTON);
+        c.bu = u;
+        c.bv = v;
     }
     r.u = c.bu;
     r.v = c.bv;

@@ -276,13 +276,30 @@ IRID_FN irid_bz_frame irid_bz_frame_make(irid_v3 d)
     return f;
 }
 
-/* Intersect patch p; tbest (in t units) shrinks on a nearer hit. */
-IRID_FN int irid_bz_ray_patch(const irid_patchset *s, int p, irid_v3 o, const irid_bz_frame *f,
-                              real tmin, real *tbest, real *pu, real *pv)
+/* o + t d, compensated: the rounding error of each product t d_i is
+ * recovered exactly by fma and added after the sum, which itself is exact
+ * when o_i and t d_i nearly cancel (Sterbenz).  A ray from far away thus
+ * keeps its position near the patch to the rounding of the result rather
+ * than of |o|. */
+IRID_FN irid_v3 irid_bz_ray_at(irid_v3 o, irid_v3 d, real t)
+{
+    real px = t * d.x, py = t * d.y, pz = t * d.z;
+    real ex = fma(t, d.x, -px), ey = fma(t, d.y, -py), ez = fma(t, d.z, -pz);
+    return irid_v3_make((o.x + px) + ex, (o.y + py) + ey, (o.z + pz) + ez);
+}
+
+/* Intersect patch p; tbest (in t units) shrinks on a nearer hit.  te is
+ * where the ray enters the patch's box: the frame's origin is moved there,
+ * so that the ray coordinates of the control points are small and their
+ * rounding does not grow with the distance of the ray's own origin. */
+IRID_FN int irid_bz_ray_patch(const irid_patchset *s, int p, irid_v3 o, irid_v3 d, const irid_bz_frame *f,
+                              real tmin, real te, real *tbest, real *pu, real *pv)
 {
     irid_bz_rctx c;
     irid_bz_patch rel;
-    irid_bz_load(s, p, o, &rel);
+    te = fmax(te, IRID_R(0));
+    irid_v3 o2 = irid_bz_ray_at(o, d, te);
+    irid_bz_load(s, p, o2, &rel);
     c.p.du = rel.du;
     c.p.dv = rel.dv;
     const int np = (rel.du + 1) * (rel.dv + 1);
@@ -299,14 +316,14 @@ IRID_FN int irid_bz_ray_patch(const irid_patchset *s, int p, irid_v3 o, const ir
                                (real)box[5] - (real)box[2]);
     c.sigma = IRID_R(IRID_BZ_RAY_SLACK_ULPS) * IRID_REAL_EPS * sqrt(r2) + IRID_R(1e-30);
     c.eps_hit = fmax(IRID_R(IRID_BZ_RAY_EPS) * irid_v3_len(ext), c.sigma);
-    c.tlo = tmin * f->len;
-    c.thi = *tbest >= IRID_REAL_MAX ? IRID_REAL_MAX : *tbest * f->len;
+    c.tlo = (tmin - te) * f->len;
+    c.thi = *tbest >= IRID_REAL_MAX ? IRID_REAL_MAX : (*tbest - te) * f->len;
     c.found = 0;
     c.bc = c.bu = c.bv = IRID_R(0);
     irid_bz_ray_search(&c);
     if (!c.found)
         return 0;
-    *tbest = c.bc / f->len;
+    *tbest = te + c.bc / f->len;
     *pu = c.bu;
     *pv = c.bv;
     return 1;
@@ -334,12 +351,12 @@ IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b,
         int p;
         while ((p = irid_bvh_ray_next(&it, b, &ray, tmin, tbest)) >= 0)
             if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, tbest, &te) &&
-                irid_bz_ray_patch(s, p, o, &f, tmin, &tbest, &u, &v))
+                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, &tbest, &u, &v))
                 h.patch = p;
     } else {
         for (int p = 0; p < s->count; p++)
             if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, tbest, &te) &&
-                irid_bz_ray_patch(s, p, o, &f, tmin, &tbest, &u, &v))
+                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, &tbest, &u, &v))
                 h.patch = p;
     }
     if (h.patch < 0)

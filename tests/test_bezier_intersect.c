@@ -7,11 +7,15 @@
  * points; random lines; grazing rays 1e-3 of the diagonal off a tangent;
  * exact tangents; rays through patch edges, corners and collapsed apexes;
  * rays that start on the surface (tmin = 1e-4 of the diagonal skips the
- * start point).
+ * start point); rays from 1000 diagonals away.
  *
  * tol = 1e-5 of the model's bounding-box diagonal:
- *   - a kernel hit has t > tmin, (u, v) in [0, 1]^2, S(u, v) (in double)
- *     within tol of o + t d, and a unit normal;
+ *   - a kernel hit has t > tmin, (u, v) in [0, 1]^2 and a unit normal;
+ *     S(u, v) in double lies within tol of the ray, and the kernel's float
+ *     t is within tol plus 2 float spacings of the projection of S(u, v)
+ *     on the ray, which is the t compared below (a float t 1000 diagonals
+ *     away cannot hold 1e-5 of the diagonal; irid intersect prints this
+ *     projection too);
  *   - kernel and reference agree: both miss, or both hit with t within
  *     tol.  Where they do not, the ray must be within tol of a silhouette:
  *     either the reference, rerun on rays moved by 1.5 tol in eight
@@ -43,8 +47,8 @@ static double unit(void)
 }
 static double sym(void) { return 2.0 * unit() - 1.0; }
 
-enum { SET_AIMED, SET_RANDOM, SET_GRAZING, SET_TANGENT, SET_EDGES, SET_APEX, SET_START, NSETS };
-static const char *const set_names[NSETS] = {"aimed", "random", "grazing", "tangent", "edges", "apex", "start"};
+enum { SET_AIMED, SET_RANDOM, SET_GRAZING, SET_TANGENT, SET_EDGES, SET_APEX, SET_START, SET_FAR, NSETS };
+static const char *const set_names[NSETS] = {"aimed", "random", "grazing", "tangent", "edges", "apex", "start", "far"};
 
 typedef struct rays {
     float *r; /* 6 per ray, float: both implementations see the same rays */
@@ -184,6 +188,17 @@ static void make_rays(const irid_patch_model *m, rays *R, const double *apex, in
             }
             add_ray(R, SET_APEX, o, d);
         }
+    for (int k = 0; k < 20; k++) { /* from 1000 diagonals away */
+        int p = (int)(unit() * m->count) % m->count;
+        frame(m, p, unit(), unit(), s, n, t);
+        double dir[3] = {sym(), sym(), sym()};
+        norm3(dir);
+        for (int i = 0; i < 3; i++) {
+            o[i] = s[i] + 1000 * diag * dir[i];
+            d[i] = -dir[i];
+        }
+        add_ray(R, SET_FAR, o, d);
+    }
     for (int k = 0; k < 40; k++) { /* starting on the surface */
         int p = (int)(unit() * m->count) % m->count;
         frame(m, p, unit(), unit(), s, n, t);
@@ -308,20 +323,28 @@ static void check_model(irid_cl *cl, const char *label, const irid_patch_model *
         cnt[set]++;
         result ref;
         ref_hit(m, r, 0, 0, 0, tmin, &ref);
-        const result *g = &kb[k];
+        result gg = kb[k];
+        const result *g = &gg;
         hits[set] += g->patch >= 0;
         if (g->patch >= 0) {
             int ok = g->patch < m->count && g->t > tmin && g->u >= 0 && g->u <= 1 && g->v >= 0 && g->v <= 1;
             double s[3];
             irid_ref_eval(m, ok ? g->patch : 0, g->u, g->v, s, NULL, NULL);
-            double e = 0;
+            double tp = 0, e = 0, dd = 0;
             for (int i = 0; i < 3; i++) {
-                double x = s[i] - ((double)r[i] + g->t * (double)r[3 + i]);
+                tp += (s[i] - (double)r[i]) * (double)r[3 + i];
+                dd += (double)r[3 + i] * (double)r[3 + i];
+            }
+            tp /= dd; /* the float direction is unit only to rounding */
+            for (int i = 0; i < 3; i++) {
+                double x = s[i] - ((double)r[i] + tp * (double)r[3 + i]);
                 e += x * x;
             }
-            if ((!ok || sqrt(e) > tol) && bad_pt++ < 4)
-                CHECK(0, "%s ray %d (%s): hit t %.9g patch %d uv %g %g is %.3g from the ray", label, k, set_names[set],
-                      g->t, g->patch, g->u, g->v, sqrt(e));
+            double ulp = (double)nextafterf((float)tp, INFINITY) - (double)(float)tp;
+            if ((!ok || sqrt(e) > tol || fabs(g->t - tp) > tol + 2 * ulp) && bad_pt++ < 4)
+                CHECK(0, "%s ray %d (%s): hit t %.9g patch %d uv %g %g: S(u, v) is %.3g from the ray at t %.9g", label,
+                      k, set_names[set], g->t, g->patch, g->u, g->v, sqrt(e), tp);
+            gg.t = tp;
         }
         if (!same(g, &ref, tol)) {
             /* the nearer of the two answers, if only one hit or they differ */
@@ -335,16 +358,26 @@ static void check_model(irid_cl *cl, const char *label, const irid_patch_model *
                       ref.t, ref.patch, ref.u, ref.v);
             }
         }
-        if (!same(g, &kf[k], tol) && !near_silhouette(m, r, tmin, tol, g, &kf[k]) && bad_bvh++ < 4)
+        result fb = kf[k];
+        if (fb.patch >= 0) { /* the same projection for the brute-force hit */
+            double s[3], tp = 0, dd = 0;
+            irid_ref_eval(m, fb.patch, fb.u, fb.v, s, NULL, NULL);
+            for (int i = 0; i < 3; i++) {
+                tp += (s[i] - (double)r[i]) * (double)r[3 + i];
+                dd += (double)r[3 + i] * (double)r[3 + i];
+            }
+            fb.t = tp / dd;
+        }
+        if (!same(g, &fb, tol) && !near_silhouette(m, r, tmin, tol, g, &fb) && bad_bvh++ < 4)
             CHECK(0, "%s ray %d (%s): BVH t %.9g patch %d, brute force t %.9g patch %d", label, k, set_names[set], g->t,
-                  g->patch, kf[k].t, kf[k].patch);
+                  g->patch, fb.t, fb.patch);
     }
     CHECK(bad == 0, "%s: %d of %d rays disagree with the reference away from silhouettes", label, bad, R.n);
     CHECK(bad_pt == 0, "%s: %d hits off the ray", label, bad_pt);
     CHECK(bad_bvh == 0, "%s: %d BVH results differ from brute force", label, bad_bvh);
     int amb_other = 0, n_other = 0;
     for (int s = 0; s < NSETS; s++)
-        if (s != SET_TANGENT && s != SET_EDGES && s != SET_APEX) {
+        if (s != SET_TANGENT && s != SET_EDGES && s != SET_APEX) { /* aimed, random, grazing, start, far */
             amb_other += amb[s];
             n_other += cnt[s];
         }

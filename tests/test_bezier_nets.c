@@ -14,7 +14,8 @@
  *     sampled densely;
  *   - the BVH (host/bvh.c) passes its structural check, honours the depth
  *     cap and the margin, and the kernels' traversal (kernels/bvh.h) hands
- *     out every patch whose box is within the bound, once.
+ *     out every patch whose box is within the bound, once, and finds the
+ *     first entry of a ray into a leaf box.
  * Tolerances: 1e-12 relative for algebraic identities in double. */
 #define IRID_BZ_GENERAL 7
 #include <math.h>
@@ -147,7 +148,7 @@ static void test_distance_nets(void)
         }
         c.w = irid_v3_make(Cc[0] - Q[0], Cc[1] - Q[1], Cc[2] - Q[2]);
         double H[IRID_BZ_HN];
-        irid_bz_hnet(&c, H);
+        irid_bz_hnet(&c.p, c.w, H);
         double scale = 0;
         for (int k = 0; k < (2 * N + 1) * (2 * M + 1); k++)
             scale = fmax(scale, fabs(H[k]));
@@ -317,8 +318,17 @@ static void test_bvh(void)
             double te;
             bad += irid_box_ray(pb.pbox + 6 * k, &ray, 0, tb, &te) && !seen[k];
         }
+        /* the first entry into any leaf box, against every leaf */
+        double want = INFINITY, got;
+        for (int n = 0; n < bv.nodes; n++) {
+            double te;
+            if (bv.link[2 * n + 1] > 0 && irid_box_ray(bv.box + 6 * n, &ray, 0, tb, &te))
+                want = fmin(want, te);
+        }
+        int hit = irid_bvh_ray_enter(&b, &ray, 0, tb, &got);
+        bad += hit != (want < INFINITY) || (hit && got != want);
     }
-    CHECK(bad == 0, "point and ray traversal hand out every patch within the bound once (%d bad)", bad);
+    CHECK(bad == 0, "point and ray traversal hand out every patch within the bound once, ray entry is the first (%d bad)", bad);
     free(seen);
     irid_bvh_free(&bv);
     /* margin: every node box grows by at least the margin */
