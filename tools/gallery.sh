@@ -25,7 +25,7 @@ done <<EOF_SCENES
 plates-uniform 400 225 16
 plates-fluctuated 400 225 16
 seashell 360 270 16
-beetle 360 270 8
+beetle 240 180 4
 EOF_SCENES
 cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)
 {

@@ -12,11 +12,13 @@ with a fixed format, so the output does not depend on the platform).
                 in two rings, then the rim); the umbo is a collapsed edge
   beetle_elytra.bpt, beetle_body.bpt
                 a Chrysochroa fulgidissima-like buprestid (paper 4.4), 176
-                bicubic patches in all: two elytra of 8 x 6 patches (96, the
-                marched, shape-modulated part), and a pronotum (32), a head
-                (16), six legs (24) and two antennae (8)
-Every patch interpolates its parametric surface at the 4 x 4 points
-u, v in {0, 1/3, 2/3, 1}, so neighbouring patches share their edges exactly.
+                patches in all: two elytra of 24 strips each (48, degree 5 x 3:
+                each strip runs the whole length, so the patch parameter u is
+                the elytron's and eq. 23's band is one stripe; the marched,
+                shape-modulated part), and bicubic pronotum (64), head (32),
+                six legs (24) and two antennae (8)
+Every patch interpolates its parametric surface at evenly spaced points
+(4 x 4 for bicubic patches), so neighbouring patches share their edges.
 """
 import math
 import os
@@ -64,55 +66,56 @@ def plate():
 
 # --- interpolating bicubic patches -------------------------------------------
 
-def _bern3(t):
+def _bern(n, t):
     s = 1.0 - t
-    return [s * s * s, 3 * t * s * s, 3 * t * t * s, t * t * t]
+    return [math.comb(n, k) * t ** k * s ** (n - k) for k in range(n + 1)]
 
 
-def _inverse4(m):
-    """Gauss-Jordan inverse of a 4 x 4 matrix (exact enough in double)."""
-    a = [row[:] + [1.0 if i == j else 0.0 for j in range(4)] for i, row in enumerate(m)]
-    for c in range(4):
-        p = max(range(c, 4), key=lambda r: abs(a[r][c]))
+def _inverse(m):
+    """Gauss-Jordan inverse of a small square matrix (exact enough in double)."""
+    n = len(m)
+    a = [row[:] + [1.0 if i == j else 0.0 for j in range(n)] for i, row in enumerate(m)]
+    for c in range(n):
+        p = max(range(c, n), key=lambda r: abs(a[r][c]))
         a[c], a[p] = a[p], a[c]
         d = a[c][c]
         a[c] = [x / d for x in a[c]]
-        for r in range(4):
+        for r in range(n):
             if r != c:
                 f = a[r][c]
                 a[r] = [x - f * y for x, y in zip(a[r], a[c])]
-    return [row[4:] for row in a]
+    return [row[n:] for row in a]
 
 
-_T = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
-_MINV = _inverse4([_bern3(t) for t in _T])
+def _minv(n):
+    return _inverse([_bern(n, i / n) for i in range(n + 1)])
 
 
-def interp_patch(f, u0, u1, v0, v1):
-    """The bicubic patch through f at the 4 x 4 points of [u0,u1] x [v0,v1]."""
-    q = [[f(u0 + (u1 - u0) * a, v0 + (v1 - v0) * b) for b in _T] for a in _T]
-    # control points P = Minv Q Minv^T, per coordinate
-    rows = [[None] * 4 for _ in range(4)]
-    for i in range(4):
-        for j in range(4):
+def interp_patch(f, u0, u1, v0, v1, du=3, dv=3):
+    """The degree du x dv patch through f at the (du+1) x (dv+1) evenly spaced
+    points of [u0,u1] x [v0,v1]."""
+    mu, mv = _minv(du), _minv(dv)
+    q = [[f(u0 + (u1 - u0) * a / du, v0 + (v1 - v0) * b / dv) for b in range(dv + 1)]
+         for a in range(du + 1)]
+    # control points P = Mu^-1 Q Mv^-T, per coordinate
+    rows = [[None] * (dv + 1) for _ in range(du + 1)]
+    for i in range(du + 1):
+        for j in range(dv + 1):
             p = [0.0, 0.0, 0.0]
-            for k in range(4):
-                for l in range(4):
-                    w = _MINV[i][k] * _MINV[j][l]
+            for k in range(du + 1):
+                for l in range(dv + 1):
+                    w = mu[i][k] * mv[j][l]
                     for c in range(3):
                         p[c] += w * q[k][l][c]
             rows[i][j] = tuple(p)
-    return (3, 3, rows)
+    return (du, dv, rows)
 
 
-def grid(f, nu, nv, u_range=(0.0, 1.0), v_range=(0.0, 1.0)):
-    ua, ub = u_range
-    va, vb = v_range
+def grid(f, nu, nv, du=3, dv=3):
     out = []
     for i in range(nu):
         for j in range(nv):
-            out.append(interp_patch(f, ua + (ub - ua) * i / nu, ua + (ub - ua) * (i + 1) / nu,
-                                    va + (vb - va) * j / nv, va + (vb - va) * (j + 1) / nv))
+            out.append(interp_patch(f, i / nu, (i + 1) / nu, j / nv, (j + 1) / nv, du, dv))
     return out
 
 
@@ -162,7 +165,9 @@ def elytron(side):
         x = side * half_w * math.sin(ang)
         z = 0.42 * math.sqrt(max(0.0, 1 - u ** 2.4)) * math.cos(ang) + 0.02
         return (x, y, z)
-    return grid(f, 8, 6)
+    # one patch along the whole length (degree 5), so that a patch's u is the
+    # elytron's: eq. 23's band is one stripe across it; 24 strips across
+    return grid(f, 1, 24, du=5, dv=3)
 
 
 def dome(cx, cy, cz, ax, ay, az, nu, nv, lat_max=0.5):
@@ -202,8 +207,8 @@ def tube(p0, p1, p2, radius, n_around=4):
 def beetle():
     elytra = elytron(-1) + elytron(+1)
     body = []
-    body += dome(0.0, 0.85, 0.0, 0.58, 0.36, 0.36, 4, 8, lat_max=0.3)     # pronotum, 32
-    body += dome(0.0, 1.38, -0.02, 0.33, 0.2, 0.22, 4, 4, lat_max=0.2)    # head, 16
+    body += dome(0.0, 0.85, 0.0, 0.58, 0.36, 0.36, 8, 8, lat_max=0.3)     # pronotum, 64
+    body += dome(0.0, 1.38, -0.02, 0.33, 0.2, 0.22, 4, 8, lat_max=0.2)    # head, 32
     for side in (-1, 1):                                                   # legs, 24
         for k, y in enumerate((0.8, 0.2, -0.5)):
             hip = (side * 0.35, y, -0.12)
