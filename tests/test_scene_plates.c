@@ -18,6 +18,7 @@
 
 #include "film_eval.h"
 #include "harness.h"
+#include "render_predict.h"
 #include "render_scene.h"
 #include "spectrum.h"
 
@@ -29,40 +30,6 @@ typedef struct pix {
     double cos_i;
     double refl[3];
 } pix;
-
-static void camera_rays(const irid_scene *sc, float *rays)
-{
-    const irid_scene_camera *c = &sc->camera;
-    double f[3], r[3], u[3];
-    for (int i = 0; i < 3; i++)
-        f[i] = c->at[i] - c->from[i];
-    double l = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-    for (int i = 0; i < 3; i++)
-        f[i] /= l;
-    r[0] = f[1] * c->up[2] - f[2] * c->up[1];
-    r[1] = f[2] * c->up[0] - f[0] * c->up[2];
-    r[2] = f[0] * c->up[1] - f[1] * c->up[0];
-    l = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-    for (int i = 0; i < 3; i++)
-        r[i] /= l;
-    u[0] = r[1] * f[2] - r[2] * f[1];
-    u[1] = r[2] * f[0] - r[0] * f[2];
-    u[2] = r[0] * f[1] - r[1] * f[0];
-    double th = tan(c->fov_deg * 3.14159265358979323846 / 360.0), as = (double)W / H;
-    for (int y = 0; y < H; y++)
-        for (int x = 0; x < W; x++) {
-            float *ry = rays + 6 * (y * W + x);
-            double a = (2.0 * (x + 0.5) / W - 1.0) * th * as, b = (1.0 - 2.0 * (y + 0.5) / H) * th;
-            double d[3];
-            for (int i = 0; i < 3; i++)
-                d[i] = f[i] + a * r[i] + b * u[i];
-            l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-            for (int i = 0; i < 3; i++) {
-                ry[i] = (float)c->from[i];
-                ry[3 + i] = (float)(d[i] / l);
-            }
-        }
-}
 
 /* render a scene at W x H and probe what every pixel centre sees */
 static int render(irid_cl *cl, const char *path, float *xyz, pix *px)
@@ -80,7 +47,7 @@ static int render(irid_cl *cl, const char *path, float *xyz, pix *px)
     if (rc == 0)
         rc = irid_render_run(cl, &job, xyz, &st, &err);
     float *rays = malloc(sizeof(float) * 6 * W * H), *out = malloc(sizeof(float) * 8 * W * H);
-    camera_rays(&sc, rays);
+    rp_camera_rays(&sc, W, H, rays);
     if (rc == 0)
         rc = irid_render_probe(cl, &job, rays, W * H, out, &err);
     CHECK(rc == 0, "%s renders: %s", path, rc ? err.msg : "");
@@ -102,33 +69,6 @@ static int render(irid_cl *cl, const char *path, float *xyz, pix *px)
     irid_render_job_free(&job);
     irid_scene_free(&sc);
     return rc;
-}
-
-/* predicted XYZ: R(theta) of the stack times the sky (D65 zenith, constant
- * 0.15 horizon, blended by the mirrored direction's height), normalised as
- * the renderer normalises */
-static void predict(const irid_stack *st, double cos_i, const double refl[3], double xyz[3])
-{
-    static double lam[401];
-    double out[4 * 401];
-    for (int i = 0; i < 401; i++)
-        lam[i] = 380 + i;
-    irid_err err;
-    irid_film_reference(st, acos(fmin(1.0, cos_i)), lam, 401, out, &err);
-    double t = fmax(refl[1] / sqrt(refl[0] * refl[0] + refl[1] * refl[1] + refl[2] * refl[2]), 0.0);
-    double ysum = 0;
-    xyz[0] = xyz[1] = xyz[2] = 0;
-    for (int i = 0; i < 401; i++) {
-        double c[3], d65 = irid_d65(lam[i]) / 100.0;
-        irid_cmf(lam[i], c);
-        double sky = 0.15 + t * (d65 - 0.15);
-        double L = 0.5 * (out[4 * i] + out[4 * i + 1]) * sky;
-        for (int k = 0; k < 3; k++)
-            xyz[k] += L * c[k];
-        ysum += d65 * c[1];
-    }
-    for (int k = 0; k < 3; k++)
-        xyz[k] /= ysum;
 }
 
 static double hue_spread(const float *xyz, const pix *px, int obj)
@@ -195,7 +135,8 @@ int main(void)
             if (edge)
                 continue;
             double want[3], got[3] = {xu[3 * i], xu[3 * i + 1], xu[3 * i + 2]};
-            predict(st, pu[i].cos_i, pu[i].refl, want);
+            static const double yup[3] = {0, 1, 0};
+            rp_mirror_colour(st, pu[i].cos_i, pu[i].refl, yup, want);
             double e = irid_ciede2000_xyz(got, want, white);
             worst = fmax(worst, e);
             over2 += e >= 2;
