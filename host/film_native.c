@@ -66,8 +66,9 @@ void irid_film_native_eval(int nmedia, const float *media, float n0, int lossles
                     cplx e = irid_film_phase_parts(ph[3 * b], ph[3 * b + 1], ph[3 * b + 2], lam[i],
                                                    inv_lam, 1);
                     cplx e2 = cplx_mul(e, e);
-                    irid_film_step1(f[b - 1].rs, f[b - 1].ts, e, e2, &ns, &ds, &ts);
-                    irid_film_step1(f[b - 1].rp, f[b - 1].tp, e, e2, &np, &dp, &tp);
+                    int rn = (b % IRID_FILM_RENORM) == 0;
+                    irid_film_step1(f[b - 1].rs, f[b - 1].ts, e, e2, &ns, &ds, &ts, rn);
+                    irid_film_step1(f[b - 1].rp, f[b - 1].tp, e, e2, &np, &dp, &tp, rn);
                 }
                 st.ns = ns;
                 st.ds = ds;

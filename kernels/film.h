@@ -57,6 +57,11 @@
 #ifndef IRID_FILM_TRANSMIT
 #define IRID_FILM_TRANSMIT 1
 #endif
+/* rescale the projective pair every this many boundaries (see
+ * irid_film_step1) */
+#ifndef IRID_FILM_RENORM
+#define IRID_FILM_RENORM 4
+#endif
 
 typedef struct irid_fresnel {
     cplx rs, ts, rp, tp; /* tp is t'_p of the header comment */
@@ -199,16 +204,25 @@ IRID_FN irid_fresnel irid_film_fresnel(cplx n2a, cplx qa, cplx n2b, cplx qb)
  * that loses 11 bits in float; as a pair the result stays accurate to a few
  * ulps in the projective sense, and R = |N|^2 / |D|^2 is formed once at the
  * top.  Any positive s works (it cancels in N / D and T / D), so it need not
- * be exact. */
-IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx e2, cplx *n, cplx *d, cplx *tau)
+ * be exact, nor be applied at every step: one step grows the pair by at most
+ * (1 + |r|)(1 + |E|) <= 4, and shrinks it much only where |gamma| is already
+ * large (by about 1/|gamma|), so rescaling every IRID_FILM_RENORM = 4 steps
+ * keeps it far from float overflow and underflow. */
+IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx e2, cplx *n, cplx *d, cplx *tau,
+                             int renorm)
 {
     cplx ne = cplx_mul(*n, e2);
     cplx n1 = cplx_add(cplx_mul(r, *d), ne);
     cplx d1 = cplx_add(*d, cplx_mul(r, ne));
-    rvec m = fmax(fmax(fabs(n1.re), fabs(n1.im)), fmax(fabs(d1.re), fabs(d1.im)));
-    rvec sc = IRID_RECIP(fmax(m, RV(1e-30)));
-    *n = cplx_scale(n1, sc);
-    *d = cplx_scale(d1, sc);
+    rvec sc = RV(1);
+    if (renorm) {
+        rvec m = fmax(fmax(fabs(n1.re), fabs(n1.im)), fmax(fabs(d1.re), fabs(d1.im)));
+        sc = IRID_RECIP(fmax(m, RV(1e-30)));
+        n1 = cplx_scale(n1, sc);
+        d1 = cplx_scale(d1, sc);
+    }
+    *n = n1;
+    *d = d1;
 #if IRID_FILM_TRANSMIT
     *tau = cplx_scale(cplx_mul(*tau, cplx_mul(t, e)), sc);
 #else
@@ -220,15 +234,21 @@ IRID_FN void irid_film_step1(cplx r, cplx t, cplx e, cplx e2, cplx *n, cplx *d, 
 
 /* The same step when r and t are real (a boundary between two lossless
  * propagating media, the common case): a third of the multiplications. */
-IRID_FN void irid_film_step1_real(rvec r, rvec t, cplx e, cplx e2, cplx *n, cplx *d, cplx *tau)
+IRID_FN void irid_film_step1_real(rvec r, rvec t, cplx e, cplx e2, cplx *n, cplx *d, cplx *tau,
+                                  int renorm)
 {
     cplx ne = cplx_mul(*n, e2);
     cplx n1 = cplx_add(cplx_scale(*d, r), ne);
     cplx d1 = cplx_add(*d, cplx_scale(ne, r));
-    rvec m = fmax(fmax(fabs(n1.re), fabs(n1.im)), fmax(fabs(d1.re), fabs(d1.im)));
-    rvec sc = IRID_RECIP(fmax(m, RV(1e-30)));
-    *n = cplx_scale(n1, sc);
-    *d = cplx_scale(d1, sc);
+    rvec sc = RV(1);
+    if (renorm) {
+        rvec m = fmax(fmax(fabs(n1.re), fabs(n1.im)), fmax(fabs(d1.re), fabs(d1.im)));
+        sc = IRID_RECIP(fmax(m, RV(1e-30)));
+        n1 = cplx_scale(n1, sc);
+        d1 = cplx_scale(d1, sc);
+    }
+    *n = n1;
+    *d = d1;
 #if IRID_FILM_TRANSMIT
     *tau = cplx_scale(cplx_mul(*tau, e), t * sc);
 #else
@@ -250,8 +270,9 @@ IRID_FN void irid_film_step(irid_film_state *st, irid_fresnel f, cplx e, int fir
         st->tp = f.tp;
     } else {
         cplx e2 = cplx_mul(e, e);
-        irid_film_step1(f.rs, f.ts, e, e2, &st->ns, &st->ds, &st->ts);
-        irid_film_step1(f.rp, f.tp, e, e2, &st->np, &st->dp, &st->tp);
+        int rn = (st->nboundaries % IRID_FILM_RENORM) == 0;
+        irid_film_step1(f.rs, f.ts, e, e2, &st->ns, &st->ds, &st->ts, rn);
+        irid_film_step1(f.rp, f.tp, e, e2, &st->np, &st->dp, &st->tp, rn);
     }
     st->nboundaries++;
 }
@@ -260,8 +281,9 @@ IRID_FN void irid_film_step(irid_film_state *st, irid_fresnel f, cplx e, int fir
 IRID_FN void irid_film_step_real(irid_film_state *st, rvec rs, rvec ts, rvec rp, rvec tp, cplx e)
 {
     cplx e2 = cplx_mul(e, e);
-    irid_film_step1_real(rs, ts, e, e2, &st->ns, &st->ds, &st->ts);
-    irid_film_step1_real(rp, tp, e, e2, &st->np, &st->dp, &st->tp);
+    int rn = (st->nboundaries % IRID_FILM_RENORM) == 0;
+    irid_film_step1_real(rs, ts, e, e2, &st->ns, &st->ds, &st->ts, rn);
+    irid_film_step1_real(rp, tp, e, e2, &st->np, &st->dp, &st->tp, rn);
     st->nboundaries++;
 }
 
