@@ -18,5 +18,6 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv);    /* cmd_rende
 /* Benchmarks behind `irid bench NAME`, each printing one key=value line. */
 int irid_bench_film(const irid_cli *cli, int argc, char **argv);     /* bench_film.c */
 int irid_bench_distance(const irid_cli *cli, int argc, char **argv); /* bench_distance.c */
+int irid_bench_render(const irid_cli *cli, int argc, char **argv);   /* bench_render.c */
 
 #endif
