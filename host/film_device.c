@@ -169,8 +169,6 @@ static int launch(irid_film_device *fd, int npoints, int nlp, cl_mem lam, cl_mem
      * work-group's private memory on one thread's stack (it crashed with its
      * own choice of 4096).  GPUs prefer wider groups. */
     size_t local = (fd->cl->type & CL_DEVICE_TYPE_GPU) ? 64 : 16;
-    if (getenv("IRID_FILM_LOCAL"))
-        local = (size_t)atoi(getenv("IRID_FILM_LOCAL"));
     size_t global = ((size_t)npoints + local - 1) / local * local;
     cl_event ev;
     IRID_CL_TRY(err, clEnqueueNDRangeKernel(fd->cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev));
