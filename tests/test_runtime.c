@@ -163,5 +163,9 @@ int main(void)
     CHECK(o[0] == 0.0f && o[4] == 2.0f, "mul(1+1i, 1+1i) = 2i (got %g%+gi)", o[0], o[4]);
     irid_program_release(&p);
     irid_cl_close(&cl);
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    if (system(cmd) != 0)
+        printf("note: could not remove %s\n", tmpdir);
     return th_finish("test_runtime");
 }
