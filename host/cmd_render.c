@@ -17,6 +17,7 @@ static int usage(void)
     fprintf(stderr,
             "usage: irid render SCENE.json -o OUT.exr [--png OUT.png] [--width W --height H]\n"
             "                   [--spp N] [--wavelengths K] [--seed S] [--exposure EV]\n"
+            "                   [--spectral-exr OUT.exr]\n"
             "                   [--device N] [--verbose]\n");
     return 2;
 }
@@ -34,7 +35,7 @@ static int parse_int(const char *s, long lo, long hi, long *out)
 
 int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
 {
-    const char *scene_path = NULL, *exr = NULL, *png = NULL;
+    const char *scene_path = NULL, *exr = NULL, *png = NULL, *spectral_exr = NULL;
     long width = 0, height = 0, spp = 0, wl = 0, seed = -1;
     double exposure = 0;
     for (int i = 1; i < argc; i++) {
@@ -44,6 +45,8 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
             exr = argv[++i];
         else if (strcmp(a, "--png") == 0 && more)
             png = argv[++i];
+        else if (strcmp(a, "--spectral-exr") == 0 && more)
+            spectral_exr = argv[++i];
         else if (strcmp(a, "--width") == 0 && more && parse_int(argv[i + 1], 1, 16384, &width))
             i++;
         else if (strcmp(a, "--height") == 0 && more && parse_int(argv[i + 1], 1, 16384, &height))
@@ -100,22 +103,35 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
         irid_fail(&err, "out of memory for a %dx%d image", job.width, job.height);
         goto fail;
     }
+    if (spectral_exr) { /* 41 bins, 380-780 nm every 10 nm */
+        job.spectral_bins = 41;
+        job.spectral = malloc(sizeof(float) * 41 * (size_t)job.width * job.height);
+        if (!job.spectral) {
+            irid_fail(&err, "out of memory for a %dx%d spectral image", job.width, job.height);
+            goto fail;
+        }
+    }
     irid_render_stats st;
     if (irid_render_run(&cl, &job, xyz, &st, &err) != 0)
+        goto fail;
+    if (spectral_exr && irid_render_write_spectral(job.spectral, job.spectral_bins, job.width,
+                                                   job.height, spectral_exr, &err) != 0)
         goto fail;
     if (cli->verbose)
         fprintf(stderr, "irid: %s\n", st.features);
     if (irid_render_write(xyz, job.width, job.height, exr, png, exposure, &err) != 0)
         goto fail;
     printf("rendered %s: %dx%d, %d spp, %d wavelengths in %.2f s, %.3g samples/s, peak RSS %.0f MB"
-           " -> %s%s%s\n",
+           " -> %s%s%s%s%s\n",
            scene_path, job.width, job.height, job.spp, job.wavelengths, st.seconds,
-           st.samples_per_s, st.peak_rss_kb / 1024.0, exr, png ? ", " : "", png ? png : "");
+           st.samples_per_s, st.peak_rss_kb / 1024.0, exr, png ? ", " : "", png ? png : "",
+           spectral_exr ? ", " : "", spectral_exr ? spectral_exr : "");
     status = 0;
 fail:
     if (status)
         fprintf(stderr, "irid render: %s\n", err.msg);
     free(xyz);
+    free(job.spectral);
     irid_render_job_free(&job);
     if (have_cl)
         irid_cl_close(&cl);

@@ -392,6 +392,10 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
              "-DIRID_WIDTH=%d -DIRID_RENDER_GROUPS=%d -DIRID_FILM_TRANSMIT=%d%s%s%s", w, groups,
              d.any_base, job->modulation_code ? " -DIRID_RENDER_HAVE_MOD=1" : "", general,
              d.any_march ? " -DIRID_RENDER_MARCH=1" : "");
+    if (job->spectral && job->spectral_bins > 1) {
+        size_t n = strlen(opts);
+        snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_SPECTRAL=%d", job->spectral_bins);
+    }
     if (d.any_march) {
         size_t n = strlen(opts);
         snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_MARCH_MAX_STEPS=%d -DIRID_RENDER_NORMAL_CENTRAL=%d%s",
@@ -464,9 +468,9 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
     double t0 = now_s();
     int status = -1;
     cl_int rc = CL_SUCCESS;
-    cl_mem accum = NULL;
+    cl_mem accum = NULL, spec = NULL;
     cl_kernel k = NULL;
-    float *acc = NULL;
+    float *acc = NULL, *sacc = NULL;
     render_ctx c;
     if (ctx_open(&c, cl, job, st->features, sizeof st->features, err) != 0)
         return -1;
@@ -485,6 +489,14 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
         irid_cl_fail(err, "clCreateBuffer", rc);
         goto done;
     }
+    int nbins = job->spectral && job->spectral_bins > 1 ? job->spectral_bins : 0;
+    size_t sbytes = sizeof(float) * 2 * (size_t)(nbins ? nbins : 1) * tile * tile;
+    spec = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sbytes, NULL, &rc);
+    sacc = nbins ? malloc(sbytes) : NULL;
+    if (rc != CL_SUCCESS || (nbins && !sacc)) {
+        irid_cl_fail(err, "clCreateBuffer", rc);
+        goto done;
+    }
     int tiles_x = (job->width + tile - 1) / tile, tiles_y = (job->height + tile - 1) / tile;
     int ntiles = tiles_x * tiles_y, done_tiles = 0;
     int tty = isatty(2);
@@ -500,6 +512,9 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
             static const float zero = 0.0f;
             rc = clEnqueueFillBuffer(cl->queue, accum, &zero, sizeof zero, 0,
                                      sizeof(float) * 4 * tw * th, 0, NULL, NULL);
+            if (rc == CL_SUCCESS && nbins)
+                rc = clEnqueueFillBuffer(cl->queue, spec, &zero, sizeof zero, 0,
+                                         sizeof(float) * 2 * nbins * tw * th, 0, NULL, NULL);
             if (rc != CL_SUCCESS) {
                 irid_cl_fail(err, "clEnqueueFillBuffer", rc);
                 goto done;
@@ -531,6 +546,7 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
                 if (set_scene_args(k, &a, &d, bufs, job, err) != 0)
                     goto done;
                 ARG(accum);
+                ARG(spec);
 #undef ARG
                 size_t local = 16, global = ((size_t)(tw * th) + local - 1) / local * local;
                 cl_event ev;
@@ -551,6 +567,22 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
             if (rc != CL_SUCCESS) {
                 irid_cl_fail(err, "clEnqueueReadBuffer", rc);
                 goto done;
+            }
+            if (nbins) {
+                rc = clEnqueueReadBuffer(cl->queue, spec, CL_TRUE, 0,
+                                         sizeof(float) * 2 * nbins * tw * th, sacc, 0, NULL, NULL);
+                if (rc != CL_SUCCESS) {
+                    irid_cl_fail(err, "clEnqueueReadBuffer", rc);
+                    goto done;
+                }
+                for (int y = 0; y < th; y++)
+                    for (int x = 0; x < tw; x++) {
+                        const float *a = sacc + 2 * (size_t)nbins * (y * tw + x);
+                        float *o = job->spectral +
+                                   (size_t)nbins * ((size_t)(y0 + y) * job->width + x0 + x);
+                        for (int b = 0; b < nbins; b++)
+                            o[b] = a[2 * b + 1] > 0 ? a[2 * b] / a[2 * b + 1] : 0.0f;
+                    }
             }
             for (int y = 0; y < th; y++)
                 for (int x = 0; x < tw; x++) {
@@ -583,9 +615,12 @@ done:
 #undef d
     if (accum)
         clReleaseMemObject(accum);
+    if (spec)
+        clReleaseMemObject(spec);
     if (k)
         clReleaseKernel(k);
     free(acc);
+    free(sacc);
     ctx_close(&c);
     return status;
 }
@@ -643,6 +678,46 @@ done:
         clReleaseKernel(k);
     ctx_close(&c);
     return status;
+}
+
+int irid_render_write_spectral(const float *spectral, int bins, int width, int height,
+                               const char *path, irid_err *err)
+{
+    size_t n = (size_t)width * height;
+    float *planes = malloc(sizeof(float) * n * (size_t)bins);
+    irid_exr_channel *ch = malloc(sizeof *ch * (size_t)bins);
+    char(*names)[64] = malloc(64 * (size_t)bins);
+    int rc = -1;
+    if (!planes || !ch || !names) {
+        irid_fail(err, "out of memory for the spectral image");
+        goto out;
+    }
+    for (int b = 0; b < bins; b++) {
+        double l = IRID_SPEC_FIRST + (double)(IRID_SPEC_LAST - IRID_SPEC_FIRST) * b / (bins - 1);
+        if (irid_exr_spectral_channel_name(0, l, names[b], 64, err) != 0)
+            goto out;
+        for (size_t i = 0; i < n; i++)
+            planes[(size_t)b * n + i] = spectral[i * bins + b];
+        ch[b].name = names[b];
+        ch[b].type = IRID_EXR_FLOAT;
+        ch[b].data = planes + (size_t)b * n;
+    }
+    /* the attributes of Fichet, Pacanowski & Wilkie 2021; irid's radiance
+     * is relative (the D65 environment of intensity 1 is D65 / D65(560)) */
+    irid_exr_attr attrs[2] = {{"spectralLayoutVersion", "1.0"},
+                              {"emissiveUnits", "W.m^-2.sr^-1"}};
+    irid_exr_header hdr;
+    memset(&hdr, 0, sizeof hdr);
+    hdr.display.max_x = hdr.data.max_x = width - 1;
+    hdr.display.max_y = hdr.data.max_y = height - 1;
+    hdr.attrs = attrs;
+    hdr.nattrs = 2;
+    rc = irid_exr_write(path, &hdr, ch, bins, err);
+out:
+    free(planes);
+    free(ch);
+    free(names);
+    return rc;
 }
 
 int irid_render_write(const float *xyz, int width, int height, const char *exr_path,

@@ -60,6 +60,12 @@ typedef struct irid_render_job {
     unsigned seed;
     const char *modulation_code; /* generated OpenCL C: irid_mod_d, irid_mod_n (may be NULL) */
     const char *shape_code;      /* generated OpenCL C: irid_mod_shape (may be NULL) */
+    /* --spectral-exr: when non-NULL, receives width * height * spectral_bins
+     * values, the mean spectral radiance of each pixel in bins evenly spaced
+     * from 380 to 780 nm (relative units: the D65 environment of intensity 1
+     * is D65(lambda) / D65(560)) */
+    float *spectral;
+    int spectral_bins;
 } irid_render_job;
 
 typedef struct irid_render_stats {
@@ -87,5 +93,10 @@ int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays
  * NULL. */
 int irid_render_write(const float *xyz, int width, int height, const char *exr_path,
                       const char *png_path, double exposure, irid_err *err);
+
+/* The job's spectral bins as a spectral EXR (Fichet, Pacanowski & Wilkie
+ * 2021: one FLOAT channel per bin named like S0.550,000000nm), atomically. */
+int irid_render_write_spectral(const float *spectral, int bins, int width, int height,
+                               const char *path, irid_err *err);
 
 #endif

@@ -31,6 +31,11 @@
 #include "render_layout.h"
 #include "rng.h"
 
+/* > 0: also accumulate the radiance into this many bins, evenly spaced
+ * from 380 to 780 nm (each sample to its nearest bin), for --spectral-exr */
+#ifndef IRID_RENDER_SPECTRAL
+#define IRID_RENDER_SPECTRAL 0
+#endif
 #ifndef IRID_RENDER_MARCH_MAX_STEPS
 #define IRID_RENDER_MARCH_MAX_STEPS 512
 #endif
@@ -456,7 +461,8 @@ __kernel void render_probe(RSCENE_PARAMS, float eps, __global const float *rays,
 
 __kernel void render_tile(__global const float *cam, int img_w, int img_h, int tx0, int ty0, int tw,
                           int th, int sample0, int nsamples, uint seed, int max_depth, float eps,
-                          float inv_ynorm, RSCENE_PARAMS, __global float4 *accum)
+                          float inv_ynorm, RSCENE_PARAMS, __global float4 *accum,
+                          __global float *spec_acc)
 {
     int gid = (int)get_global_id(0);
     if (gid >= tw * th)
@@ -623,6 +629,23 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                 o = irid_v3_sub(x, irid_v3_scale(n, eps));
             }
         }
+#if IRID_RENDER_SPECTRAL
+        { /* per-bin sums of radiance and counts of samples */
+            __global float *sp = spec_acc + (size_t)gid * 2 * IRID_RENDER_SPECTRAL;
+            const float inv_step = (float)(IRID_RENDER_SPECTRAL - 1) / 400.0f;
+            for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                float la[IRID_WIDTH], lv[IRID_WIDTH];
+                IRID_VSTORE(lam[g], 0, la);
+                IRID_VSTORE(L[g], 0, lv);
+                for (int l = 0; l < IRID_WIDTH; l++) {
+                    int b = (int)((la[l] - (float)IRID_SPEC_FIRST) * inv_step + 0.5f);
+                    b = clamp(b, 0, IRID_RENDER_SPECTRAL - 1);
+                    sp[2 * b] += lv[l];
+                    sp[2 * b + 1] += 1.0f;
+                }
+            }
+        }
+#endif
         /* spectral samples to XYZ */
         float X = 0.0f, Y = 0.0f, Z = 0.0f;
         for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
