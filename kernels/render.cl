@@ -17,10 +17,16 @@
  *   - a path that leaves the scene collects the environment.
  * Nothing recurses; the path state is a handful of registers.
  *
+ * Objects with a shape-modulating hypertexture are ray marched instead
+ * (march(), compiled in only when the scene has one).
+ *
  * Specialisation: IRID_WIDTH, IRID_RENDER_GROUPS, IRID_FILM_TRANSMIT (0 when
- * every base is black: no transmission is ever needed), IRID_RENDER_MAX_LAYERS,
- * IRID_RENDER_MAX_MAT.  The host prepends the scene's generated modulation
- * functions (host/specialize.c); defaults below are the identity.
+ * every base is black: no transmission is ever needed), IRID_RENDER_MARCH and
+ * its step cap and normal method, IRID_RENDER_SPECTRAL (bins for
+ * --spectral-exr), IRID_BZ_GENERAL (non-bicubic patches), IRID_RENDER_MAX_LAYERS,
+ * IRID_RENDER_MAX_MAT.  The host appends the scene's generated modulation
+ * functions (host/specialize.c) after this file; without them the defaults
+ * below are the identity.
  */
 #include "bezier_intersect.h"
 #include "film.h"
