@@ -277,7 +277,7 @@ int irid_program_build(irid_cl *cl, const char *entry, const char *options, irid
     return irid_program_build_ex(cl, entry, NULL, options, out, err);
 }
 
-int irid_program_build_ex(irid_cl *cl, const char *entry, const char *prelude, const char *options,
+int irid_program_build_ex(irid_cl *cl, const char *entry, const char *generated, const char *options,
                           irid_program *out, irid_err *err)
 {
     double t0 = now_ms();
@@ -285,8 +285,8 @@ int irid_program_build_ex(irid_cl *cl, const char *entry, const char *prelude, c
     char *src = NULL;
     if (irid_kernel_source(cl->kernel_dir, entry, &src, err) != 0)
         return -1;
-    if (prelude && prelude[0]) { /* generated code goes after the entry's text */
-        size_t a = strlen(prelude), b = strlen(src);
+    if (generated && generated[0]) { /* generated code goes after the entry's text */
+        size_t a = strlen(generated), b = strlen(src);
         static const char mark[] = "\n#line 1 \"generated\"\n";
         char *joined = malloc(b + sizeof mark + a + 2);
         if (!joined) {
@@ -295,7 +295,7 @@ int irid_program_build_ex(irid_cl *cl, const char *entry, const char *prelude, c
         }
         memcpy(joined, src, b);
         memcpy(joined + b, mark, sizeof mark - 1);
-        memcpy(joined + b + sizeof mark - 1, prelude, a);
+        memcpy(joined + b + sizeof mark - 1, generated, a);
         joined[b + sizeof mark - 1 + a] = '\n';
         joined[b + sizeof mark + a] = '\0';
         free(src);

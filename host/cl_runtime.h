@@ -58,11 +58,11 @@ int irid_cl_preferred_width(const irid_cl *cl);
 int irid_program_build(irid_cl *cl, const char *entry, const char *options, irid_program *out,
                        irid_err *err);
 
-/* The same, with generated OpenCL C (`prelude`, e.g. a scene's modulation
+/* The same, with generated OpenCL C (`generated`, e.g. a scene's modulation
  * functions) placed after the entry file's text, which declares what the
  * generated code defines; its diagnostics name the file "generated".  The
  * cache key covers it. */
-int irid_program_build_ex(irid_cl *cl, const char *entry, const char *prelude, const char *options,
+int irid_program_build_ex(irid_cl *cl, const char *entry, const char *generated, const char *options,
                           irid_program *out, irid_err *err);
 void irid_program_release(irid_program *p);
 

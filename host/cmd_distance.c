@@ -17,7 +17,7 @@
 #include "bezier_device.h"
 #include "bezier_ref.h"
 #include "cli.h"
-#include "fileutil.h"
+#include "cli_output.h"
 #include "patch_layout.h"
 #include "patches.h"
 #include "strbuf.h"
@@ -124,19 +124,8 @@ int irid_cmd_distance(const irid_cli *cli, int argc, char **argv)
                            (double)f[2]);
         }
     }
-    if (sb.oom) {
-        fprintf(stderr, "irid distance: out of memory for the output\n");
+    if (irid_cli_write_output("distance", &sb, output) != 0)
         goto done;
-    }
-    if (output) {
-        if (irid_write_file_atomic(output, sb.data, sb.len, &err) != 0) {
-            fprintf(stderr, "irid distance: %s\n", err.msg);
-            goto done;
-        }
-    } else if (fwrite(sb.data, 1, sb.len, stdout) != sb.len || fflush(stdout) != 0) {
-        fprintf(stderr, "irid distance: cannot write the output\n");
-        goto done;
-    }
     status = 0;
 done:
     if (have_scene)

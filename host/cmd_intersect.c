@@ -14,7 +14,7 @@
 #include "bezier_device.h"
 #include "bezier_ref.h"
 #include "cli.h"
-#include "fileutil.h"
+#include "cli_output.h"
 #include "patch_layout.h"
 #include "patches.h"
 #include "strbuf.h"
@@ -143,19 +143,8 @@ int irid_cmd_intersect(const irid_cli *cli, int argc, char **argv)
             irid_sb_printf(&sb, "%.9g,%d,%.9g,%.9g\n", t, p, (double)f[1], (double)f[2]);
         }
     }
-    if (sb.oom) {
-        fprintf(stderr, "irid intersect: out of memory for the output\n");
+    if (irid_cli_write_output("intersect", &sb, output) != 0)
         goto done;
-    }
-    if (output) {
-        if (irid_write_file_atomic(output, sb.data, sb.len, &err) != 0) {
-            fprintf(stderr, "irid intersect: %s\n", err.msg);
-            goto done;
-        }
-    } else if (fwrite(sb.data, 1, sb.len, stdout) != sb.len || fflush(stdout) != 0) {
-        fprintf(stderr, "irid intersect: cannot write the output\n");
-        goto done;
-    }
     status = 0;
 done:
     if (have_scene)
