@@ -19,5 +19,7 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv);    /* cmd_rende
 int irid_bench_film(const irid_cli *cli, int argc, char **argv);     /* bench_film.c */
 int irid_bench_distance(const irid_cli *cli, int argc, char **argv); /* bench_distance.c */
 int irid_bench_render(const irid_cli *cli, int argc, char **argv);   /* bench_render.c */
+int irid_bench_distance_native(const irid_cli *cli, int argc, char **argv); /* bench_distance_native.c */
+int irid_bench_stability(const irid_cli *cli, int argc, char **argv);       /* bench_stability.c */
 
 #endif

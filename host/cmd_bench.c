@@ -13,8 +13,14 @@ int irid_cmd_bench(const irid_cli *cli, int argc, char **argv)
         return irid_bench_distance(cli, argc - 1, argv + 1);
     if (argc >= 2 && strcmp(argv[1], "render") == 0)
         return irid_bench_render(cli, argc - 1, argv + 1);
+    if (argc >= 2 && strcmp(argv[1], "distance-native") == 0)
+        return irid_bench_distance_native(cli, argc - 1, argv + 1);
+    if (argc >= 2 && strcmp(argv[1], "stability") == 0)
+        return irid_bench_stability(cli, argc - 1, argv + 1);
     fprintf(stderr, "usage: irid bench film STACK.json|--preset NAME [--seconds S] [...]\n"
                     "       irid bench distance PATCHES [--points N] [--seconds S]\n"
-                    "       irid bench render SCENE.json [--width W] [--height H] [--ref-spp N]\n");
+                    "       irid bench render SCENE.json [--width W] [--height H] [--ref-spp N]\n"
+                    "       irid bench distance-native PATCHES [--points N] [--seconds S]\n"
+                    "       irid bench stability\n");
     return 2;
 }

@@ -1,0 +1,13 @@
+/* irid: bench_stability.c -- placeholder, being written. */
+#include <stdio.h>
+
+#include "cli.h"
+
+int irid_bench_stability(const irid_cli *cli, int argc, char **argv)
+{
+    (void)cli;
+    (void)argc;
+    (void)argv;
+    fprintf(stderr, "irid bench: not implemented yet\n");
+    return 2;
+}
