@@ -64,12 +64,30 @@ target_link_libraries(irid_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXRCore PNG::
 # compiled for this CPU with OpenMP.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/host/film_native.c PROPERTIES
   COMPILE_OPTIONS "-O3;-march=native;-mprefer-vector-width=512;-fno-math-errno")
+# Likewise for the point-to-patch distance (kernels/bezier_distance.h).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/host/bezier_native.c PROPERTIES
+  COMPILE_OPTIONS "-O3;-march=native;-fno-math-errno")
 if(OpenMP_C_FOUND)
   target_link_libraries(irid_core PUBLIC OpenMP::OpenMP_C)
 endif()
 
 add_executable(irid host/main.c ${IRID_CMD_SOURCES})
 target_link_libraries(irid PRIVATE irid_core)
+
+# bench/opcount: operation counts of the shared headers with a counting C++
+# scalar (`cmake --build build --target irid_opcount`; not part of ctest).
+# Only where a C++ compiler exists; the C build never needs one.
+include(CheckLanguage)
+check_language(CXX)
+if(CMAKE_CXX_COMPILER)
+  enable_language(CXX)
+  add_executable(irid_opcount EXCLUDE_FROM_ALL bench/opcount/opcount.cpp)
+  set_target_properties(irid_opcount PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(irid_opcount PRIVATE -ffp-contract=off)
+  target_compile_definitions(irid_opcount PRIVATE
+    IRID_OPCOUNT_TEAPOT="${CMAKE_SOURCE_DIR}/tests/data/patches/teapot.bpt")
+  target_link_libraries(irid_opcount PRIVATE irid_core)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

@@ -8,6 +8,15 @@
  * Points: half uniform in the model's box inflated by 10% of its diagonal
  * on every side, half within 5% of the diagonal of the surface (a random
  * patch, (u, v) and offset along the normal); fixed seed, so runs compare.
+ * With --rays K (implied, K = 32, by --method seeded / verified) the points
+ * are instead K-step sequences along rays, like a march: each starts 1-5%
+ * of the diagonal off the surface on a random side of a random surface
+ * point and heads towards the surface at up to about 63 degrees from the
+ * normal, in steps of 0.4% of the diagonal, so it crosses the surface and
+ * leaves it again.  Methods clip, seeded and verified then answer the same
+ * points: from scratch, seeded by the previous answer of the sequence
+ * (Newton, clipping when Newton fails), or seeded and verified against the
+ * other patches (kernels/bezier_distance.h, "seeded queries").
  * The clock is wall time around the batched kernel runs, after one warm-up
  * run (program build and first launch excluded); it includes the small
  * transfers of points and results. */
@@ -44,6 +53,19 @@ static double cpu_s(void)
            1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
+/* the 1-minute load average: other work on the machine skews wall times */
+static double loadavg(void)
+{
+    double l = -1;
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (f) {
+        if (fscanf(f, "%lf", &l) != 1)
+            l = -1;
+        fclose(f);
+    }
+    return l;
+}
+
 static uint64_t rng_state(uint64_t seed) { return seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL; }
 
 static double rng_unit(uint64_t *s)
@@ -54,16 +76,84 @@ static double rng_unit(uint64_t *s)
     return (double)((*s * 2685821657736338717ULL) >> 11) * 0x1.0p-53;
 }
 
+/* A random surface point S(u, v) of a random patch and its unit normal
+ * (zero where it is undefined). */
+static void surface_point(const irid_patch_model *m, uint64_t *st, double s[3], double n[3])
+{
+    int p = (int)(rng_unit(st) * m->count);
+    p = p >= m->count ? m->count - 1 : p;
+    double u = rng_unit(st), v = rng_unit(st), su[3], sv[3];
+    irid_ref_eval(m, p, u, v, s, su, sv);
+    n[0] = su[1] * sv[2] - su[2] * sv[1];
+    n[1] = su[2] * sv[0] - su[0] * sv[2];
+    n[2] = su[0] * sv[1] - su[1] * sv[0];
+    double ln = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int c = 0; c < 3; c++)
+        n[c] = ln > 0 ? n[c] / ln : 0.0;
+}
+
+/* The default point set (see the top). */
+static void scattered_points(const irid_patch_model *m, const double lo[3], const double hi[3], double diag,
+                             int npoints, uint64_t *st, float *pts)
+{
+    for (int k = 0; k < npoints; k++) {
+        double q[3];
+        if (k % 2 == 0) {
+            for (int c = 0; c < 3; c++)
+                q[c] = lo[c] - 0.1 * diag + (hi[c] - lo[c] + 0.2 * diag) * rng_unit(st);
+        } else {
+            double s[3], n[3];
+            surface_point(m, st, s, n);
+            double off = (rng_unit(st) - 0.5) * 0.1 * diag;
+            for (int c = 0; c < 3; c++)
+                q[c] = s[c] + n[c] * off;
+        }
+        for (int c = 0; c < 3; c++)
+            pts[3 * k + c] = (float)q[c];
+    }
+}
+
+/* Sequences of k points along rays through the surface (see the top). */
+static void ray_points(const irid_patch_model *m, double diag, int k, int npoints, uint64_t *st, float *pts)
+{
+    const double h = 0.004 * diag;
+    for (int start = 0; start < npoints; start += k) {
+        double s[3], n[3], t[3], d[3];
+        surface_point(m, st, s, n);
+        if (n[0] == 0 && n[1] == 0 && n[2] == 0)
+            n[2] = 1;
+        double side = rng_unit(st) < 0.5 ? -1.0 : 1.0, off = (0.01 + 0.04 * rng_unit(st)) * diag;
+        /* a tangent: n x (a random vector), up to twice the normal's length */
+        double a[3] = {rng_unit(st) - 0.5, rng_unit(st) - 0.5, rng_unit(st) - 0.5};
+        t[0] = n[1] * a[2] - n[2] * a[1];
+        t[1] = n[2] * a[0] - n[0] * a[2];
+        t[2] = n[0] * a[1] - n[1] * a[0];
+        double lt = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]), w = 2.0 * rng_unit(st);
+        for (int c = 0; c < 3; c++)
+            d[c] = -side * n[c] + (lt > 0 ? w * t[c] / lt : 0.0);
+        double ld = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (int i = 0; i < k; i++)
+            for (int c = 0; c < 3; c++)
+                pts[3 * (start + i) + c] = (float)(s[c] + side * off * n[c] + (double)i * h * d[c] / ld);
+    }
+}
+
 static void usage(FILE *f)
 {
     fprintf(f, "usage: irid bench distance PATCHES [--points N] [--seconds S]\n"
-               "         [--method clip|newton|sample] [--tol-uv X] [--newton K] [--iters K]\n"
+               "         [--method clip|newton|sample|seeded|verified] [--rays K] [--hint-radius F]\n"
+               "         [--tol-uv X] [--newton K] [--iters K]\n"
                "         [--samples S] [--brute] [--check K] [--seed N]\n"
                "  PATCHES   a .bpt or .json file, or synth:NAME (e.g. synth:random:1000)\n"
                "  --points  query points (default 100000)\n"
                "  --seconds minimum timed duration (default 2)\n"
                "  --method  clip: Bezier clipping (default); newton: Newton from the nearest\n"
-               "            control point of every patch the BVH keeps; sample: dense grid\n"
+               "            control point of every patch the BVH keeps; sample: dense grid;\n"
+               "            seeded: Newton from the previous answer along a ray, clipping as\n"
+               "            the fallback; verified: seeded, then the other patches clipped\n"
+               "  --rays    points as K-step sequences along rays (32 for seeded/verified)\n"
+               "  --hint-radius  seeded answers are trusted closer than this fraction of the\n"
+               "            diagonal to the surface (default 0.02)\n"
                "  --tol-uv  clip region size that ends a search; --newton polish steps;\n"
                "  --iters   Newton steps (method newton); --samples grid size (method sample)\n"
                "  --brute   every patch instead of the BVH\n"
@@ -84,7 +174,7 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
 {
     const char *path = NULL;
     int npoints = 100000, check = 200, seed = 1;
-    double seconds = 2.0;
+    double seconds = 2.0, hint_radius = 0.02;
     irid_bz_options opt = irid_bz_options_default();
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -113,8 +203,14 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
             bad = parse_int(v, 0, 64, &opt.newton);
         } else if (strcmp(a, "--iters") == 0) {
             bad = parse_int(v, 1, 256, &opt.seed_iters);
+        } else if (strcmp(a, "--rays") == 0) {
+            bad = parse_int(v, 1, 1024, &opt.seqlen);
         } else if (strcmp(a, "--samples") == 0) {
             bad = parse_int(v, 2, 256, &opt.samples);
+        } else if (strcmp(a, "--hint-radius") == 0) {
+            char *end;
+            hint_radius = strtod(v, &end);
+            bad = *end || !(hint_radius > 0) || hint_radius > 100;
         } else if (strcmp(a, "--seconds") == 0 || strcmp(a, "--tol-uv") == 0) {
             char *end;
             double x = strtod(v, &end);
@@ -130,6 +226,10 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
                 opt.method = 1;
             else if (strcmp(v, "sample") == 0)
                 opt.method = 2;
+            else if (strcmp(v, "seeded") == 0)
+                opt.hint = 1;
+            else if (strcmp(v, "verified") == 0)
+                opt.hint = 2;
             else
                 bad = 1;
         } else {
@@ -146,6 +246,14 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
         usage(stderr);
         return 2;
     }
+    if (opt.hint && opt.seqlen == 0)
+        opt.seqlen = 32;
+    if (opt.hint && opt.method != 0) {
+        fprintf(stderr, "irid bench distance: seeded queries fall back on Bezier clipping only\n");
+        return 2;
+    }
+    if (opt.seqlen > 0)
+        npoints = (npoints + opt.seqlen - 1) / opt.seqlen * opt.seqlen;
     irid_err err;
     irid_patch_model m;
     if (irid_patches_load(path, &m, &err) != 0) {
@@ -157,6 +265,7 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
     double lo[3], hi[3];
     irid_patches_bounds(&m, lo, hi);
     double diag = irid_patches_diagonal(&m);
+    opt.hint_radius = hint_radius * diag;
     float *pts = malloc(sizeof(float) * 3 * (size_t)npoints);
     float *outf = malloc(sizeof(float) * IRID_DIST_OUT_FLOATS * (size_t)npoints);
     int *outi = malloc(sizeof(int) * IRID_DIST_OUT_INTS * (size_t)npoints);
@@ -169,26 +278,10 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
         goto done;
     }
     uint64_t st = rng_state((uint64_t)seed);
-    for (int k = 0; k < npoints; k++) {
-        double q[3];
-        if (k % 2 == 0) {
-            for (int c = 0; c < 3; c++)
-                q[c] = lo[c] - 0.1 * diag + (hi[c] - lo[c] + 0.2 * diag) * rng_unit(&st);
-        } else {
-            int p = (int)(rng_unit(&st) * m.count);
-            p = p >= m.count ? m.count - 1 : p;
-            double u = rng_unit(&st), v = rng_unit(&st), s[3], su[3], sv[3];
-            irid_ref_eval(&m, p, u, v, s, su, sv);
-            double n[3] = {su[1] * sv[2] - su[2] * sv[1], su[2] * sv[0] - su[0] * sv[2],
-                           su[0] * sv[1] - su[1] * sv[0]};
-            double ln = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-            double off = (rng_unit(&st) - 0.5) * 0.1 * diag;
-            for (int c = 0; c < 3; c++)
-                q[c] = s[c] + (ln > 0 ? n[c] / ln * off : 0.0);
-        }
-        for (int c = 0; c < 3; c++)
-            pts[3 * k + c] = (float)q[c];
-    }
+    if (opt.seqlen > 0)
+        ray_points(&m, diag, opt.seqlen, npoints, &st, pts);
+    else
+        scattered_points(&m, lo, hi, diag, npoints, &st, pts);
     if (irid_cl_open(&cl, cli->device, &err) != 0) {
         fprintf(stderr, "irid bench distance: %s\n", err.msg);
         goto done;
@@ -202,11 +295,14 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
     have_scene = 1;
     /* Warm-up: builds the program and runs the kernel once. */
     int warm = npoints < 1024 ? npoints : 1024;
+    if (opt.seqlen > 0)
+        warm = warm / opt.seqlen * opt.seqlen;
     if (irid_bz_device_distance(&scene.dev, pts, warm, outf, outi, NULL, &err) != 0) {
         fprintf(stderr, "irid bench distance: %s\n", err.msg);
         goto done;
     }
     long long queries = 0;
+    const double load = loadavg();
     double t0 = now_s(), t = 0, c0 = cpu_s();
     do {
         if (irid_bz_device_distance(&scene.dev, pts, npoints, outf, outi, NULL, &err) != 0) {
@@ -238,16 +334,16 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
         max_err = e > max_err ? e : max_err;
         wrong += e > 1e-5 * diag;
     }
-    static const char *const names[] = {"clip", "newton", "sample"};
+    static const char *const names[] = {"clip", "newton", "sample"}, *const hints[] = {"", "seeded", "verified"};
     printf("impl=%s-%s-%s patches=%d queries=%lld seconds=%.3f queries_per_s=%.0f max_abs_err=%.3g "
            "bytes_per_patch=%.1f diag=%.4g err_over_diag=%.3g wrong=%d/%d tol_uv=%g newton=%d iters=%d "
-           "samples=%d cpu_s=%.3f queries_per_cpu_s=%.0f\n",
-           names[opt.method], scene.dev.general ? "general" : "bicubic", opt.brute ? "brute" : "bvh", m.count,
+           "samples=%d cpu_s=%.3f queries_per_cpu_s=%.0f rays=%d hint_radius=%g load=%.2f\n",
+           opt.hint ? hints[opt.hint] : names[opt.method], scene.dev.general ? "general" : "bicubic", opt.brute ? "brute" : "bvh", m.count,
            queries, t, (double)queries / t, max_err, (double)scene.dev.model_bytes / m.count, diag,
            max_err / diag, wrong, nchk, opt.tol_uv > 0 ? opt.tol_uv : IRID_BZ_TOL_UV,
            opt.newton > 0 ? opt.newton : IRID_BZ_NEWTON, opt.seed_iters > 0 ? opt.seed_iters : IRID_BZ_SEED_ITERS,
            opt.samples > 1 ? opt.samples : IRID_BZ_SAMPLES, cpu,
-           (double)queries / cpu);
+           (double)queries / cpu, opt.seqlen, opt.hint ? hint_radius : 0.0, load);
     status = 0;
 done:
     if (have_scene)

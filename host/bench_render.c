@@ -3,9 +3,13 @@
  * reference, then at a set of settings; each line reports the time and the
  * mean CIEDE2000 over pixels against the reference:
  *   samples per pixel; wavelengths per sample (4 to 64); march step (fixed
- *   against Lipschitz) and normal method (central against one-sided) where the
- *   scene marches; exact intersection against marching on unmodulated
- *   objects (each object turned into a hypertexture with H = D).
+ *   against Lipschitz), normal method (central against one-sided) and the
+ *   march's distance queries (clipping from scratch, seeded, seeded and
+ *   verified) where the scene marches; exact intersection against marching
+ *   on unmodulated objects (each object turned into a hypertexture with
+ *   H = D), with seeded and with clipped distances.  The reference's march
+ *   distances are clipped from scratch at every step, and its samples are drawn
+ *   with another seed, independent of the settings' samples.
  * Each setting is rendered twice and the second run timed, so program builds
  * are not counted.  Lines are key=value pairs. */
 #include <math.h>
@@ -23,6 +27,8 @@ typedef struct variant {
     int march_mode; /* -1 scene's, else irid_march_mode */
     int normal;     /* -1 scene's, else irid_normal_mode */
     int force_march;
+    int dist; /* -1 scene's, else irid_march_distance */
+    int reference;
 } variant;
 
 static int run(irid_cl *cl, const char *path, int w, int h, const variant *v, float *xyz,
@@ -34,11 +40,15 @@ static int run(irid_cl *cl, const char *path, int w, int h, const variant *v, fl
     sc.camera.width = w;
     sc.camera.height = h;
     sc.render.spp = v->spp;
+    if (v->reference) /* independent samples: the settings' first samples are not the reference's */
+        sc.render.seed ^= 0x5EED5EEDu;
     sc.render.wavelengths = v->wavelengths;
     if (v->march_mode >= 0)
         sc.render.march_mode = (irid_march_mode)v->march_mode;
     if (v->normal >= 0)
         sc.render.normal = (irid_normal_mode)v->normal;
+    if (v->dist >= 0)
+        sc.render.march_distance = (irid_march_distance)v->dist;
     if (v->force_march)
         for (int o = 0; o < sc.nobjects; o++)
             if (!sc.objects[o].hypertexture.enabled) {
@@ -115,24 +125,30 @@ int irid_bench_render(const irid_cli *cli, int argc, char **argv)
     int nv = 0;
     static const int spps[] = {1, 4, 16};
     for (int i = 0; i < 3; i++)
-        vs[nv++] = (variant){"", spps[i], 32, -1, -1, 0},
+        vs[nv++] = (variant){"", spps[i], 32, -1, -1, 0, -1, 0},
         snprintf(vs[nv - 1].name, 64, "spp=%d", spps[i]);
     static const int wls[] = {4, 8, 16, 32, 64};
     for (int i = 0; i < 5; i++)
-        vs[nv++] = (variant){"", 4, wls[i], -1, -1, 0},
+        vs[nv++] = (variant){"", 4, wls[i], -1, -1, 0, -1, 0},
         snprintf(vs[nv - 1].name, 64, "wavelengths=%d", wls[i]);
     if (marches) {
-        vs[nv++] = (variant){"march=fixed", 4, 32, IRID_MARCH_FIXED, -1, 0};
-        vs[nv++] = (variant){"march=lipschitz", 4, 32, IRID_MARCH_LIPSCHITZ, -1, 0};
-        vs[nv++] = (variant){"normal=central", 4, 32, -1, IRID_NORMAL_CENTRAL, 0};
-        vs[nv++] = (variant){"normal=one_sided", 4, 32, -1, IRID_NORMAL_ONE_SIDED, 0};
+        vs[nv++] = (variant){"march=fixed", 4, 32, IRID_MARCH_FIXED, -1, 0, -1, 0};
+        vs[nv++] = (variant){"march=lipschitz", 4, 32, IRID_MARCH_LIPSCHITZ, -1, 0, -1, 0};
+        vs[nv++] = (variant){"normal=central", 4, 32, -1, IRID_NORMAL_CENTRAL, 0, -1, 0};
+        vs[nv++] = (variant){"normal=one_sided", 4, 32, -1, IRID_NORMAL_ONE_SIDED, 0, -1, 0};
+        vs[nv++] = (variant){"distance=clip", 4, 32, -1, -1, 0, IRID_MARCH_DIST_CLIP, 0};
+        vs[nv++] = (variant){"distance=seeded", 4, 32, -1, -1, 0, IRID_MARCH_DIST_SEEDED, 0};
+        vs[nv++] = (variant){"distance=verified", 4, 32, -1, -1, 0, IRID_MARCH_DIST_VERIFIED, 0};
     } else {
-        vs[nv++] = (variant){"intersect=exact", 4, 32, -1, -1, 0};
-        vs[nv++] = (variant){"intersect=marched", 4, 32, IRID_MARCH_LIPSCHITZ, -1, 1};
+        vs[nv++] = (variant){"intersect=exact", 4, 32, -1, -1, 0, -1, 0};
+        vs[nv++] = (variant){"intersect=marched", 4, 32, IRID_MARCH_LIPSCHITZ, -1, 1, -1, 0};
+        vs[nv++] = (variant){"intersect=marched,distance=clip", 4, 32, IRID_MARCH_LIPSCHITZ, -1, 1,
+                             IRID_MARCH_DIST_CLIP, 0};
     }
     size_t n = (size_t)w * h;
     float *ref = malloc(sizeof(float) * 3 * n), *img = malloc(sizeof(float) * 3 * n);
-    variant rv = {"reference", ref_spp, 64, -1, -1, 0};
+    /* the reference's march distances come from clipping at every step */
+    variant rv = {"reference", ref_spp, 64, -1, -1, 0, IRID_MARCH_DIST_CLIP, 1};
     double secs;
     int status = 1;
     if (run(&cl, path, w, h, &rv, ref, &secs, &err) != 0 ||

@@ -48,6 +48,8 @@ static void program_options(const irid_bz_device *d, int intersect, char *out, s
         n += (size_t)snprintf(out + n, cap - n, "-DIRID_BZ_SAMPLES=%d ", d->opt.samples);
     if (d->opt.seed_iters > 0)
         n += (size_t)snprintf(out + n, cap - n, "-DIRID_BZ_SEED_ITERS=%d ", d->opt.seed_iters);
+    if (d->opt.seqlen > 0 && d->opt.hint == 2)
+        n += (size_t)snprintf(out + n, cap - n, "-DIRID_BZ_HINT_VERIFY=1 ");
     (void)n;
 }
 
@@ -59,6 +61,10 @@ int irid_bz_device_open(irid_cl *cl, const irid_patch_buffers *pb, const irid_bv
     dev->opt = opt ? *opt : irid_bz_options_default();
     if (dev->opt.samples > 256)
         return irid_fail(err, "--samples %d is above 256", dev->opt.samples);
+    if (dev->opt.seqlen < 0 || dev->opt.seqlen > IRID_BZ_BATCH || dev->opt.hint < 0 || dev->opt.hint > 2 ||
+        (dev->opt.hint && dev->opt.seqlen == 0))
+        return irid_fail(err, "sequence length %d / hint mode %d: hints need sequences of 1 to %d points",
+                         dev->opt.seqlen, dev->opt.hint, IRID_BZ_BATCH);
     dev->count = pb->count;
     dev->nodes = dev->opt.brute ? 0 : bvh->nodes;
     int maxdeg = 0, bicubic = 1;
@@ -121,7 +127,10 @@ static int get_kernel(irid_bz_device *dev, int intersect, irid_err *err)
     if (irid_program_build(dev->cl, entry, opts, prog, err) != 0)
         return -1;
     cl_int rc;
-    *k = clCreateKernel(prog->program, intersect ? "irid_intersect_rays" : "irid_distance_points", &rc);
+    const char *name = intersect ? "irid_intersect_rays"
+                       : dev->opt.seqlen > 0 ? "irid_distance_sequences"
+                                             : "irid_distance_points";
+    *k = clCreateKernel(prog->program, name, &rc);
     if (rc != CL_SUCCESS) {
         *k = NULL;
         return irid_cl_fail(err, "clCreateKernel", rc);
@@ -158,12 +167,24 @@ static int run_batches(irid_bz_device *dev, int intersect, const float *in, int 
     const int nf = intersect ? IRID_RAY_OUT_FLOATS : IRID_DIST_OUT_FLOATS;
     const int ni = intersect ? IRID_RAY_OUT_INTS : IRID_DIST_OUT_INTS;
     cl_command_queue q = dev->cl->queue;
-    for (int start = 0; start < n; start += IRID_BZ_BATCH) {
-        int m = n - start < IRID_BZ_BATCH ? n - start : IRID_BZ_BATCH;
+    const int seq = intersect ? 0 : dev->opt.seqlen;
+    if (seq > 0 && n % seq != 0)
+        return irid_fail(err, "%d points do not make whole sequences of %d", n, seq);
+    const int batch = seq > 0 ? IRID_BZ_BATCH / seq * seq : IRID_BZ_BATCH;
+    for (int start = 0; start < n; start += batch) {
+        int m = n - start < batch ? n - start : batch;
         IRID_CL_TRY(err, clEnqueueWriteBuffer(q, dev->in, CL_FALSE, 0, sizeof(float) * (size_t)in_floats * m,
                                               in + (size_t)in_floats * start, 0, NULL, NULL));
         cl_uint a = 9;
-        IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(int), &m));
+        int items = seq > 0 ? m / seq : m;
+        IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(int), &items));
+        if (seq > 0) {
+            int use_hint = dev->opt.hint > 0;
+            float rmax = (float)dev->opt.hint_radius;
+            IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(int), &seq));
+            IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(int), &use_hint));
+            IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(float), &rmax));
+        }
         if (intersect)
             IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(float), &tmin));
         IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(cl_mem), &dev->outf));
@@ -171,7 +192,8 @@ static int run_batches(irid_bz_device *dev, int intersect, const float *in, int 
         /* A fixed work-group size, so that every batch (the last one too)
          * runs the same compiled work-group function: PoCL compiles one per
          * local size, which would otherwise land inside a timed run. */
-        size_t local = intersect ? dev->ray_local : dev->dist_local, global = ((size_t)m + local - 1) / local * local;
+        size_t local = intersect ? dev->ray_local : dev->dist_local,
+               global = ((size_t)items + local - 1) / local * local;
         cl_event ev = NULL;
         cl_int rc = clEnqueueNDRangeKernel(q, k, 1, NULL, &global, &local, 0, NULL, &ev);
         if (rc != CL_SUCCESS)

@@ -23,6 +23,10 @@ typedef struct irid_bz_options {
     int samples;     /* method 2: samples per direction; 0: default */
     int seed_iters;  /* method 1: Newton steps per patch; 0: default */
     int brute;       /* 1: test every patch instead of traversing the BVH */
+    int seqlen;      /* > 0: the points come in sequences of seqlen (march samples along a ray) */
+    int hint;        /* with seqlen: 0 each point from scratch; 1 seeded by the previous answer
+                        (Newton, clipping fallback); 2 seeded and verified over the other patches */
+    double hint_radius; /* hints are trusted only closer than this to the surface */
 } irid_bz_options;
 
 /* The defaults: Bezier clipping through the BVH. */
@@ -47,7 +51,8 @@ int irid_bz_device_open(irid_cl *cl, const irid_patch_buffers *pb, const irid_bv
                         const irid_bz_options *opt, irid_bz_device *dev, irid_err *err);
 void irid_bz_device_close(irid_bz_device *dev);
 
-/* Distances for n points (3 floats each): outf gets IRID_DIST_OUT_FLOATS and
+/* Distances for n points (3 floats each; with opt.seqlen, n is a multiple of
+ * it and each run of seqlen points is one sequence): outf gets IRID_DIST_OUT_FLOATS and
  * outi IRID_DIST_OUT_INTS per point (kernels/patch_layout.h).  *kernel_ms,
  * if given, receives the summed kernel time. */
 int irid_bz_device_distance(irid_bz_device *dev, const float *points, int n, float *outf, int *outi,

@@ -105,6 +105,44 @@ static int v3_normalize(double *a)
     return 0;
 }
 
+/* The reversed copy of stack s, for rays that meet the film from the back of
+ * a patch (kernels/render.cl, film_side): the substrate is the incident
+ * medium, the films follow in reverse order (thicknesses and modulation
+ * layer numbers kept), the ambient is behind them.  film.h takes a real,
+ * wavelength-independent incident index: the substrate's at 550 nm.  A
+ * substrate that absorbs anywhere in 380-780 nm hides the film from the back
+ * (IRID_OBJ_STACK_BACK = -1: the back shows the base only). */
+static int reversed_stack(const irid_render_job *job, int s, render_data *d, int *mi, irid_err *err)
+{
+    const irid_stack *st = job->stacks[s];
+    const int *front = d->stacks + IRID_STACK_INTS * s;
+    int *sd = d->stacks + IRID_STACK_INTS * (job->nstacks + s);
+    const irid_material *sub = &st->materials[st->media[st->nmedia - 1].material];
+    int opaque = 0;
+    double n, k, ns, na;
+    for (int i = 0; i < IRID_SPEC_COUNT; i++) {
+        if (irid_material_nk(sub, IRID_SPEC_FIRST + i, &n, &k, err) != 0)
+            return -1;
+        opaque |= k > 0;
+    }
+    if (irid_material_nk(sub, 550, &ns, &k, err) != 0 || irid_stack_nk(st, 0, 550, &na, &k, err) != 0)
+        return -1;
+    sd[0] = *mi;
+    for (int i = 1; i < IRID_STACK_INTS; i++)
+        sd[i] = front[i];
+    d->stack_n0[job->nstacks + s] = (float)ns;
+    for (int m = 0; m < st->nmedia; m++)
+        memcpy(d->media + 4 * (*mi + m), d->media + 4 * (front[0] + st->nmedia - 1 - m), sizeof(float) * 4);
+    *mi += st->nmedia;
+    for (int o = 0; o < job->nobjects; o++)
+        if (job->objects[o].stack == s) {
+            float *of = d->objects + IRID_OBJ_FLOATS * o;
+            of[IRID_OBJ_STACK_BACK] = opaque ? -1.0f : (float)(job->nstacks + s);
+            of[IRID_OBJ_BACK_RATIO] = (float)(na / ns);
+        }
+    return 0;
+}
+
 static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
 {
     memset(d, 0, sizeof *d);
@@ -212,11 +250,13 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
                              job->stacks[s]->name, job->stacks[s]->nmaterials,
                              MAX_MATERIALS_PER_STACK);
     }
-    d->stacks = calloc(at_least_one(job->nstacks), sizeof(int) * IRID_STACK_INTS);
-    d->media = calloc(at_least_one(nmedia), sizeof(float) * 4);
+    /* stack s seen from the front at index s, its reversed copy (seen from the
+     * back) at nstacks + s: the same materials, the media in reverse order */
+    d->stacks = calloc(at_least_one(2 * job->nstacks), sizeof(int) * IRID_STACK_INTS);
+    d->media = calloc(at_least_one(2 * nmedia), sizeof(float) * 4);
     d->mat_nk = calloc(at_least_one(nmat), sizeof(float) * 2 * IRID_SPEC_COUNT);
     d->mat_n550 = calloc(at_least_one(nmat), sizeof(float));
-    d->stack_n0 = calloc(at_least_one(job->nstacks), sizeof(float));
+    d->stack_n0 = calloc(at_least_one(2 * job->nstacks), sizeof(float));
     if (!d->stacks || !d->media || !d->mat_nk || !d->mat_n550 || !d->stack_n0)
         return irid_fail(err, "out of memory");
     int mi = 0, mm = 0, layer = 1;
@@ -252,9 +292,11 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
             d->mat_n550[mm + t] = (float)n;
         }
         mi += st->nmedia;
+        if (reversed_stack(job, s, d, &mi, err) != 0)
+            return -1;
         mm += st->nmaterials;
     }
-    d->nmedia = nmedia;
+    d->nmedia = 2 * nmedia;
     d->nmat = nmat;
 
     /* lights and environment */
@@ -398,8 +440,11 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
     }
     if (d.any_march) {
         size_t n = strlen(opts);
-        snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_MARCH_MAX_STEPS=%d -DIRID_RENDER_NORMAL_CENTRAL=%d%s",
+        snprintf(opts + n, sizeof opts - n,
+                 " -DIRID_RENDER_MARCH_MAX_STEPS=%d -DIRID_RENDER_NORMAL_CENTRAL=%d"
+                 " -DIRID_RENDER_MARCH_HINT=%d%s%s",
                  job->march_max_steps > 0 ? job->march_max_steps : 512, job->normal_central,
+                 job->march_hint > 0, job->march_hint == 2 ? " -DIRID_BZ_HINT_VERIFY=1" : "",
                  job->shape_code ? " -DIRID_RENDER_HAVE_SHAPE=1" : "");
     }
     snprintf(features, fcap,
@@ -408,8 +453,16 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
              "patches %s%s",
              groups * w, groups, w,
              d.any_base ? "on (a base under a film)" : "off (every base is black)",
-             d.any_march ? ", plus ray marching of the shape-modulated hypertextures in their "
-                           "inflated boxes"
+             d.any_march ? (job->march_hint == 0 ? ", plus ray marching of the shape-modulated "
+                                                   "hypertextures in their inflated boxes (distance by "
+                                                   "Bezier clipping at every step)"
+                            : job->march_hint == 2 ? ", plus ray marching of the shape-modulated "
+                                                     "hypertextures in their inflated boxes (distance "
+                                                     "seeded by the previous step, verified)"
+                                                   : ", plus ray marching of the shape-modulated "
+                                                     "hypertextures in their inflated boxes (distance "
+                                                     "seeded by the previous step: Newton, clipping "
+                                                     "fallback)")
                          : "; no ray marching (no shape modulation)",
              bicubic ? "all bicubic (fast path)" : "of general degree",
              job->modulation_code ? "; generated film modulation functions" : "");
@@ -437,11 +490,11 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
         upload(cl, d.bvh.prim, sizeof(int) * d.bvh.count, &bufs[6], err) ||
         upload(cl, d.patch_object, sizeof(int) * d.pb.count, &bufs[7], err) ||
         upload(cl, d.objects, sizeof(float) * IRID_OBJ_FLOATS * job->nobjects, &bufs[8], err) ||
-        upload(cl, d.stacks, sizeof(int) * IRID_STACK_INTS * job->nstacks, &bufs[9], err) ||
+        upload(cl, d.stacks, sizeof(int) * IRID_STACK_INTS * 2 * job->nstacks, &bufs[9], err) ||
         upload(cl, d.media, sizeof(float) * 4 * d.nmedia, &bufs[10], err) ||
         upload(cl, d.mat_nk, sizeof(float) * 2 * IRID_SPEC_COUNT * d.nmat, &bufs[11], err) ||
         upload(cl, d.mat_n550, sizeof(float) * d.nmat, &bufs[12], err) ||
-        upload(cl, d.stack_n0, sizeof(float) * job->nstacks, &bufs[13], err) ||
+        upload(cl, d.stack_n0, sizeof(float) * 2 * job->nstacks, &bufs[13], err) ||
         upload(cl, d.lights, sizeof d.lights, &bufs[14], err) ||
         upload(cl, d.env, sizeof d.env, &bufs[15], err) ||
         upload(cl, d.spec, sizeof d.spec, &bufs[16], err) ||

@@ -57,6 +57,8 @@ typedef struct irid_render_job {
     int spp, wavelengths, max_depth, tile;
     int march_max_steps; /* per marched ray segment */
     int normal_central;  /* gradient normals by central (1) or one-sided (0) differences */
+    int march_hint;      /* distance queries in the march: 0 clipping from scratch, 1 seeded
+                            by the previous step (Newton), 2 seeded and verified */
     unsigned seed;
     const char *modulation_code; /* generated OpenCL C: irid_mod_d, irid_mod_n (may be NULL) */
     const char *shape_code;      /* generated OpenCL C: irid_mod_shape (may be NULL) */

@@ -105,6 +105,9 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
     job->shape_code = shape_code;
     job->march_max_steps = r->march_max_steps;
     job->normal_central = r->normal == IRID_NORMAL_CENTRAL;
+    job->march_hint = r->march_distance == IRID_MARCH_DIST_CLIP       ? 0
+                      : r->march_distance == IRID_MARCH_DIST_VERIFIED ? 2
+                                                                      : 1;
     job->spp = r->spp;
     job->wavelengths = r->wavelengths;
     job->max_depth = r->max_depth;

@@ -1348,7 +1348,8 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     static const char *const keys[] = {"spp", "wavelengths", "max_depth", "seed", "march",
                                        "normal", "tile", "comment", NULL};
     static const char *const march_keys[] = {"mode", "step", "tolerance", "max_steps",
-                                             "comment", NULL};
+                                             "distance", "comment", NULL};
+    static const char *const dists[] = {"seeded", "verified", "clip", NULL};
     static const char *const modes[] = {"lipschitz", "fixed", NULL};
     static const char *const normals[] = {"central", "one_sided", NULL};
     const char *path = "render";
@@ -1373,15 +1374,17 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     json_t *jm = json_object_get(v, "march");
     if (jm) {
         const char *mp = "render.march";
-        int mode = (int)r->march_mode;
+        int mode = (int)r->march_mode, dist = (int)r->march_distance;
         if (need_object(c, jm, mp, "an object") != 0 ||
             check_keys(c, jm, mp, march_keys, NULL, "") != 0 ||
             get_enum(c, jm, mp, "mode", modes, "march mode", &mode) < 0 ||
             get_number(c, jm, mp, "step", NONNEG, &r->march_step) < 0 ||
             get_number(c, jm, mp, "tolerance", NONNEG, &r->march_tolerance) < 0 ||
-            get_int(c, jm, mp, "max_steps", 1, 1000000, &r->march_max_steps) < 0)
+            get_int(c, jm, mp, "max_steps", 1, 1000000, &r->march_max_steps) < 0 ||
+            get_enum(c, jm, mp, "distance", dists, "march distance method", &dist) < 0)
             return -1;
         r->march_mode = (irid_march_mode)mode;
+        r->march_distance = (irid_march_distance)dist;
     }
     return 0;
 }
@@ -1412,6 +1415,7 @@ void irid_scene_defaults(irid_scene *s)
     r->march_step = 0.0;
     r->march_tolerance = 0.0;
     r->march_max_steps = 1024;
+    r->march_distance = IRID_MARCH_DIST_SEEDED;
     r->normal = IRID_NORMAL_CENTRAL;
     r->tile = 64;
 }

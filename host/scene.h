@@ -192,6 +192,12 @@ typedef enum irid_normal_mode {
     IRID_NORMAL_ONE_SIDED /* eq. 7 as printed (3 extra queries) */
 } irid_normal_mode;
 
+typedef enum irid_march_distance {
+    IRID_MARCH_DIST_SEEDED,   /* Newton from the previous step's closest point, clipping fallback */
+    IRID_MARCH_DIST_VERIFIED, /* seeded, then the other patches clipped against its distance */
+    IRID_MARCH_DIST_CLIP      /* Bezier clipping from scratch at every step */
+} irid_march_distance;
+
 typedef struct irid_scene_render {
     int spp;           /* samples per pixel, 1..1048576; default 16 */
     int wavelengths;   /* per sample, 4..64; default 16 */
@@ -201,6 +207,7 @@ typedef struct irid_scene_render {
     double march_step;      /* scene units, >= 0; 0: softness / 8 (see irid_scene_march_step) */
     double march_tolerance; /* scene units, >= 0; 0: softness / 1000 */
     int march_max_steps;    /* per ray and marched object, 1..1000000; default 1024 */
+    irid_march_distance march_distance; /* default seeded */
     irid_normal_mode normal; /* default central */
     int tile;          /* square tile edge in pixels, 1..4096; default 64 */
 } irid_scene_render;

@@ -884,4 +884,126 @@ IRID_FN irid_bz_dist irid_bz_distance(const irid_patchset *s, const irid_bvh *b,
     return irid_bz_finish(s, &best);
 }
 
+/* ------------------------------------------------- seeded queries (march)
+ * Along a marched ray consecutive query points are a step apart, so the
+ * previous answer (patch, u, v) is a good start for the next one.  The hint
+ * is refined by Newton descent on its patch alone (IRID_BZ_HINT_ITERS
+ * safeguarded steps, irid_bz_polish); it is accepted when the descent
+ * converged to an interior local minimum closer than the caller's radius
+ * rmax (the renderer passes the shell's softness: only there does the
+ * density need the distance, and a thin shell is where the closest point
+ * moves continuously; farther, where the march skips by the distance, an
+ * overestimate from a wrong basin could skip past the surface):
+ * |S - Q| < rmax, u and v strictly inside (0, 1),
+ * S - Q orthogonal to S_u and S_v to within IRID_BZ_HINT_COS (cosine of the
+ * angle), and a positive definite Hessian of |S - Q|^2.  Otherwise, when
+ * the descent reached the patch's boundary (the closest point moved to a
+ * neighbour, or to an edge) or did not converge, Bezier clipping from
+ * scratch (irid_bz_distance) answers instead and its result becomes the next
+ * hint.  IRID_BZ_HINT_VERIFY = 1 also runs the BVH over every other patch
+ * with the accepted distance as the pruning bound, each by Bezier clipping:
+ * the result is then the global minimum again (as from scratch) unless the
+ * hint's patch has a second, nearer basin; = 0 trusts the hint (a patch
+ * seen from the same side of the surface as the step before rarely changes
+ * basin within one step).  bench/ measures both against clipping from
+ * scratch, in speed and in error. */
+#ifndef IRID_BZ_HINT_ITERS
+#define IRID_BZ_HINT_ITERS 4
+#endif
+#ifndef IRID_BZ_HINT_COS
+#define IRID_BZ_HINT_COS 1e-3
+#endif
+#ifndef IRID_BZ_HINT_VERIFY
+#define IRID_BZ_HINT_VERIFY 0
+#endif
+
+typedef struct irid_bz_hint {
+    int patch; /* -1: no hint (the first query of a ray) */
+    real u, v;
+    int accepted; /* statistics: queries answered from the hint */
+    int fallback; /* and by clipping from scratch */
+} irid_bz_hint;
+
+IRID_FN void irid_bz_hint_init(irid_bz_hint *h)
+{
+    h->patch = -1;
+    h->u = h->v = IRID_R(0.5);
+    h->accepted = h->fallback = 0;
+}
+
+/* Newton from the hint on its patch; 1 and the best set when accepted. */
+IRID_FN int irid_bz_hint_newton(const irid_patchset *s, const irid_bz_hint *h, real rmax,
+                                irid_bz_best *best)
+{
+    const int p = h->patch;
+    irid_v3 cp = irid_bz_box_centre(s, p);
+    irid_bz_dctx c;
+    c.w = irid_v3_sub(cp, best->q);
+    c.has = 0;
+    c.found = 0;
+    c.told = IRID_R(0);
+    c.bu = c.bv = IRID_R(0);
+    irid_bz_load(s, p, cp, &c.p);
+    real u = h->u, v = h->v;
+    irid_bz_polish(&c, &u, &v, 1, 1, IRID_BZ_HINT_ITERS);
+    if (!(u > IRID_R(0) && u < IRID_R(1) && v > IRID_R(0) && v < IRID_R(1)))
+        return 0; /* at the boundary: the closest point may be on a neighbour */
+    irid_bz_jet j = irid_bz_eval(&c.p, u, v);
+    irid_v3 r = irid_v3_add(j.s, c.w); /* S - Q */
+    real rr = irid_v3_dot(r, r);
+    if (!(rr < rmax * rmax))
+        return 0; /* outside the radius where hints are trusted */
+    real gu = irid_v3_dot(j.su, r), gv = irid_v3_dot(j.sv, r);
+    real auu = irid_v3_dot(j.su, j.su), avv = irid_v3_dot(j.sv, j.sv);
+    const real c2 = IRID_R(IRID_BZ_HINT_COS) * IRID_R(IRID_BZ_HINT_COS);
+    if (gu * gu > c2 * auu * rr || gv * gv > c2 * avv * rr)
+        return 0; /* not converged */
+    real huu = auu + irid_v3_dot(j.suu, r), hvv = avv + irid_v3_dot(j.svv, r),
+         huv = irid_v3_dot(j.su, j.sv) + irid_v3_dot(j.suv, r);
+    if (!(huu > IRID_R(0) && hvv > IRID_R(0) && huu * hvv - huv * huv > IRID_R(0)))
+        return 0; /* a saddle or a maximum, not a minimum */
+    best->patch = p;
+    best->u = u;
+    best->v = v;
+    best->c = cp;
+    best->s = j.s;
+    best->r = r;
+    return 1;
+}
+
+/* The distance from q, seeded by and updating the hint (see above). */
+IRID_FN irid_bz_dist irid_bz_distance_hinted(const irid_patchset *s, const irid_bvh *b, irid_v3 q,
+                                             real rmax, irid_bz_hint *h)
+{
+    irid_bz_best best;
+    irid_bz_best_init(&best, q);
+    irid_bz_dist r;
+    if (h->patch >= 0 && irid_bz_hint_newton(s, h, rmax, &best)) {
+#if IRID_BZ_HINT_VERIFY
+        const int hp = h->patch;
+        if (b->nodes > 0) {
+            irid_bvh_iter it;
+            irid_bvh_point_begin(&it, b, q);
+            int p;
+            while ((p = irid_bvh_point_next(&it, b, q, irid_bz_best_d2(&best))) >= 0)
+                if (p != hp && irid_box_dist2(s->pbox + IRID_BOX_FLOATS * p, q) <= irid_bz_best_d2(&best))
+                    irid_bz_try_patch(s, p, &best);
+        } else {
+            for (int p = 0; p < s->count; p++)
+                if (p != hp && irid_box_dist2(s->pbox + IRID_BOX_FLOATS * p, q) <= irid_bz_best_d2(&best))
+                    irid_bz_try_patch(s, p, &best);
+        }
+#endif
+        r = irid_bz_finish(s, &best);
+        h->accepted++;
+    } else {
+        r = irid_bz_distance(s, b, q);
+        h->fallback++;
+    }
+    h->patch = r.patch;
+    h->u = r.u;
+    h->v = r.v;
+    return r;
+}
+
 #endif /* IRID_BEZIER_DISTANCE_H */

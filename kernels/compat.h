@@ -3,7 +3,8 @@
  *
  * Shared headers under kernels/ use only:
  *   real      scalar floating type (float in kernels; double on the host unless
- *             IRID_HOST_FLOAT is defined, for native-float benchmarks)
+ *             IRID_HOST_FLOAT is defined, for native-float benchmarks; a
+ *             counting float class under IRID_HOST_OPCOUNT, C++)
  *   rvec      the lane type: IRID_WIDTH floats in kernels, one real on the host
  *   ivec      the mask type produced by comparing two rvec values
  *   RV(x)     a literal or scalar broadcast to rvec
@@ -64,6 +65,33 @@ typedef int16 ivec;
 #define IRID_RECIP(x) native_recip(x)
 #define IRID_REAL_MAX FLT_MAX
 #define IRID_REAL_EPS FLT_EPSILON
+
+#elif defined(IRID_HOST_OPCOUNT)
+/* ----------------------------------------------- host C++, counting ops
+ * bench/opcount/opcount.cpp: real is its operation-counting float class
+ * irid_oc_real, which it declares before including a shared header, with
+ * overloads of the math functions listed at the top and irid_oc_select and
+ * irid_oc_recip; the shared headers take their float code paths. */
+#include <float.h>
+#define IRID_HOST 1
+#ifndef IRID_HOST_FLOAT
+#define IRID_HOST_FLOAT 1
+#endif
+#define IRID_FN static inline
+#define IRID_GLOBAL
+#define IRID_CONSTANT const
+typedef irid_oc_real real;
+#define IRID_REAL_MAX FLT_MAX
+#define IRID_REAL_EPS FLT_EPSILON
+#define IRID_WIDTH 1
+typedef unsigned int uint;
+typedef real rvec;
+typedef int ivec;
+#define RV(x) ((rvec)(x))
+#define IRID_SEL(c, a, b) irid_oc_select((c), (a), (b))
+#define IRID_RECIP(x) irid_oc_recip(x)
+#define IRID_VLOAD(i, p) ((p)[(i)])
+#define IRID_VSTORE(v, i, p) ((p)[(i)] = (v))
 
 #else
 /* ------------------------------------------------------------------ host C */

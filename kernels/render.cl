@@ -210,6 +210,25 @@ IRID_FN void film_rt(const rscene *s, int stack, float cos_i, irid_v3 x, float u
     }
 }
 
+/* The film as a ray meets it from one side.  From the front: the stack as
+ * given, entered from the ambient at cos_i.  From the back: the reversed
+ * stack (host/render.c builds it: the substrate as the incident medium, the
+ * films in reverse order, the ambient behind), entered at the angle Snell's
+ * law gives in the substrate for a ray that arrived through the ambient
+ * (as through a thin parallel-sided base): sin t' = (n_ambient / n_substrate)
+ * sin t. */
+IRID_FN void film_side(const rscene *s, __global const float *ob, int front, float cos_i, irid_v3 x,
+                       float u, float v, const rvec *lam, rvec *R, rvec *T)
+{
+    if (front) {
+        film_rt(s, (int)ob[IRID_OBJ_STACK], cos_i, x, u, v, lam, R, T);
+        return;
+    }
+    float r = ob[IRID_OBJ_BACK_RATIO];
+    float c = sqrt(fmax(1.0f - r * r * (1.0f - cos_i * cos_i), 0.0f));
+    film_rt(s, (int)ob[IRID_OBJ_STACK_BACK], c, x, u, v, lam, R, T);
+}
+
 IRID_FN irid_v3 v3_norm(irid_v3 a) { return irid_v3_scale(a, 1.0f / irid_v3_len(a)); }
 
 /* an orthonormal basis around n (Duff et al. 2017, "Building an Orthonormal
@@ -243,6 +262,13 @@ typedef struct rhit {
 #ifndef IRID_RENDER_NORMAL_CENTRAL
 #define IRID_RENDER_NORMAL_CENTRAL 1
 #endif
+/* distance queries in the march: 1 seeded by the previous step's closest
+ * (patch, u, v), trusted inside the shell (bezier_distance.h, "seeded
+ * queries"; -DIRID_BZ_HINT_VERIFY=1 adds the check of the other patches);
+ * 0 Bezier clipping from scratch at every step */
+#ifndef IRID_RENDER_MARCH_HINT
+#define IRID_RENDER_MARCH_HINT 1
+#endif
 
 #if IRID_RENDER_MARCH
 #ifdef IRID_RENDER_HAVE_SHAPE
@@ -261,9 +287,18 @@ IRID_FN float irid_mod_shape(int object, float D, irid_v3 x, float u, float v)
 /* The hypertexture at p (paper eqs. 5-6): the distance to the nearest
  * marched patch, the density D (falling from 1 on the surface to 0 at the
  * softness s), then the object's shape chain. */
-IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj)
+IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid_bz_hint *hint)
 {
+#if IRID_RENDER_MARCH_HINT
+    /* the hint is trusted within its object's shell only */
+    float rmax = hint->patch >= 0
+                     ? s->objects[IRID_OBJ_FLOATS * s->mpatch_object[hint->patch] + IRID_OBJ_SOFT]
+                     : 0.0f;
+    *dq = irid_bz_distance_hinted(&s->mps, &s->mbvh, p, rmax, hint);
+#else
+    (void)hint;
     *dq = irid_bz_distance(&s->mps, &s->mbvh, p);
+#endif
     *obj = dq->patch >= 0 ? s->mpatch_object[dq->patch] : 0;
     __global const float *ob = s->objects + IRID_OBJ_FLOATS * *obj;
     float x = dq->dist / ob[IRID_OBJ_SOFT];
@@ -289,9 +324,11 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     float t_prev = t;
     irid_bz_dist dq;
     int obj;
+    irid_bz_hint hint;
+    irid_bz_hint_init(&hint);
     for (int i = 0; i < IRID_RENDER_MARCH_MAX_STEPS && t < tmax; i++) {
         irid_v3 p = irid_v3_add(o, irid_v3_scale(d, t));
-        float H = hyper(s, p, &dq, &obj);
+        float H = hyper(s, p, &dq, &obj, &hint);
         __global const float *ob = s->objects + IRID_OBJ_FLOATS * obj;
         float soft = ob[IRID_OBJ_SOFT], thr = ob[IRID_OBJ_THRESHOLD], tol = ob[IRID_OBJ_TOL];
         if (dq.patch < 0)
@@ -309,30 +346,31 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             float a = t_prev, b = t;
             for (int k = 0; k < 24 && b - a > tol; k++) {
                 float m = 0.5f * (a + b);
-                if (hyper(s, irid_v3_add(o, irid_v3_scale(d, m)), &dq, &obj) > thr)
+                if (hyper(s, irid_v3_add(o, irid_v3_scale(d, m)), &dq, &obj, &hint) > thr)
                     b = m;
                 else
                     a = m;
             }
             irid_v3 x = irid_v3_add(o, irid_v3_scale(d, b));
-            float Hx = hyper(s, x, &dq, &obj);
+            float Hx = hyper(s, x, &dq, &obj, &hint);
             ob = s->objects + IRID_OBJ_FLOATS * obj;
             float e = ob[IRID_OBJ_GRAD_H];
             /* the normal from the density gradient (eq. 7): outward is -grad H */
             int o2;
             irid_bz_dist dd;
+            irid_bz_hint hg = hint; /* every gradient sample is seeded from x's answer */
             float gx, gy, gz;
 #if IRID_RENDER_NORMAL_CENTRAL
-            gx = hyper(s, irid_v3_add(x, irid_v3_make(e, 0, 0)), &dd, &o2) -
-                 hyper(s, irid_v3_add(x, irid_v3_make(-e, 0, 0)), &dd, &o2);
-            gy = hyper(s, irid_v3_add(x, irid_v3_make(0, e, 0)), &dd, &o2) -
-                 hyper(s, irid_v3_add(x, irid_v3_make(0, -e, 0)), &dd, &o2);
-            gz = hyper(s, irid_v3_add(x, irid_v3_make(0, 0, e)), &dd, &o2) -
-                 hyper(s, irid_v3_add(x, irid_v3_make(0, 0, -e)), &dd, &o2);
+            gx = hyper(s, irid_v3_add(x, irid_v3_make(e, 0, 0)), &dd, &o2, &hg) -
+                 hyper(s, irid_v3_add(x, irid_v3_make(-e, 0, 0)), &dd, &o2, &hg);
+            gy = hyper(s, irid_v3_add(x, irid_v3_make(0, e, 0)), &dd, &o2, &hg) -
+                 hyper(s, irid_v3_add(x, irid_v3_make(0, -e, 0)), &dd, &o2, &hg);
+            gz = hyper(s, irid_v3_add(x, irid_v3_make(0, 0, e)), &dd, &o2, &hg) -
+                 hyper(s, irid_v3_add(x, irid_v3_make(0, 0, -e)), &dd, &o2, &hg);
 #else
-            gx = Hx - hyper(s, irid_v3_add(x, irid_v3_make(-e, 0, 0)), &dd, &o2);
-            gy = Hx - hyper(s, irid_v3_add(x, irid_v3_make(0, -e, 0)), &dd, &o2);
-            gz = Hx - hyper(s, irid_v3_add(x, irid_v3_make(0, 0, -e)), &dd, &o2);
+            gx = Hx - hyper(s, irid_v3_add(x, irid_v3_make(-e, 0, 0)), &dd, &o2, &hg);
+            gy = Hx - hyper(s, irid_v3_add(x, irid_v3_make(0, -e, 0)), &dd, &o2, &hg);
+            gz = Hx - hyper(s, irid_v3_add(x, irid_v3_make(0, 0, -e)), &dd, &o2, &hg);
 #endif
             irid_v3 g = irid_v3_make(-gx, -gy, -gz);
             float gl = irid_v3_len(g);
@@ -511,13 +549,14 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
             if (!front)
                 n = irid_v3_scale(n, -1.0f);
             float cos_i = fmax(-irid_v3_dot(n, d), 1e-6f);
-            int film = front || ob[IRID_OBJ_ONESIDED] == 0.0f;
-            int stack = (int)ob[IRID_OBJ_STACK];
+            /* the back shows the reversed film, or only the base when the material is
+             * one-sided or its substrate is opaque */
+            int film = front || (ob[IRID_OBJ_ONESIDED] == 0.0f && ob[IRID_OBJ_STACK_BACK] >= 0.0f);
             int base = (int)ob[IRID_OBJ_BASE];
             float alpha = ob[IRID_OBJ_ROUGH], a2 = alpha * alpha;
             rvec R[IRID_RENDER_GROUPS], T[IRID_RENDER_GROUPS];
             if (film) {
-                film_rt(&S, stack, cos_i, x, h.u, h.v, lam, R, T);
+                film_side(&S, ob, front, cos_i, x, h.u, h.v, lam, R, T);
             } else {
                 for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
                     R[g] = RV(0);
@@ -561,10 +600,10 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     float nh = fmax(irid_v3_dot(n, hv), 0.0f), cd = fmax(irid_v3_dot(wi, hv), 1e-6f);
                     spec_w = ggx_d(nh, a2) * ggx_g1(cos_i, a2) * ggx_g1(cos_l, a2) /
                              (4.0f * cos_i * cos_l);
-                    film_rt(&S, stack, cd, x, h.u, h.v, lam, Rl, Tl);
+                    film_side(&S, ob, front, cd, x, h.u, h.v, lam, Rl, Tl);
                 }
                 if (need_t && film) /* the film's T on the way in to the base */
-                    film_rt(&S, stack, cos_l, x, h.u, h.v, lam, Rx, Tl);
+                    film_side(&S, ob, front, cos_l, x, h.u, h.v, lam, Rx, Tl);
                 for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
                     rvec Le = spectrum_at(&S, lt[IRID_LIGHT_SPEC_K], lt[IRID_LIGHT_SPEC_V], lam[g]) *
                               RV(scale);
@@ -603,7 +642,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     if (cl <= 0.0f)
                         break;
                     rvec Rh[IRID_RENDER_GROUPS], Th[IRID_RENDER_GROUPS];
-                    film_rt(&S, stack, vh, x, h.u, h.v, lam, Rh, Th);
+                    film_side(&S, ob, front, vh, x, h.u, h.v, lam, Rh, Th);
                     float w = ggx_g1(cos_i, a2) * ggx_g1(cl, a2) * vh / (cos_i * ct) / pr;
                     for (int g = 0; g < IRID_RENDER_GROUPS; g++)
                         thr[g] *= Rh[g] * RV(w);
@@ -620,7 +659,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                 irid_v3 nd = v3_local(n, r * cos(ph), r * sin(ph), sqrt(fmax(0.0f, 1.0f - e1)));
                 rvec Ro[IRID_RENDER_GROUPS], To[IRID_RENDER_GROUPS];
                 if (film)
-                    film_rt(&S, stack, fmax(irid_v3_dot(n, nd), 1e-6f), x, h.u, h.v, lam, Ro, To);
+                    film_side(&S, ob, front, fmax(irid_v3_dot(n, nd), 1e-6f), x, h.u, h.v, lam, Ro, To);
                 for (int g = 0; g < IRID_RENDER_GROUPS; g++)
                     thr[g] *= T[g] * (film ? To[g] : RV(1)) *
                               spectrum_at(&S, ob[IRID_OBJ_ALBEDO_K], ob[IRID_OBJ_ALBEDO_V], lam[g]) *

@@ -51,7 +51,9 @@
 #define IRID_OBJ_STEP 12     /* fixed march step, scene units */
 #define IRID_OBJ_TOL 13      /* march tolerance (bisection, least step) */
 #define IRID_OBJ_GRAD_H 14   /* finite-difference step of the gradient normal */
-#define IRID_OBJ_FLOATS 16
+#define IRID_OBJ_STACK_BACK 15 /* the reversed stack seen from the back; -1: none (opaque substrate) */
+#define IRID_OBJ_BACK_RATIO 16 /* n(ambient) / n(substrate): Snell's law from the ambient into the substrate */
+#define IRID_OBJ_FLOATS 20
 
 #define IRID_LIGHT_TYPE 0 /* 0 point, 1 directional, 2 sphere */
 #define IRID_LIGHT_POS 1  /* position, or direction towards the light */

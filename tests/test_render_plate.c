@@ -6,6 +6,12 @@
  *    (irid_film_reference -> irid_reflectance_to_xyz -> linear sRGB), within
  *    1e-3 in linear sRGB (a narrow field of view keeps every pixel's angle
  *    within 0.1 degree of theta);
+ *  - the back of the plate (camera below it) shows the reversed stack: an
+ *    asymmetric absorbing stack on glass, seen from below at theta, has the
+ *    colour of the reversed stack's reflectance (incident from the glass at
+ *    the angle Snell's law gives, the host double reference), within 1e-3,
+ *    and that colour differs from the front's; a one-sided material shows
+ *    black from the back (black base);
  *  - the same seed gives bitwise-identical output; another seed does not;
  *  - every pixel is finite. */
 #include <math.h>
@@ -69,6 +75,95 @@ static void job_init(irid_render_job *job, irid_render_object *ob, irid_stack *s
     job->max_depth = 4;
     job->tile = 8;
     job->seed = 7;
+}
+
+/* The mean linear sRGB of an 8 x 8 render; 0 when it failed. */
+static int render_rgb(irid_cl *cl, irid_render_job *job, double rgb[3], const char *what)
+{
+    irid_err err;
+    float xyz[3 * 64];
+    irid_render_stats rs;
+    int rc = irid_render_run(cl, job, xyz, &rs, &err);
+    if (!CHECK(rc == 0, "render %s: %s", what, rc ? err.msg : ""))
+        return 0;
+    double mean[3] = {0, 0, 0};
+    int finite = 1;
+    for (int i = 0; i < 64; i++)
+        for (int c = 0; c < 3; c++) {
+            finite &= isfinite(xyz[3 * i + c]);
+            mean[c] += xyz[3 * i + c] / 64.0;
+        }
+    CHECK(finite, "every pixel finite (%s)", what);
+    irid_xyz_to_linear_srgb(mean, rgb);
+    return 1;
+}
+
+/* The colour of a stack's unpolarised reflectance at theta (radians). */
+static void film_rgb(const irid_stack *st, double theta, double rgb[3])
+{
+    irid_err err;
+    double lam[401], R[401], out[4 * 401], xyz[3];
+    for (int i = 0; i < 401; i++)
+        lam[i] = 380.0 + i;
+    irid_film_reference(st, theta, lam, 401, out, &err);
+    for (int i = 0; i < 401; i++)
+        R[i] = 0.5 * (out[4 * i] + out[4 * i + 1]);
+    irid_reflectance_to_xyz(lam, R, 401, xyz);
+    irid_xyz_to_linear_srgb(xyz, rgb);
+}
+
+static double rgb_diff(const double *a, const double *b)
+{
+    return fmax(fabs(a[0] - b[0]), fmax(fabs(a[1] - b[1]), fabs(a[2] - b[2])));
+}
+
+static void back_side(irid_cl *cl)
+{
+    /* air | 80 nm n 2.3 | 30 nm 1.8 + 0.3i | 100 nm 1.46 | glass 1.52 */
+    const double n[5] = {1.0, 2.3, 1.8, 1.46, 1.52}, k[5] = {0, 0, 0.3, 0, 0}, d[5] = {0, 80, 30, 100, 0};
+    double nr[5], kr[5], dr[5];
+    for (int i = 0; i < 5; i++) {
+        nr[i] = n[4 - i];
+        kr[i] = k[4 - i];
+        dr[i] = d[4 - i];
+    }
+    irid_err err;
+    irid_stack st, rev;
+    if (!CHECK(irid_stack_from_arrays(5, n, k, d, &st, &err) == 0 &&
+                   irid_stack_from_arrays(5, nr, kr, dr, &rev, &err) == 0,
+               "build the asymmetric stack: %s", err.msg))
+        return;
+    const double theta = 30.0 * (3.14159265358979323846 / 180.0);
+    irid_render_job job;
+    irid_render_object ob;
+    job_init(&job, &ob, &st, theta);
+    job.from[2] = -job.from[2]; /* below the plate: its normal is +z */
+    double back[3], front[3], want[3], want_front[3];
+    if (render_rgb(cl, &job, back, "from the back")) {
+        film_rgb(&rev, asin(sin(theta) / 1.52), want);
+        film_rgb(&st, theta, want_front);
+        double e = rgb_diff(back, want), ef = rgb_diff(want, want_front);
+        printf("back of the plate at 30 deg: rendered rgb %.5f %.5f %.5f, reversed-stack colour %.5f %.5f %.5f "
+               "(diff %.2e); the front film's colour %.5f %.5f %.5f differs by %.2e\n",
+               back[0], back[1], back[2], want[0], want[1], want[2], e, want_front[0], want_front[1],
+               want_front[2], ef);
+        CHECK(e <= 1e-3, "back of the plate: the reversed stack's colour within 1e-3 (%.2e)", e);
+        CHECK(ef > 1e-2, "the test can tell the two sides apart (%.2e)", ef);
+    }
+    job.from[2] = -job.from[2];
+    if (render_rgb(cl, &job, front, "from the front")) {
+        double e = rgb_diff(front, want_front);
+        CHECK(e <= 1e-3, "front of the asymmetric plate: its colour within 1e-3 (%.2e)", e);
+    }
+    job.from[2] = -job.from[2];
+    ob.one_sided = 1;
+    if (render_rgb(cl, &job, back, "one-sided, from the back")) {
+        double m = fmax(fabs(back[0]), fmax(fabs(back[1]), fabs(back[2])));
+        CHECK(m <= 1e-6, "a one-sided film over a black base is black from the back (%.2e)", m);
+    }
+    irid_patches_free(&ob.patches);
+    irid_stack_free(&st);
+    irid_stack_free(&rev);
 }
 
 int main(void)
@@ -137,6 +232,7 @@ int main(void)
         irid_patches_free(&ob.patches);
     }
     irid_stack_free(&st);
+    back_side(&cl);
     irid_cl_close(&cl);
     return th_finish("test_render_plate");
 }

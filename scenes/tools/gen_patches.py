@@ -157,14 +157,20 @@ def seashell():
 def elytron(side):
     """One elytron: a long half-shell from the shoulder (u = 0) to the apex
     (u = 1), across from the suture (v = 0) over the back to the side edge
-    turning under (v = 1).  side = -1 left, +1 right."""
-    def f(u, v):
+    turning under (v = 1).  side = -1 left, +1 right.  The normal S_u x S_v
+    must point out of the body (the renderer shows the reversed film on the
+    back of a patch), and mirroring x flips it: on the left elytron v runs
+    the other way, from the side edge (0) to the suture (1)."""
+    def g(u, v):
         y = 0.55 - 2.2 * u                                   # shoulder to tail
         half_w = 0.62 * math.sqrt(max(1e-9, 1 - (u ** 2.2))) * (0.85 + 0.15 * math.cos(2.5 * u))
         ang = 0.5 * math.pi * 1.15 * v                        # from the top to past the side
         x = side * half_w * math.sin(ang)
         z = 0.42 * math.sqrt(max(0.0, 1 - u ** 2.4)) * math.cos(ang) + 0.02
         return (x, y, z)
+
+    def f(u, v):
+        return g(u, v if side > 0 else 1.0 - v)
     # one patch along the whole length (degree 5), so that a patch's u is the
     # elytron's: eq. 23's band is one stripe across it; 24 strips across
     return grid(f, 1, 24, du=5, dv=3)
@@ -186,7 +192,8 @@ def dome(cx, cy, cz, ax, ay, az, nu, nv, lat_max=0.5):
 
 def tube(p0, p1, p2, radius, n_around=4):
     """A bent tube along the quadratic Bezier p0-p1-p2 (a leg or antenna):
-    one ring of patches around it (u along, v around)."""
+    one ring of patches around it (u along, v around, clockwise seen along
+    the tube, so that S_u x S_v points outwards)."""
     def f(u, v):
         s = 1 - u
         c = [s * s * p0[k] + 2 * s * u * p1[k] + u * u * p2[k] for k in range(3)]
@@ -198,7 +205,7 @@ def tube(p0, p1, p2, radius, n_around=4):
         nl = math.sqrt(sum(x * x for x in n))
         n = [x / nl for x in n]
         b = [t[1] * n[2] - t[2] * n[1], t[2] * n[0] - t[0] * n[2], t[0] * n[1] - t[1] * n[0]]
-        th = 2 * math.pi * v
+        th = -2 * math.pi * v
         r = radius * (1 - 0.35 * u)
         return tuple(c[k] + r * (math.cos(th) * n[k] + math.sin(th) * b[k]) for k in range(3))
     return grid(f, 1, n_around)
