@@ -3,11 +3,14 @@
  *  - around a flat patch, the iso-surface H = T of D = 1 - (d/s)^2 lies at
  *    |z| = s sqrt(1 - T) on both sides; every marched hit is there within the
  *    march tolerance (1e-4 here), by sphere tracing (Lipschitz bound 2/s) and
- *    by fixed steps; the gradient normal is +-z within 0.5 degree;
+ *    by fixed steps (with distance queries seeded by the previous step); the
+ *    gradient normal is +-z within 0.5 degree;
  *  - around a closed bicubic sphere (8 octants, radius 1 to about 1e-3), the
  *    hit lies on the offset sphere r = 1 + s sqrt(1 - T) within 2e-3 and the
  *    gradient normal is radial within 0.5 degree, by central and by
- *    one-sided differences (eq. 7);
+ *    one-sided differences (eq. 7), with the march's distance queries by
+ *    Bezier clipping from scratch, seeded by the previous step (Newton,
+ *    clipping fallback), and seeded and verified;
  *  - rays that miss the shell report a miss. */
 #include <math.h>
 #include <stdlib.h>
@@ -81,8 +84,10 @@ int main(void)
             pts[3 * i + 2] = 0;
         }
         irid_patches_add(&ob.patches, 3, 3, pts, &err);
-        if (mode == 1)
-            ob.lipschitz = 0; /* fixed steps */
+        if (mode == 1) {
+            ob.lipschitz = 0;   /* fixed steps */
+            job.march_hint = 1; /* seeded distance queries */
+        }
         enum { N = 32 };
         float rays[6 * N], out[8 * N];
         for (int i = 0; i < N; i++) {
@@ -117,11 +122,15 @@ int main(void)
     }
 
     /* sphere: the offset surface is the sphere of radius 1 + off */
-    for (int central = 1; central >= 0; central--) {
+    static const int configs[4][2] = {{1, 0}, {0, 0}, {1, 1}, {1, 2}}; /* central, hint */
+    static const char *const hints[3] = {"clipped", "seeded", "seeded+verified"};
+    for (int cfg = 0; cfg < 4; cfg++) {
+        int central = configs[cfg][0], hint = configs[cfg][1];
         irid_render_job job;
         irid_render_object ob;
         job_init(&job, &ob, &st, "sphere");
         job.normal_central = central;
+        job.march_hint = hint;
         enum { N = 24 };
         float rays[6 * N], out[8 * N];
         double dirs[N][3];
@@ -151,12 +160,13 @@ int main(void)
                     p[c] = 3.0 * dirs[i][c] - o[0] * dirs[i][c];
                 worst_a = fmax(worst_a, angle_deg(o + 1, p));
             }
-            printf("sphere, %s differences: |t - analytic| <= %.2e, normal within %.3f deg, %d misses\n",
-                   central ? "central" : "one-sided", worst_t, worst_a, misses);
+            printf("sphere, %s differences, %s distances: |t - analytic| <= %.2e, normal within %.3f deg, "
+                   "%d misses\n",
+                   central ? "central" : "one-sided", hints[hint], worst_t, worst_a, misses);
             CHECK(misses == 0, "sphere: every ray hits (%d misses)", misses);
             CHECK(worst_t <= 2e-3, "sphere: hits on the offset sphere within 2e-3 (%.2e)", worst_t);
-            CHECK(worst_a <= 0.5, "sphere: gradient normal radial within 0.5 degree (%.3f, %s)",
-                  worst_a, central ? "central" : "one-sided");
+            CHECK(worst_a <= 0.5, "sphere: gradient normal radial within 0.5 degree (%.3f, %s, %s)",
+                  worst_a, central ? "central" : "one-sided", hints[hint]);
         }
         /* rays that pass outside the shell miss */
         float miss[6] = {0, 3.0f, 3.0f, 0, 0, -1.0f}, mo[8];
