@@ -12,6 +12,7 @@
 
 #include "bvh.h"
 #include "cl_errors.h"
+#include "env_map.h"
 #include "image_exr.h"
 #include "image_png.h"
 #include "render_layout.h"
@@ -322,6 +323,15 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
         up[0] = 0, up[1] = 1, up[2] = 0;
     for (int i = 0; i < 3; i++)
         d->env[IRID_ENV_UP + i] = (float)up[i];
+    if (job->env_map && job->env_map_w > 0 && job->env_map_h > 0) {
+        double rt[9];
+        irid_env_map_frame(job->env_up, rt);
+        d->env[IRID_ENV_MAP_W] = (float)job->env_map_w;
+        d->env[IRID_ENV_MAP_H] = (float)job->env_map_h;
+        d->env[IRID_ENV_MAP_INTENSITY] = (float)job->env_map_intensity;
+        for (int i = 0; i < 9; i++)
+            d->env[IRID_ENV_MAP_FRAME + i] = (float)rt[i];
+    }
 
     /* CIE 1931 and D65/100 per nm; Y of the D65 environment normalises to 1 */
     double ysum = 0;
@@ -369,6 +379,7 @@ static int set_scene_args(cl_kernel k, cl_uint *a, const render_data *d, cl_mem 
     SARG(nl);
     SARG(bufs[15]);
     SARG(bufs[16]);
+    SARG(bufs[24]);
 #undef SARG
     return 0;
 }
@@ -504,7 +515,9 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
         upload(cl, d.mbvh.box, sizeof(float) * 6 * d.mbvh.nodes, &bufs[20], err) ||
         upload(cl, d.mbvh.link, sizeof(int) * 2 * d.mbvh.nodes, &bufs[21], err) ||
         upload(cl, d.mbvh.prim, sizeof(int) * d.mbvh.count, &bufs[22], err) ||
-        upload(cl, d.mpatch_object, sizeof(int) * d.mpb.count, &bufs[23], err))
+        upload(cl, d.mpatch_object, sizeof(int) * d.mpb.count, &bufs[23], err) ||
+        upload(cl, job->env_map, job->env_map ? sizeof(float) * 4 * (size_t)job->env_map_w * job->env_map_h : 0,
+               &bufs[24], err))
         goto done;
 #undef d
     return 0;

@@ -50,6 +50,11 @@ typedef struct irid_render_job {
     double env_up[3];
     double env_intensity;
     irid_spec env_zenith, env_horizon;
+    /* a lat-long environment map (replaces the sky when env_map_w > 0): band
+     * coefficients, 4 floats per texel (host/env_map.h), owned by the job */
+    float *env_map;
+    int env_map_w, env_map_h;
+    double env_map_intensity;
     irid_render_object *objects;
     int nobjects;
     irid_stack *stacks[IRID_RENDER_MAX_STACKS]; /* not owned */

@@ -2,10 +2,13 @@
  * render job (host/render.h): world-space patches, lights, environment and
  * stacks; features the renderer does not have yet are refused with the
  * scene position of the key that asks for them. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "render_scene.h"
+
+#include "env_map.h"
 #include "specialize.h"
 
 static irid_spec spec_of(const irid_scene_spectrum *s)
@@ -47,10 +50,22 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
         }
     }
     const irid_scene_environment *e = &sc->environment;
-    if (e->present && e->has_map)
-        return irid_scene_fail_at(sc, err, "environment.map",
-                                  "lat-long environment maps are not supported by the renderer "
-                                  "yet; use a uniform or gradient sky");
+    if (e->present && e->has_map) {
+        irid_env_map map;
+        if (irid_env_map_load(e->map, &map, err) != 0) {
+            char why[sizeof err->msg];
+            snprintf(why, sizeof why, "%s", err->msg);
+            return irid_scene_fail_at(sc, err, "environment.map", "%s", why);
+        }
+        if (map.clipped || map.negative)
+            fprintf(stderr, "irid: %s: %d texels with negative values read as 0, %d too saturated for the "
+                            "RGB-to-spectrum uplift (their spectra are clipped at 0; docs/renderer.md)\n",
+                    e->map, map.negative, map.clipped);
+        job->env_map = map.coef;
+        job->env_map_w = map.width;
+        job->env_map_h = map.height;
+        job->env_map_intensity = e->map_intensity;
+    }
     job->env_intensity = e->present ? e->intensity : 0.0;
     job->env_type = e->type == IRID_ENV_GRADIENT ? 1 : 0;
     memcpy(job->env_up, e->up, sizeof job->env_up);
@@ -123,5 +138,7 @@ void irid_render_job_free(irid_render_job *job)
     for (int i = 0; i < job->nobjects; i++)
         irid_patches_free(&job->objects[i].patches);
     free(job->objects);
+    free(job->env_map);
+    job->env_map = NULL;
 }
 

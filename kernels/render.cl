@@ -34,6 +34,7 @@
 #if defined(IRID_RENDER_MARCH) && IRID_RENDER_MARCH
 #include "bezier_distance.h"
 #endif
+#include "env_uplift.h"
 #include "render_layout.h"
 #include "rng.h"
 
@@ -99,6 +100,7 @@ typedef struct rscene {
     int nlights;
     __global const float *env;
     __global const float *spec;
+    __global const float4 *envmap;
 } rscene;
 
 /* lane index 0 .. IRID_WIDTH-1 as a vector */
@@ -416,9 +418,33 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
     return found;
 }
 
+/* The lat-long map in direction d: bilinear in the texels' band
+ * coefficients (u wraps around, v is clamped at the poles), then the
+ * uplift of env_uplift.h, clipped at 0 (scenes/README.md gives the
+ * orientation: u = 0.5 + atan2(x, -z) / 2 pi, v = acos(y) / pi in the map's
+ * frame). */
+IRID_FN rvec environment_map(const rscene *s, irid_v3 d, rvec lam)
+{
+    __global const float *e = s->env;
+    __global const float *f = e + IRID_ENV_MAP_FRAME;
+    float x = f[0] * d.x + f[1] * d.y + f[2] * d.z, y = f[3] * d.x + f[4] * d.y + f[5] * d.z,
+          z = f[6] * d.x + f[7] * d.y + f[8] * d.z;
+    int w = (int)e[IRID_ENV_MAP_W], h = (int)e[IRID_ENV_MAP_H];
+    float u = 0.5f + atan2(x, -z) * (0.5f / PI_F), v = acos(clamp(y, -1.0f, 1.0f)) * (1.0f / PI_F);
+    float fx = u * (float)w - 0.5f, fy = clamp(v * (float)h - 0.5f, 0.0f, (float)(h - 1));
+    float x0 = floor(fx), y0 = floor(fy), ax = fx - x0, ay = fy - y0;
+    int i0 = ((int)x0 % w + w) % w, i1 = (i0 + 1) % w, j0 = (int)y0, j1 = min(j0 + 1, h - 1);
+    float4 c = (1.0f - ay) * ((1.0f - ax) * s->envmap[j0 * w + i0] + ax * s->envmap[j0 * w + i1]) +
+               ay * ((1.0f - ax) * s->envmap[j1 * w + i0] + ax * s->envmap[j1 * w + i1]);
+    rvec L = fmax(irid_env_uplift(lam, c.x, c.y, c.z), RV(0)) * table_at(s->spec, 4, 3, lam);
+    return RV(e[IRID_ENV_MAP_INTENSITY]) * L;
+}
+
 IRID_FN rvec environment(const rscene *s, irid_v3 d, rvec lam)
 {
     __global const float *e = s->env;
+    if (e[IRID_ENV_MAP_W] > 0.0f)
+        return environment_map(s, d, lam);
     rvec z = spectrum_at(s, e[IRID_ENV_ZENITH_K], e[IRID_ENV_ZENITH_V], lam);
     if (e[IRID_ENV_TYPE] == 1.0f) {
         rvec hz = spectrum_at(s, e[IRID_ENV_HORIZON_K], e[IRID_ENV_HORIZON_V], lam);
@@ -451,7 +477,7 @@ IRID_FN float ggx_g1(float nv, float a2)
         __global const float *objects, __global const int *stacks, __global const float4 *media,   \
         __global const float2 *mat_nk, __global const float *mat_n550,                             \
         __global const float *stack_n0, __global const float *lights, int nlights,                 \
-        __global const float *env, __global const float *spec
+        __global const float *env, __global const float *spec, __global const float4 *envmap
 
 IRID_FN rscene rscene_make(RSCENE_PARAMS)
 {
@@ -472,12 +498,13 @@ IRID_FN rscene rscene_make(RSCENE_PARAMS)
     S.nlights = nlights;
     S.env = env;
     S.spec = spec;
+    S.envmap = envmap;
     return S;
 }
 #define RSCENE_ARGS                                                                                \
     ctrl, table, pbox, npatches, bvh_box, bvh_link, bvh_prim, nodes, patch_object, mctrl, mtable,  \
         mpbox, mnpatches, mbvh_box, mbvh_link, mbvh_prim, mnodes, mpatch_object, objects, stacks,  \
-        media, mat_nk, mat_n550, stack_n0, lights, nlights, env, spec
+        media, mat_nk, mat_n550, stack_n0, lights, nlights, env, spec, envmap
 
 /* Scene hits for a list of rays (origin xyz, direction xyz): t (-1 on a
  * miss), the normal, the object.  For tests and tools. */

@@ -19,6 +19,8 @@
  *          IRID_SPEC_FIRST.
  * lights   float[IRID_LIGHT_FLOATS] per light.
  * env      float[IRID_ENV_FLOATS].
+ * envmap   float4 per texel of the lat-long map, row 0 at the zenith: band
+ *          coefficients of kernels/env_uplift.h (one dummy texel without a map).
  * spec     float[4 * IRID_SPEC_COUNT]: CIE 1931 x, y, z and D65 / 100 per nm.
  * accum    float[4] per tile pixel: X, Y, Z, samples.
  *
@@ -70,6 +72,10 @@
 #define IRID_ENV_HORIZON_K 4
 #define IRID_ENV_HORIZON_V 5
 #define IRID_ENV_UP 6 /* unit vector: 6, 7, 8 */
-#define IRID_ENV_FLOATS 12
+#define IRID_ENV_MAP_W 9 /* > 0: a lat-long map replaces the sky (envmap buffer) */
+#define IRID_ENV_MAP_H 10
+#define IRID_ENV_MAP_INTENSITY 11
+#define IRID_ENV_MAP_FRAME 12 /* 9 floats, rows of R^T: map direction = R^T d */
+#define IRID_ENV_FLOATS 24
 
 #endif
