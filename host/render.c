@@ -603,8 +603,10 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
                 ARG(y0);
                 ARG(tw);
                 ARG(th);
+                int spp = job->spp;
                 ARG(s0);
                 ARG(ns);
+                ARG(spp);
                 ARG(seed);
                 ARG(depth);
                 ARG(eps);
@@ -687,6 +689,64 @@ done:
         clReleaseKernel(k);
     free(acc);
     free(sacc);
+    ctx_close(&c);
+    return status;
+}
+
+int irid_render_camera_rays(irid_cl *cl, const irid_render_job *job, const int *pix, int npix,
+                            float *out, irid_err *err)
+{
+    render_ctx c;
+    char features[1024];
+    if (npix < 1 || job->spp < 1)
+        return irid_fail(err, "camera rays: %d pixels, %d samples", npix, job->spp);
+    if (ctx_open(&c, cl, job, features, sizeof features, err) != 0)
+        return -1;
+    int status = -1, n = npix * job->spp;
+    cl_int rc;
+    cl_mem bp = NULL, bo = NULL;
+    cl_kernel k = clCreateKernel(c.prog.program, "render_camera_rays", &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clCreateKernel(render_camera_rays)", rc);
+        goto done;
+    }
+    bp = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(int) * 2 * (size_t)npix,
+                        (void *)pix, &rc);
+    if (rc == CL_SUCCESS)
+        bo = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, sizeof(float) * 5 * (size_t)n, NULL, &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clCreateBuffer", rc);
+        goto done;
+    }
+    cl_uint a = 0;
+    cl_int ww = job->width, hh = job->height, spp = job->spp;
+    cl_uint seed = job->seed;
+#define ARG(v) IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(v), &(v)))
+    ARG(c.bufs[0]);
+    ARG(ww);
+    ARG(hh);
+    ARG(spp);
+    ARG(seed);
+    ARG(bp);
+    ARG(npix);
+    ARG(bo);
+#undef ARG
+    size_t local = 16, global = ((size_t)n + local - 1) / local * local;
+    rc = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, NULL);
+    if (rc == CL_SUCCESS)
+        rc = clEnqueueReadBuffer(cl->queue, bo, CL_TRUE, 0, sizeof(float) * 5 * (size_t)n, out, 0, NULL, NULL);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clEnqueueNDRangeKernel/ReadBuffer(render_camera_rays)", rc);
+        goto done;
+    }
+    status = 0;
+done:
+    if (bp)
+        clReleaseMemObject(bp);
+    if (bo)
+        clReleaseMemObject(bo);
+    if (k)
+        clReleaseKernel(k);
     ctx_close(&c);
     return status;
 }

@@ -90,6 +90,13 @@ typedef struct irid_render_stats {
 int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_render_stats *st,
                     irid_err *err);
 
+/* The camera rays of samples 0..job->spp-1 of each of npix pixels (px, py
+ * pairs in pix), with job->seed: out gets 5 floats per ray, pixel-major:
+ * the film-plane position fx, fy (pixel units) and the unit direction.  For
+ * tests. */
+int irid_render_camera_rays(irid_cl *cl, const irid_render_job *job, const int *pix, int npix,
+                            float *out, irid_err *err);
+
 /* Scene hits for n rays (origin xyz, direction xyz each): out gets 8 floats
  * per ray: t (-1 on a miss), normal xyz, object, u, v, 0.  For tests. */
 int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays, int n,

@@ -530,8 +530,64 @@ __kernel void render_probe(RSCENE_PARAMS, float eps, __global const float *rays,
     o[7] = 0.0f;
 }
 
+/* The film-plane position (pixel units) of sample smp of pixel (px, py) out
+ * of spp: the first n^2 samples (n = floor(sqrt(spp))) are stratified, one
+ * in each cell of an n x n grid over the pixel (cell smp, row-major),
+ * jittered within it; any further samples are uniform over the pixel.  The
+ * jitter is the sample's first two random numbers, so a sample is the same
+ * whatever launch renders it. */
+IRID_FN void pixel_sample(int px, int py, int smp, int spp, irid_rng *rng, float *fx, float *fy)
+{
+    int n = (int)sqrt((float)spp);
+    while ((n + 1) * (n + 1) <= spp)
+        n++;
+    while (n > 1 && n * n > spp)
+        n--;
+    float jx = irid_rand(rng), jy = irid_rand(rng);
+    if (smp < n * n) {
+        const float below_one = 0.99999994f; /* the largest float below 1 */
+        jx = fmin(((float)(smp % n) + jx) / (float)n, below_one);
+        jy = fmin(((float)(smp / n) + jy) / (float)n, below_one);
+    }
+    *fx = (float)px + jx;
+    *fy = (float)py + jy;
+}
+
+/* The unit direction through film-plane position (fx, fy) (camera layout in
+ * render_layout.h). */
+IRID_FN irid_v3 camera_dir(__global const float *cam, int img_w, int img_h, float fx, float fy)
+{
+    irid_v3 fwd = irid_v3_make(cam[3], cam[4], cam[5]);
+    irid_v3 right = irid_v3_make(cam[6], cam[7], cam[8]);
+    irid_v3 up = irid_v3_make(cam[9], cam[10], cam[11]);
+    return v3_norm(irid_v3_add(fwd, irid_v3_add(irid_v3_scale(right, 2.0f * fx / (float)img_w - 1.0f),
+                                                 irid_v3_scale(up, 1.0f - 2.0f * fy / (float)img_h))));
+}
+
+/* Camera rays for tests: samples 0..spp-1 of each listed pixel (px, py),
+ * work item i = pixel (i / spp), sample (i % spp); out: fx, fy and the
+ * direction, 5 floats per ray. */
+__kernel void render_camera_rays(__global const float *cam, int img_w, int img_h, int spp, uint seed,
+                                 __global const int *pix, int npix, __global float *out)
+{
+    int i = (int)get_global_id(0);
+    if (i >= npix * spp)
+        return;
+    int px = pix[2 * (i / spp)], py = pix[2 * (i / spp) + 1], smp = i % spp;
+    irid_rng rng = irid_rng_make((uint)(py * img_w + px), (uint)smp, seed);
+    float fx, fy;
+    pixel_sample(px, py, smp, spp, &rng, &fx, &fy);
+    irid_v3 d = camera_dir(cam, img_w, img_h, fx, fy);
+    __global float *o = out + 5 * i;
+    o[0] = fx;
+    o[1] = fy;
+    o[2] = d.x;
+    o[3] = d.y;
+    o[4] = d.z;
+}
+
 __kernel void render_tile(__global const float *cam, int img_w, int img_h, int tx0, int ty0, int tw,
-                          int th, int sample0, int nsamples, uint seed, int max_depth, float eps,
+                          int th, int sample0, int nsamples, int spp, uint seed, int max_depth, float eps,
                           float inv_ynorm, RSCENE_PARAMS, __global float4 *accum,
                           __global float *spec_acc)
 {
@@ -541,15 +597,13 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
     int px = tx0 + gid % tw, py = ty0 + gid / tw;
     rscene S = rscene_make(RSCENE_ARGS);
     irid_v3 origin = irid_v3_make(cam[0], cam[1], cam[2]);
-    irid_v3 fwd = irid_v3_make(cam[3], cam[4], cam[5]);
-    irid_v3 right = irid_v3_make(cam[6], cam[7], cam[8]);
-    irid_v3 up = irid_v3_make(cam[9], cam[10], cam[11]);
     float4 acc = accum[gid];
     const float dl = 400.0f / (float)IRID_RENDER_K;
 
     for (int smp = sample0; smp < sample0 + nsamples; smp++) {
         irid_rng rng = irid_rng_make((uint)(py * img_w + px), (uint)smp, seed);
-        float fx = (float)px + irid_rand(&rng), fy = (float)py + irid_rand(&rng);
+        float fx, fy;
+        pixel_sample(px, py, smp, spp, &rng, &fx, &fy);
         float xi = irid_rand(&rng);
         rvec lam[IRID_RENDER_GROUPS], thr[IRID_RENDER_GROUPS], L[IRID_RENDER_GROUPS];
         for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
@@ -558,9 +612,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
             thr[g] = RV(1);
             L[g] = RV(0);
         }
-        irid_v3 d = v3_norm(irid_v3_add(
-            fwd, irid_v3_add(irid_v3_scale(right, 2.0f * fx / (float)img_w - 1.0f),
-                             irid_v3_scale(up, 1.0f - 2.0f * fy / (float)img_h))));
+        irid_v3 d = camera_dir(cam, img_w, img_h, fx, fy);
         irid_v3 o = origin;
         for (int depth = 0; depth < max_depth; depth++) {
             rhit h;

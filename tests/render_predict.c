@@ -6,7 +6,7 @@
 #include "film_eval.h"
 #include "spectrum.h"
 
-void rp_camera_rays(const irid_scene *sc, int w, int h, float *rays)
+void rp_camera_dir(const irid_scene *sc, int w, int h, double fx, double fy, double d[3])
 {
     const irid_scene_camera *c = &sc->camera;
     double f[3], r[3], u[3];
@@ -25,17 +25,24 @@ void rp_camera_rays(const irid_scene *sc, int w, int h, float *rays)
     u[1] = r[2] * f[0] - r[0] * f[2];
     u[2] = r[0] * f[1] - r[1] * f[0];
     double th = tan(c->fov_deg * 3.14159265358979323846 / 360.0), as = (double)w / h;
+    double a = (2.0 * fx / w - 1.0) * th * as, b = (1.0 - 2.0 * fy / h) * th;
+    for (int i = 0; i < 3; i++)
+        d[i] = f[i] + a * r[i] + b * u[i];
+    l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int i = 0; i < 3; i++)
+        d[i] /= l;
+}
+
+void rp_camera_rays(const irid_scene *sc, int w, int h, float *rays)
+{
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
             float *ry = rays + 6 * (y * w + x);
-            double a = (2.0 * (x + 0.5) / w - 1.0) * th * as, b = (1.0 - 2.0 * (y + 0.5) / h) * th;
             double d[3];
-            for (int i = 0; i < 3; i++)
-                d[i] = f[i] + a * r[i] + b * u[i];
-            l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            rp_camera_dir(sc, w, h, x + 0.5, y + 0.5, d);
             for (int i = 0; i < 3; i++) {
-                ry[i] = (float)c->from[i];
-                ry[3 + i] = (float)(d[i] / l);
+                ry[i] = (float)sc->camera.from[i];
+                ry[3 + i] = (float)d[i];
             }
         }
 }

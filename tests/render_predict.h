@@ -10,6 +10,10 @@
 /* w x h rays (origin xyz, unit direction xyz) through the pixel centres. */
 void rp_camera_rays(const irid_scene *sc, int w, int h, float *rays);
 
+/* The unit direction through film-plane position (fx, fy), in pixels of a
+ * w x h image (the pixel centres are at half-integers). */
+void rp_camera_dir(const irid_scene *sc, int w, int h, double fx, double fy, double d[3]);
+
 /* XYZ of R(theta) of the stack (unpolarised, host double) times the sky
  * seen in the mirrored direction refl: a constant 0.15 at and below the
  * horizon blending linearly to D65 at the zenith along `up`, normalised as
