@@ -7,7 +7,7 @@ ifneq ($(CI),)
 CMAKE_FLAGS += -DIRID_WERROR=ON
 endif
 
-.PHONY: all deps configure build demo test test-asan gallery clean
+.PHONY: all deps configure build demo test test-asan gallery bench bench-quick clean
 
 all: build
 
@@ -40,6 +40,14 @@ test-asan: deps
 # Every scene at its documented size: docs/gallery/*.png and times.md.
 gallery: build
 	sh tools/gallery.sh ./$(BUILD)/irid
+
+# Every benchmark: bench/REPORT.md and bench/plots/*.png (bench/README.md;
+# about 30 minutes on 2 cores). bench-quick: the same with small settings.
+bench: build
+	sh bench/run.sh $(BUILD)
+
+bench-quick: build
+	sh bench/run.sh --quick $(BUILD)
 
 clean:
 	rm -rf $(BUILD) build-asan

@@ -17,6 +17,8 @@ packages=(
   libpng-dev          # PNG previews
   clang               # the spir64 portability check of the kernels
   python3             # scenes/tools/gen_patches.py (the scene patch generator)
+  python3-venv        # make bench: a venv for the tmm peer when python3 lacks it
+  gnuplot-nox         # make bench: the plots (pngcairo terminal)
 )
 
 missing=()
