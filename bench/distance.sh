@@ -18,7 +18,7 @@ if [ "$quick" = 1 ]; then
     common="--points 4000 --seconds 0.3 --check 100"
     scommon="--seconds 0.3 --check 50"
     spoints=4000 brute1k=1000 brute10k=300
-    tols="0.3 0.03 0.003" iters="2 8" samples="8 32"
+    tols="0.3 0.03" iters="4" samples="16"
 else
     common="--points 50000 --seconds 3 --check 1000"
     scommon="--seconds 3 --check 200"
@@ -60,8 +60,10 @@ row() {
     # seeded and verified queries run on points along rays (32-step
     # sequences, as a ray march asks them), so clipping is timed on the same set.
     row teapot clip-rays "ray sequences of 32 steps" $tp --method clip --rays 32 $common
-    row teapot seeded "ray sequences of 32 steps" $tp --method seeded $common
-    row teapot verified "ray sequences of 32 steps" $tp --method verified $common
+    for r in 0.02 0.005; do
+        row teapot seeded "ray sequences of 32 steps, hints within $r diag" $tp --method seeded --hint-radius $r $common
+        row teapot verified "ray sequences of 32 steps, hints within $r diag" $tp --method verified --hint-radius $r $common
+    done
     for p in 10 100 1000 10000; do
         row scaling bvh "BVH" synth:random:$p --points $spoints $scommon
         bp=$spoints
@@ -109,7 +111,8 @@ head="| model | method | setting | arguments | load | queries/s (wall) | queries
     echo "as a fraction of the model's bounding-box diagonal; \`wrong\` counts checked points off by more than"
     echo "1e-5 of the diagonal. The \`ray sequences\` rows query points in 32-step sequences along rays"
     echo "(\`--rays 32\`), the order in which a ray march asks them; seeded queries start from the previous"
-    echo "answer of their sequence."
+    echo "answer of their sequence, and trust a Newton answer only closer to the surface than the hint radius"
+    echo "(the renderer uses the shell's softness): farther out, or when Newton fails, clipping answers."
     echo
     echo "### Methods on the 32-patch bicubic teapot"
     echo

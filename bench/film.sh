@@ -12,8 +12,9 @@ bench_args "$@"
 
 # Quick mode: a shorter minimum time and smaller batches (16384 points by
 # default; a batch of the one-lane kernel alone takes about 0.3 s).
-secs=3 opts=
-if [ "$quick" = 1 ]; then secs=0.3 opts="--points 4096"; fi
+secs=3 opts= widths="1 4 8 16"
+# (quick: two lane widths, so that a cold kernel cache compiles few programs)
+if [ "$quick" = 1 ]; then secs=0.3 opts="--points 4096" widths="1 16"; fi
 
 csv=$out/film.csv.tmp
 md=$out/film.md.tmp
@@ -59,7 +60,7 @@ row() {
 }
 
 for preset in nacre buprestid; do
-    for w in 1 4 8 16; do row $preset opencl --width $w; done
+    for w in $widths; do row $preset opencl --width $w; done
     row $preset opencl-fast --width 16 --fast-math
     row $preset native --impl native
     row $preset reference --impl reference

@@ -13,9 +13,9 @@ bench_args "$@"
 
 # scene, then its arguments (the beetle is ray marched and far slower).
 if [ "$quick" = 1 ]; then
-    scenes="plates-uniform:--width 32 --height 18 --ref-spp 32
-seashell:--width 32 --height 18 --ref-spp 32
-beetle:--width 8 --height 6 --ref-spp 8"
+    scenes="plates-uniform:--width 32 --height 18 --ref-spp 32 --quick
+seashell:--width 32 --height 18 --ref-spp 32 --quick
+beetle:--width 8 --height 6 --ref-spp 8 --quick"
 else
     scenes="plates-uniform:--width 96 --height 54 --ref-spp 64
 seashell:--width 96 --height 54 --ref-spp 64

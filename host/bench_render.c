@@ -11,7 +11,8 @@
  *   distances are clipped from scratch at every step, and its samples are drawn
  *   with another seed, independent of the settings' samples.
  * Each setting is rendered twice and the second run timed, so program builds
- * are not counted.  Lines are key=value pairs. */
+ * are not counted.  --quick renders only the settings that need few kernel
+ * programs (spp 1 and 4, 64 wavelengths, clipped march distances).  Lines are key=value pairs. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -84,9 +85,11 @@ static double mean_de(const float *a, const float *b, int n)
 int irid_bench_render(const irid_cli *cli, int argc, char **argv)
 {
     const char *path = NULL;
-    int w = 96, h = 54, ref_spp = 64;
+    int w = 96, h = 54, ref_spp = 64, quick = 0;
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--width") == 0 && i + 1 < argc)
+        if (strcmp(argv[i], "--quick") == 0)
+            quick = 1;
+        else if (strcmp(argv[i], "--width") == 0 && i + 1 < argc)
             w = atoi(argv[++i]);
         else if (strcmp(argv[i], "--height") == 0 && i + 1 < argc)
             h = atoi(argv[++i]);
@@ -96,12 +99,12 @@ int irid_bench_render(const irid_cli *cli, int argc, char **argv)
             path = argv[i];
         else {
             fprintf(stderr, "usage: irid bench render SCENE.json [--width W] [--height H] "
-                            "[--ref-spp N]\n");
+                            "[--ref-spp N] [--quick]\n");
             return 2;
         }
     }
     if (!path || w < 1 || h < 1 || ref_spp < 1) {
-        fprintf(stderr, "usage: irid bench render SCENE.json [--width W] [--height H] [--ref-spp N]\n");
+        fprintf(stderr, "usage: irid bench render SCENE.json [--width W] [--height H] [--ref-spp N] [--quick]\n");
         return 2;
     }
     irid_err err;
@@ -131,7 +134,16 @@ int irid_bench_render(const irid_cli *cli, int argc, char **argv)
     for (int i = 0; i < 5; i++)
         vs[nv++] = (variant){"", 4, wls[i], -1, -1, 0, -1, 0},
         snprintf(vs[nv - 1].name, 64, "wavelengths=%d", wls[i]);
-    if (marches) {
+    if (quick) {
+        /* few programs to compile: the settings that share the reference's or
+         * the spp rows' kernel, and one of the march's distance methods */
+        nv = 0;
+        vs[nv++] = (variant){"spp=1", 1, 32, -1, -1, 0, -1, 0};
+        vs[nv++] = (variant){"spp=4", 4, 32, -1, -1, 0, -1, 0};
+        vs[nv++] = (variant){"wavelengths=64", 4, 64, -1, -1, 0, IRID_MARCH_DIST_CLIP, 0};
+        if (marches)
+            vs[nv++] = (variant){"distance=clip", 4, 32, -1, -1, 0, IRID_MARCH_DIST_CLIP, 0};
+    } else if (marches) {
         vs[nv++] = (variant){"march=fixed", 4, 32, IRID_MARCH_FIXED, -1, 0, -1, 0};
         vs[nv++] = (variant){"march=lipschitz", 4, 32, IRID_MARCH_LIPSCHITZ, -1, 0, -1, 0};
         vs[nv++] = (variant){"normal=central", 4, 32, -1, IRID_NORMAL_CENTRAL, 0, -1, 0};
