@@ -61,8 +61,8 @@ row() {
     # sequences, as a ray march asks them), so clipping is timed on the same set.
     row teapot clip-rays "ray sequences of 32 steps" $tp --method clip --rays 32 $common
     for r in 0.02 0.005; do
-        row teapot seeded "ray sequences of 32 steps, hints within $r diag" $tp --method seeded --hint-radius $r $common
-        row teapot verified "ray sequences of 32 steps, hints within $r diag" $tp --method verified --hint-radius $r $common
+        row teapot seeded "ray sequences of 32 steps; hints within $r diag" $tp --method seeded --hint-radius $r $common
+        row teapot verified "ray sequences of 32 steps; hints within $r diag" $tp --method verified --hint-radius $r $common
     done
     for p in 10 100 1000 10000; do
         row scaling bvh "BVH" synth:random:$p --points $spoints $scommon

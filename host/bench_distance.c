@@ -22,121 +22,17 @@
  * transfers of points and results. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <time.h>
 
+#include "bench_common.h"
 #include "bezier_device.h"
 #include "bezier_distance.h" /* the kernels' defaults, to print the settings in force */
 #include "bezier_ref.h"
 #include "cli.h"
 #include "patch_layout.h"
 #include "patches.h"
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* CPU time of the whole process (all PoCL threads): with other work on the
- * machine, queries per CPU second is the steadier figure. */
-static double cpu_s(void)
-{
-    struct rusage ru;
-    getrusage(RUSAGE_SELF, &ru);
-    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
-           1e-6 * (double)ru.ru_stime.tv_usec;
-}
-
-/* the 1-minute load average: other work on the machine skews wall times */
-static double loadavg(void)
-{
-    double l = -1;
-    FILE *f = fopen("/proc/loadavg", "r");
-    if (f) {
-        if (fscanf(f, "%lf", &l) != 1)
-            l = -1;
-        fclose(f);
-    }
-    return l;
-}
-
-static uint64_t rng_state(uint64_t seed) { return seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL; }
-
-static double rng_unit(uint64_t *s)
-{
-    *s ^= *s >> 12;
-    *s ^= *s << 25;
-    *s ^= *s >> 27;
-    return (double)((*s * 2685821657736338717ULL) >> 11) * 0x1.0p-53;
-}
-
-/* A random surface point S(u, v) of a random patch and its unit normal
- * (zero where it is undefined). */
-static void surface_point(const irid_patch_model *m, uint64_t *st, double s[3], double n[3])
-{
-    int p = (int)(rng_unit(st) * m->count);
-    p = p >= m->count ? m->count - 1 : p;
-    double u = rng_unit(st), v = rng_unit(st), su[3], sv[3];
-    irid_ref_eval(m, p, u, v, s, su, sv);
-    n[0] = su[1] * sv[2] - su[2] * sv[1];
-    n[1] = su[2] * sv[0] - su[0] * sv[2];
-    n[2] = su[0] * sv[1] - su[1] * sv[0];
-    double ln = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    for (int c = 0; c < 3; c++)
-        n[c] = ln > 0 ? n[c] / ln : 0.0;
-}
-
-/* The default point set (see the top). */
-static void scattered_points(const irid_patch_model *m, const double lo[3], const double hi[3], double diag,
-                             int npoints, uint64_t *st, float *pts)
-{
-    for (int k = 0; k < npoints; k++) {
-        double q[3];
-        if (k % 2 == 0) {
-            for (int c = 0; c < 3; c++)
-                q[c] = lo[c] - 0.1 * diag + (hi[c] - lo[c] + 0.2 * diag) * rng_unit(st);
-        } else {
-            double s[3], n[3];
-            surface_point(m, st, s, n);
-            double off = (rng_unit(st) - 0.5) * 0.1 * diag;
-            for (int c = 0; c < 3; c++)
-                q[c] = s[c] + n[c] * off;
-        }
-        for (int c = 0; c < 3; c++)
-            pts[3 * k + c] = (float)q[c];
-    }
-}
-
-/* Sequences of k points along rays through the surface (see the top). */
-static void ray_points(const irid_patch_model *m, double diag, int k, int npoints, uint64_t *st, float *pts)
-{
-    const double h = 0.004 * diag;
-    for (int start = 0; start < npoints; start += k) {
-        double s[3], n[3], t[3], d[3];
-        surface_point(m, st, s, n);
-        if (n[0] == 0 && n[1] == 0 && n[2] == 0)
-            n[2] = 1;
-        double side = rng_unit(st) < 0.5 ? -1.0 : 1.0, off = (0.01 + 0.04 * rng_unit(st)) * diag;
-        /* a tangent: n x (a random vector), up to twice the normal's length */
-        double a[3] = {rng_unit(st) - 0.5, rng_unit(st) - 0.5, rng_unit(st) - 0.5};
-        t[0] = n[1] * a[2] - n[2] * a[1];
-        t[1] = n[2] * a[0] - n[0] * a[2];
-        t[2] = n[0] * a[1] - n[1] * a[0];
-        double lt = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]), w = 2.0 * rng_unit(st);
-        for (int c = 0; c < 3; c++)
-            d[c] = -side * n[c] + (lt > 0 ? w * t[c] / lt : 0.0);
-        double ld = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        for (int i = 0; i < k; i++)
-            for (int c = 0; c < 3; c++)
-                pts[3 * (start + i) + c] = (float)(s[c] + side * off * n[c] + (double)i * h * d[c] / ld);
-    }
-}
 
 static void usage(FILE *f)
 {
@@ -262,8 +158,6 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
     }
     /* The reference sees the kernels' float geometry. */
     irid_patches_round_to_float(&m);
-    double lo[3], hi[3];
-    irid_patches_bounds(&m, lo, hi);
     double diag = irid_patches_diagonal(&m);
     opt.hint_radius = hint_radius * diag;
     float *pts = malloc(sizeof(float) * 3 * (size_t)npoints);
@@ -277,11 +171,10 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
         fprintf(stderr, "irid bench distance: out of memory for %d points\n", npoints);
         goto done;
     }
-    uint64_t st = rng_state((uint64_t)seed);
     if (opt.seqlen > 0)
-        ray_points(&m, diag, opt.seqlen, npoints, &st, pts);
+        irid_bench_ray_points(&m, (unsigned long long)seed, opt.seqlen, npoints, pts);
     else
-        scattered_points(&m, lo, hi, diag, npoints, &st, pts);
+        irid_bench_distance_points(&m, (unsigned long long)seed, npoints, pts);
     if (irid_cl_open(&cl, cli->device, &err) != 0) {
         fprintf(stderr, "irid bench distance: %s\n", err.msg);
         goto done;
@@ -302,17 +195,17 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
         goto done;
     }
     long long queries = 0;
-    const double load = loadavg();
-    double t0 = now_s(), t = 0, c0 = cpu_s();
+    const double load = irid_bench_load();
+    double t0 = irid_bench_wall_s(), t = 0, c0 = irid_bench_cpu_s();
     do {
         if (irid_bz_device_distance(&scene.dev, pts, npoints, outf, outi, NULL, &err) != 0) {
             fprintf(stderr, "irid bench distance: %s\n", err.msg);
             goto done;
         }
         queries += npoints;
-        t = now_s() - t0;
+        t = irid_bench_wall_s() - t0;
     } while (t < seconds);
-    double cpu = cpu_s() - c0;
+    double cpu = irid_bench_cpu_s() - c0;
     /* Error on a sample, against the double reference. */
     double max_err = 0;
     int wrong = 0, nchk = check < npoints ? check : npoints;

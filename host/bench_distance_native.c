@@ -11,15 +11,9 @@
  * The buffers are the device's: irid_patches_to_buffers and irid_bvh_build
  * (as irid_bz_scene_open builds them), with the same float geometry.
  *
- * Points (the description of `irid bench distance`'s default set): half
- * uniform in the model's box inflated by 10% of its diagonal on every side,
- * half within 5% of the diagonal of the surface (a random patch, (u, v) and
- * an offset along the unit normal); even indices are box points, odd ones
- * surface points.  The generator (irid_bench_distance_points, declared in
- * bezier_native.h for bench/opcount too) is this file's own: the xorshift64*
- * stream and the seed mapping are chosen to be the ones of bench_distance.c,
- * drawn in the same order, so with the same --seed the sets are identical
- * (bench_distance.c keeps its generator static, so it is not shared).
+ * Points: `irid bench distance`'s default set, from the same generator
+ * (irid_bench_distance_points, bench_common.h), so with the same --seed the
+ * sets are identical.
  *
  * Timing as there: one warm-up run on the first 1024 points, then whole
  * passes over the set until --seconds have passed; wall time and the CPU
@@ -29,104 +23,17 @@
  * `wrong` counts checked points off by more than 1e-5 of the diagonal. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <time.h>
 
+#include "bench_common.h"
 #include "bezier_native.h"
 #include "bezier_ref.h"
 #include "bvh.h"
 #include "cli.h"
 #include "patch_layout.h"
 #include "patches.h"
-
-static double wall_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* CPU time of the whole process, all threads. */
-static double process_cpu_s(void)
-{
-    struct rusage ru;
-    getrusage(RUSAGE_SELF, &ru);
-    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
-           1e-6 * (double)ru.ru_stime.tv_usec;
-}
-
-/* The 1-minute load average: other work on the machine skews wall times. */
-static double load_1min(void)
-{
-    double l = -1;
-    FILE *f = fopen("/proc/loadavg", "r");
-    if (f) {
-        if (fscanf(f, "%lf", &l) != 1)
-            l = -1;
-        fclose(f);
-    }
-    return l;
-}
-
-/* xorshift64* (Vigna 2016: shifts 12, 25, 27, multiplier 2685821657736338717),
- * the top 53 bits as a double in [0, 1).  The state starts from the seed by
- * one step of a Weyl sequence with the golden-ratio increment. */
-typedef struct point_rng {
-    uint64_t s;
-} point_rng;
-
-static point_rng point_rng_seed(uint64_t seed)
-{
-    point_rng r;
-    r.s = seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL;
-    return r;
-}
-
-static double point_rng_unit(point_rng *r)
-{
-    r->s ^= r->s >> 12;
-    r->s ^= r->s << 25;
-    r->s ^= r->s >> 27;
-    return (double)((r->s * 2685821657736338717ULL) >> 11) * 0x1.0p-53;
-}
-
-/* The query points (see the top), float x y z each. */
-void irid_bench_distance_points(const irid_patch_model *m, unsigned long long seed, int npoints, float *pts)
-{
-    double lo[3], hi[3];
-    irid_patches_bounds(m, lo, hi);
-    const double diag = irid_patches_diagonal(m);
-    point_rng r = point_rng_seed(seed);
-    for (int k = 0; k < npoints; k++) {
-        double q[3];
-        if (k % 2 == 0) {
-            for (int c = 0; c < 3; c++) {
-                double width = hi[c] - lo[c] + 0.2 * diag;
-                q[c] = lo[c] - 0.1 * diag + width * point_rng_unit(&r);
-            }
-        } else {
-            int p = (int)(point_rng_unit(&r) * m->count);
-            if (p >= m->count)
-                p = m->count - 1;
-            double u = point_rng_unit(&r), v = point_rng_unit(&r);
-            double s[3], su[3], sv[3], n[3];
-            irid_ref_eval(m, p, u, v, s, su, sv);
-            n[0] = su[1] * sv[2] - su[2] * sv[1];
-            n[1] = su[2] * sv[0] - su[0] * sv[2];
-            n[2] = su[0] * sv[1] - su[1] * sv[0];
-            double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-            double offset = (point_rng_unit(&r) - 0.5) * 0.1 * diag; /* within +-5% of the diagonal */
-            for (int c = 0; c < 3; c++)
-                q[c] = s[c] + (len > 0 ? n[c] / len : 0.0) * offset;
-        }
-        for (int c = 0; c < 3; c++)
-            pts[3 * k + c] = (float)q[c];
-    }
-}
 
 static void usage(FILE *f)
 {
@@ -253,17 +160,17 @@ int irid_bench_distance_native(const irid_cli *cli, int argc, char **argv)
         goto done;
     }
     long long queries = 0;
-    const double load = load_1min();
-    double t0 = wall_s(), t = 0, c0 = process_cpu_s();
+    const double load = irid_bench_load();
+    double t0 = irid_bench_wall_s(), t = 0, c0 = irid_bench_cpu_s();
     do {
         if (irid_bz_native_distance(&pb, use_bvh, pts, npoints, outf, outi, &err) != 0) {
             fprintf(stderr, "irid bench distance-native: %s\n", err.msg);
             goto done;
         }
         queries += npoints;
-        t = wall_s() - t0;
+        t = irid_bench_wall_s() - t0;
     } while (t < seconds);
-    const double cpu = process_cpu_s() - c0;
+    const double cpu = irid_bench_cpu_s() - c0;
     /* Error on a sample, against the double reference. */
     double max_err = 0;
     int wrong = 0, nchk = check < npoints ? check : npoints;

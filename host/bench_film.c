@@ -10,42 +10,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "bench_common.h"
 #include "cli.h"
 #include "film_eval.h"
 #include "film_native.h"
 #include "stack.h"
 
 #define SAMPLE_POINTS 64
-
-/* CPU seconds of this process, all threads (PoCL's included) */
-static double cpu_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-/* the 1-minute load average: other work on the machine skews wall times */
-static double loadavg(void)
-{
-    double l = -1;
-    FILE *f = fopen("/proc/loadavg", "r");
-    if (f) {
-        if (fscanf(f, "%lf", &l) != 1)
-            l = -1;
-        fclose(f);
-    }
-    return l;
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 /* xorshift64*: deterministic random numbers for the shading points */
 static double rnd(unsigned long long *s)
@@ -165,8 +137,8 @@ int irid_bench_film(const irid_cli *cli, int argc, char **argv)
     }
 
     /* One run: every point once. */
-    double load = loadavg();
-    double kernel_s = 0, t0 = now_s(), elapsed = 0, c0 = cpu_s();
+    double load = irid_bench_load();
+    double kernel_s = 0, t0 = irid_bench_wall_s(), elapsed = 0, c0 = irid_bench_cpu_s();
     long long evals = 0;
     int lossless = !irid_stack_absorbs(&st, 380, 780);
     int first = 1;
@@ -192,15 +164,15 @@ int irid_bench_film(const irid_cli *cli, int argc, char **argv)
         }
         if (first) { /* the first run includes set-up effects: do not time it */
             first = 0;
-            t0 = now_s();
-            c0 = cpu_s();
+            t0 = irid_bench_wall_s();
+            c0 = irid_bench_cpu_s();
             kernel_s = 0;
             continue;
         }
         evals += (long long)npoints * K;
-        elapsed = now_s() - t0;
+        elapsed = irid_bench_wall_s() - t0;
     } while (elapsed < seconds);
-    double cpu = cpu_s() - c0;
+    double cpu = irid_bench_cpu_s() - c0;
 
     /* Accuracy on a sample of points, against the double reference at the
      * same (float) wavelengths and angles. */

@@ -31,10 +31,4 @@ int irid_bz_native_threads(void);
 double irid_bz_native_tol_uv(void);
 int irid_bz_native_newton(void);
 
-/* The default query point set of `irid bench distance`, for the native
- * peer and bench/opcount (defined in bench_distance_native.c, which
- * describes it): npoints x 3 floats from the model as given (round it to
- * float first, as the benchmarks do) and the seed. */
-void irid_bench_distance_points(const irid_patch_model *m, unsigned long long seed, int npoints, float *pts);
-
 #endif

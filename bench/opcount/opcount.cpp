@@ -32,6 +32,7 @@
 #include <vector>
 
 extern "C" {
+#include "bench_common.h"
 #include "bezier_native.h"
 #include "film_eval.h"
 #include "patches.h"
