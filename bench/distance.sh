@@ -59,10 +59,10 @@ row() {
     for s in $samples; do row teapot sample "$s x $s per patch" $tp --method sample --samples $s $common; done
     # seeded and verified queries run on points along rays (32-step
     # sequences, as a ray march asks them), so clipping is timed on the same set.
-    row teapot clip-rays "ray sequences of 32 steps" $tp --method clip --rays 32 $common
+    row teapot clip-rays "32-step rays" $tp --method clip --rays 32 $common
     for r in 0.02 0.005; do
-        row teapot seeded "ray sequences of 32 steps; hints within $r diag" $tp --method seeded --hint-radius $r $common
-        row teapot verified "ray sequences of 32 steps; hints within $r diag" $tp --method verified --hint-radius $r $common
+        row teapot seeded "32-step rays; hint radius $r diag" $tp --method seeded --hint-radius $r $common
+        row teapot verified "32-step rays; hint radius $r diag" $tp --method verified --hint-radius $r $common
     done
     for p in 10 100 1000 10000; do
         row scaling bvh "BVH" synth:random:$p --points $spoints $scommon
@@ -109,7 +109,7 @@ head="| model | method | setting | arguments | load | queries/s (wall) | queries
     echo "within 5% of the diagonal of the surface (fixed seed). \`queries/s\` is wall time over the batched kernel"
     echo "runs after a warm-up run; the error is against the host double reference on the \`--check\` points,"
     echo "as a fraction of the model's bounding-box diagonal; \`wrong\` counts checked points off by more than"
-    echo "1e-5 of the diagonal. The \`ray sequences\` rows query points in 32-step sequences along rays"
+    echo "1e-5 of the diagonal. The \`32-step rays\` rows query points in 32-step sequences along rays"
     echo "(\`--rays 32\`), the order in which a ray march asks them; seeded queries start from the previous"
     echo "answer of their sequence, and trust a Newton answer only closer to the surface than the hint radius"
     echo "(the renderer uses the shell's softness): farther out, or when Newton fails, clipping answers."
