@@ -109,8 +109,9 @@ static int v3_normalize(double *a)
 /* The reversed copy of stack s, for rays that meet the film from the back of
  * a patch (kernels/render.cl, film_side): the substrate is the incident
  * medium, the films follow in reverse order (thicknesses and modulation
- * layer numbers kept), the ambient is behind them.  film.h takes a real,
- * wavelength-independent incident index: the substrate's at 550 nm.  A
+ * layer numbers kept), the ambient is behind them.  stack_n0 holds the
+ * substrate's index at 550 nm, but the kernel takes the incident index per
+ * wavelength from the substrate's own table (sd[5]).  A
  * substrate that absorbs anywhere in 380-780 nm hides the film from the back
  * (IRID_OBJ_STACK_BACK = -1: the back shows the base only). */
 static int reversed_stack(const irid_render_job *job, int s, render_data *d, int *mi, irid_err *err)
@@ -120,17 +121,18 @@ static int reversed_stack(const irid_render_job *job, int s, render_data *d, int
     int *sd = d->stacks + IRID_STACK_INTS * (job->nstacks + s);
     const irid_material *sub = &st->materials[st->media[st->nmedia - 1].material];
     int opaque = 0;
-    double n, k, ns, na;
+    double n, k, ns;
     for (int i = 0; i < IRID_SPEC_COUNT; i++) {
         if (irid_material_nk(sub, IRID_SPEC_FIRST + i, &n, &k, err) != 0)
             return -1;
         opaque |= k > 0;
     }
-    if (irid_material_nk(sub, 550, &ns, &k, err) != 0 || irid_stack_nk(st, 0, 550, &na, &k, err) != 0)
+    if (irid_material_nk(sub, 550, &ns, &k, err) != 0)
         return -1;
     sd[0] = *mi;
     for (int i = 1; i < IRID_STACK_INTS; i++)
         sd[i] = front[i];
+    sd[5] = 1 + st->media[st->nmedia - 1].material; /* enters from the substrate, per wavelength */
     d->stack_n0[job->nstacks + s] = (float)ns;
     for (int m = 0; m < st->nmedia; m++)
         memcpy(d->media + 4 * (*mi + m), d->media + 4 * (front[0] + st->nmedia - 1 - m), sizeof(float) * 4);
@@ -139,7 +141,6 @@ static int reversed_stack(const irid_render_job *job, int s, render_data *d, int
         if (job->objects[o].stack == s) {
             float *of = d->objects + IRID_OBJ_FLOATS * o;
             of[IRID_OBJ_STACK_BACK] = opaque ? -1.0f : (float)(job->nstacks + s);
-            of[IRID_OBJ_BACK_RATIO] = (float)(na / ns);
         }
     return 0;
 }
@@ -432,12 +433,16 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
     if (job->wavelengths < w)
         w = job->wavelengths >= 16 ? 16 : job->wavelengths >= 8 ? 8 : job->wavelengths >= 4 ? 4 : 1;
     int groups = (job->wavelengths + w - 1) / w;
-    int maxdeg = 0, bicubic = 1;
+    int maxdeg = 0, bicubic = 1, nmarch = 0;
     for (int o = 0; o < job->nobjects; o++) {
+        nmarch += job->objects[o].march != 0;
         int md = irid_patches_max_degree(&job->objects[o].patches);
         maxdeg = md > maxdeg ? md : maxdeg;
         bicubic &= irid_patches_all_bicubic(&job->objects[o].patches);
     }
+    /* A seeded answer is trusted within its own object's shell only when no
+     * other marched object could be nearer: with several, verify it. */
+    const int hint = job->march_hint == 1 && nmarch > 1 ? 2 : job->march_hint;
     char opts[512], general[64] = "";
     if (!bicubic) /* the general-degree Bezier code only when a model needs it */
         snprintf(general, sizeof general, " -DIRID_BZ_GENERAL=%d", maxdeg);
@@ -455,7 +460,7 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
                  " -DIRID_RENDER_MARCH_MAX_STEPS=%d -DIRID_RENDER_NORMAL_CENTRAL=%d"
                  " -DIRID_RENDER_MARCH_HINT=%d%s%s",
                  job->march_max_steps > 0 ? job->march_max_steps : 512, job->normal_central,
-                 job->march_hint > 0, job->march_hint == 2 ? " -DIRID_BZ_HINT_VERIFY=1" : "",
+                 hint > 0, hint == 2 ? " -DIRID_BZ_HINT_VERIFY=1" : "",
                  job->shape_code ? " -DIRID_RENDER_HAVE_SHAPE=1" : "");
     }
     snprintf(features, fcap,
@@ -464,10 +469,10 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
              "patches %s%s",
              groups * w, groups, w,
              d.any_base ? "on (a base under a film)" : "off (every base is black)",
-             d.any_march ? (job->march_hint == 0 ? ", plus ray marching of the shape-modulated "
+             d.any_march ? (hint == 0 ? ", plus ray marching of the shape-modulated "
                                                    "hypertextures in their inflated boxes (distance by "
                                                    "Bezier clipping at every step)"
-                            : job->march_hint == 2 ? ", plus ray marching of the shape-modulated "
+                            : hint == 2 ? ", plus ray marching of the shape-modulated "
                                                      "hypertextures in their inflated boxes (distance "
                                                      "seeded by the previous step, verified)"
                                                    : ", plus ray marching of the shape-modulated "
@@ -594,7 +599,14 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
                 cl_uint a = 0;
                 unsigned seed = job->seed;
                 int depth = job->max_depth;
-#define ARG(v) IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(v), &(v)))
+#define ARG(v)                                                                                     \
+    do {                                                                                           \
+        cl_int arg_rc = clSetKernelArg(k, a++, sizeof(v), &(v));                                   \
+        if (arg_rc != CL_SUCCESS) {                                                                \
+            irid_cl_fail(err, "clSetKernelArg", arg_rc);                                           \
+            goto done;                                                                             \
+        }                                                                                          \
+    } while (0)
                 cl_int ww = job->width, hh = job->height;
                 ARG(bufs[0]);
                 ARG(ww);
@@ -721,7 +733,14 @@ int irid_render_camera_rays(irid_cl *cl, const irid_render_job *job, const int *
     cl_uint a = 0;
     cl_int ww = job->width, hh = job->height, spp = job->spp;
     cl_uint seed = job->seed;
-#define ARG(v) IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(v), &(v)))
+#define ARG(v)                                                                                     \
+    do {                                                                                           \
+        cl_int arg_rc = clSetKernelArg(k, a++, sizeof(v), &(v));                                   \
+        if (arg_rc != CL_SUCCESS) {                                                                \
+            irid_cl_fail(err, "clSetKernelArg", arg_rc);                                           \
+            goto done;                                                                             \
+        }                                                                                          \
+    } while (0)
     ARG(c.bufs[0]);
     ARG(ww);
     ARG(hh);
@@ -779,7 +798,14 @@ int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays
     if (set_scene_args(k, &a, &c.d, c.bufs, job, err) != 0)
         goto done;
     float eps = (float)c.d.eps;
-#define ARG(v) IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(v), &(v)))
+#define ARG(v)                                                                                     \
+    do {                                                                                           \
+        cl_int arg_rc = clSetKernelArg(k, a++, sizeof(v), &(v));                                   \
+        if (arg_rc != CL_SUCCESS) {                                                                \
+            irid_cl_fail(err, "clSetKernelArg", arg_rc);                                           \
+            goto done;                                                                             \
+        }                                                                                          \
+    } while (0)
     ARG(eps);
     ARG(br);
     ARG(n);

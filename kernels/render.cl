@@ -174,11 +174,16 @@ IRID_FN real lanes_mean(rvec v)
  * wavelength, modulated at (x, u, v).  Index modulation (eqs. 9, 21) is a
  * shift of each material's whole curve: the scene's chain maps the
  * material's n at 550 nm, and the difference is added at every wavelength. */
-IRID_FN void film_rt(const rscene *s, int stack, float cos_i, irid_v3 x, float u, float v,
+IRID_FN void film_rt(const rscene *s, int stack, float cos_i, float beta, irid_v3 x, float u, float v,
                      const rvec *lam, rvec *R, rvec *T)
 {
     __global const int *sd = s->stacks + IRID_STACK_INTS * stack;
     int first = sd[0], nm = sd[1], lossless = sd[2], mfirst = sd[3], nmat = sd[4];
+    /* a reversed stack (seen from the back) enters from its first medium, the
+     * substrate, with that material's own index per wavelength (sd[5] - 1),
+     * at the transverse invariant beta = n_ambient sin t carried in from the
+     * ambient; a front stack from the ambient's constant index at cos_i */
+    int inc = sd[5] - 1;
     float n0 = s->stack_n0[stack];
     rvec q0 = RV(n0 * fmax(cos_i, 1e-6f));
     float dmod[IRID_RENDER_MAX_LAYERS], dn[IRID_RENDER_MAX_MAT];
@@ -192,23 +197,34 @@ IRID_FN void film_rt(const rscene *s, int stack, float cos_i, irid_v3 x, float u
         dn[m] = irid_mod_n(mfirst + m, n550, x, u, v) - n550;
     }
     for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+        rvec n0v = RV(n0), q0v = q0;
+        ivec evanescent = (ivec)(0);
+        if (inc >= 0) {
+            __global const float *tab = (__global const float *)(s->mat_nk + (mfirst + inc) * IRID_SPEC_COUNT);
+            n0v = table_at(tab, 2, 0, lam[g]) + RV(dn[inc]);
+            rvec q2 = n0v * n0v - RV(beta * beta);
+            /* light that cannot propagate in the substrate never reaches the film:
+             * total internal reflection at the base (R = 1, T = 0 below) */
+            evanescent = q2 <= RV(1e-12f);
+            q0v = sqrt(fmax(q2, RV(1e-12f)));
+        }
         /* A = N^2 - n0^2 of each of the stack's materials at these wavelengths */
         cplx am[IRID_RENDER_MAX_MAT];
         for (int m = 0; m < nmat && m < IRID_RENDER_MAX_MAT; m++) {
             __global const float *tab = (__global const float *)(s->mat_nk + (mfirst + m) * IRID_SPEC_COUNT);
             rvec n = table_at(tab, 2, 0, lam[g]) + RV(dn[m]);
             rvec k = table_at(tab, 2, 1, lam[g]);
-            am[m] = cplx_make(n * n - k * k - RV(n0 * n0), RV(2) * n * k);
+            am[m] = cplx_make(n * n - k * k - n0v * n0v, RV(2) * n * k);
         }
         irid_film_state st;
-        irid_film_begin(&st, am[(int)s->media[first + nm - 1].x], RV(n0), q0, lam[g]);
+        irid_film_begin(&st, am[(int)s->media[first + nm - 1].x], n0v, q0v, lam[g]);
         for (int j = nm - 2; j >= 0; j--) {
             float4 md = s->media[first + j];
             irid_film_push(&st, am[(int)md.x], RV(j >= 1 ? dmod[j - 1] : 0.0f));
         }
         irid_film_rt rt = irid_film_finish(&st, lossless);
-        R[g] = RV(0.5f) * (rt.Rs + rt.Rp);
-        T[g] = RV(0.5f) * (rt.Ts + rt.Tp);
+        R[g] = IRID_SEL(evanescent, RV(1), RV(0.5f) * (rt.Rs + rt.Rp));
+        T[g] = IRID_SEL(evanescent, RV(0), RV(0.5f) * (rt.Ts + rt.Tp));
     }
 }
 
@@ -216,19 +232,19 @@ IRID_FN void film_rt(const rscene *s, int stack, float cos_i, irid_v3 x, float u
  * given, entered from the ambient at cos_i.  From the back: the reversed
  * stack (host/render.c builds it: the substrate as the incident medium, the
  * films in reverse order, the ambient behind), entered at the angle Snell's
- * law gives in the substrate for a ray that arrived through the ambient
- * (as through a thin parallel-sided base): sin t' = (n_ambient / n_substrate)
- * sin t. */
+ * law gives in the substrate, per wavelength, for a ray that arrived through
+ * the ambient (as through a thin parallel-sided base): the transverse
+ * invariant beta = n_ambient sin t is kept. */
 IRID_FN void film_side(const rscene *s, __global const float *ob, int front, float cos_i, irid_v3 x,
                        float u, float v, const rvec *lam, rvec *R, rvec *T)
 {
+    int stack = (int)ob[IRID_OBJ_STACK];
     if (front) {
-        film_rt(s, (int)ob[IRID_OBJ_STACK], cos_i, x, u, v, lam, R, T);
+        film_rt(s, stack, cos_i, 0.0f, x, u, v, lam, R, T);
         return;
     }
-    float r = ob[IRID_OBJ_BACK_RATIO];
-    float c = sqrt(fmax(1.0f - r * r * (1.0f - cos_i * cos_i), 0.0f));
-    film_rt(s, (int)ob[IRID_OBJ_STACK_BACK], c, x, u, v, lam, R, T);
+    float beta = s->stack_n0[stack] * sqrt(fmax(1.0f - cos_i * cos_i, 0.0f));
+    film_rt(s, (int)ob[IRID_OBJ_STACK_BACK], cos_i, beta, x, u, v, lam, R, T);
 }
 
 IRID_FN irid_v3 v3_norm(irid_v3 a) { return irid_v3_scale(a, 1.0f / irid_v3_len(a)); }
@@ -360,7 +376,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             /* the normal from the density gradient (eq. 7): outward is -grad H */
             int o2;
             irid_bz_dist dd;
-            irid_bz_hint hg = hint; /* every gradient sample is seeded from x's answer */
+            irid_bz_hint hg = hint; /* the gradient samples start from x's answer, then each from the last */
             float gx, gy, gz;
 #if IRID_RENDER_NORMAL_CENTRAL
             gx = hyper(s, irid_v3_add(x, irid_v3_make(e, 0, 0)), &dd, &o2, &hg) -
@@ -549,8 +565,9 @@ IRID_FN void pixel_sample(int px, int py, int smp, int spp, irid_rng *rng, float
         jx = fmin(((float)(smp % n) + jx) / (float)n, below_one);
         jy = fmin(((float)(smp / n) + jy) / (float)n, below_one);
     }
-    *fx = (float)px + jx;
-    *fy = (float)py + jy;
+    /* px + jx can round up to px + 1 for large px: keep the sample inside */
+    *fx = fmin((float)px + jx, nextafter((float)(px + 1), (float)px));
+    *fy = fmin((float)py + jy, nextafter((float)(py + 1), (float)py));
 }
 
 /* The unit direction through film-plane position (fx, fy) (camera layout in

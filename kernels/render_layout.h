@@ -9,7 +9,9 @@
  *          (shape-modulated) objects have their own patch set, BVH (boxes
  *          inflated by the shell) and mpatch_object.
  * stacks   int[IRID_STACK_INTS] per stack: first medium, media count,
- *          lossless (0/1), first material, material count.
+ *          lossless (0/1), first material, material count, and 1 + the
+ *          incident medium's material for a reversed stack (0: the front
+ *          stack, entered from the ambient's constant index stack_n0).
  * media    float[4] per medium: material (0.. count-1 within its stack),
  *          d_nm, global layer index (for irid_mod_d), 0; the media of a
  *          stack run from the ambient down to the substrate.
@@ -54,7 +56,6 @@
 #define IRID_OBJ_TOL 13      /* march tolerance (bisection, least step) */
 #define IRID_OBJ_GRAD_H 14   /* finite-difference step of the gradient normal */
 #define IRID_OBJ_STACK_BACK 15 /* the reversed stack seen from the back; -1: none (opaque substrate) */
-#define IRID_OBJ_BACK_RATIO 16 /* n(ambient) / n(substrate): Snell's law from the ambient into the substrate */
 #define IRID_OBJ_FLOATS 20
 
 #define IRID_LIGHT_TYPE 0 /* 0 point, 1 directional, 2 sphere */
