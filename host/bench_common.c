@@ -5,6 +5,8 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
@@ -35,6 +37,45 @@ double irid_bench_load(void)
         fclose(f);
     }
     return l;
+}
+
+int irid_bench_parse_int(const char *s, int lo, int hi, int *out)
+{
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (*end || end == s || v < lo || v > hi)
+        return -1;
+    *out = (int)v;
+    return 0;
+}
+
+irid_bench_run irid_bench_run_default(void)
+{
+    irid_bench_run r = {100000, 200, 1, 2.0};
+    return r;
+}
+
+int irid_bench_run_option(const char *a, const char *v, irid_bench_run *r, int *bad)
+{
+    if (strcmp(a, "--points") != 0 && strcmp(a, "--check") != 0 && strcmp(a, "--seed") != 0 &&
+        strcmp(a, "--seconds") != 0)
+        return 0;
+    if (!v) {
+        *bad = 1;
+    } else if (strcmp(a, "--points") == 0) {
+        *bad = irid_bench_parse_int(v, 1, 100000000, &r->npoints) != 0;
+    } else if (strcmp(a, "--check") == 0) {
+        *bad = irid_bench_parse_int(v, 0, 1000000, &r->check) != 0;
+    } else if (strcmp(a, "--seed") == 0) {
+        *bad = irid_bench_parse_int(v, 0, 1000000000, &r->seed) != 0;
+    } else {
+        char *end;
+        double x = strtod(v, &end);
+        *bad = *end || end == v || !(x > 0) || x > 1e6;
+        if (!*bad)
+            r->seconds = x;
+    }
+    return 1;
 }
 
 /* xorshift64* (Vigna 2016), the top 53 bits as a double in [0, 1); the state

@@ -17,6 +17,23 @@ double irid_bench_cpu_s(void);
  * skews wall times. */
 double irid_bench_load(void);
 
+/* An integer option value in [lo, hi]: 0, or -1 when it is not one. */
+int irid_bench_parse_int(const char *s, int lo, int hi, int *out);
+
+/* The run options the distance benchmarks share. */
+typedef struct irid_bench_run {
+    int npoints; /* --points, default 100000 */
+    int check;   /* --check: points compared with the double reference, default 200 */
+    int seed;    /* --seed, default 1 */
+    double seconds; /* --seconds: minimum timed duration, default 2 */
+} irid_bench_run;
+
+irid_bench_run irid_bench_run_default(void);
+
+/* 1 when option a (with value v, NULL when there is none) is one of the
+ * above, with *bad set when its value is missing or out of range; else 0. */
+int irid_bench_run_option(const char *a, const char *v, irid_bench_run *r, int *bad);
+
 /* The default point set of `irid bench distance`: even indices uniform in the
  * model's box inflated by 10% of its diagonal on every side, odd ones within
  * 5% of the diagonal of the surface (a random patch, (u, v) and an offset

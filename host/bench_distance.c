@@ -56,21 +56,11 @@ static void usage(FILE *f)
                "  --check   points compared with the double reference (default 200)\n");
 }
 
-static int parse_int(const char *s, int lo, int hi, int *out)
-{
-    char *end;
-    long v = strtol(s, &end, 10);
-    if (*end || v < lo || v > hi)
-        return -1;
-    *out = (int)v;
-    return 0;
-}
-
 int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
 {
     const char *path = NULL;
-    int npoints = 100000, check = 200, seed = 1;
-    double seconds = 2.0, hint_radius = 0.02;
+    irid_bench_run run = irid_bench_run_default();
+    double hint_radius = 0.02;
     irid_bz_options opt = irid_bz_options_default();
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -87,32 +77,23 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
             path = a;
             continue;
         }
-        if (!v) {
+        if (irid_bench_run_option(a, v, &run, &bad)) {
+        } else if (!v) {
             bad = 1;
-        } else if (strcmp(a, "--points") == 0) {
-            bad = parse_int(v, 1, 100000000, &npoints);
-        } else if (strcmp(a, "--check") == 0) {
-            bad = parse_int(v, 0, 1000000, &check);
-        } else if (strcmp(a, "--seed") == 0) {
-            bad = parse_int(v, 0, 1000000000, &seed);
         } else if (strcmp(a, "--newton") == 0) {
-            bad = parse_int(v, 0, 64, &opt.newton);
+            bad = irid_bench_parse_int(v, 0, 64, &opt.newton);
         } else if (strcmp(a, "--iters") == 0) {
-            bad = parse_int(v, 1, 256, &opt.seed_iters);
+            bad = irid_bench_parse_int(v, 1, 256, &opt.seed_iters);
         } else if (strcmp(a, "--rays") == 0) {
-            bad = parse_int(v, 1, 1024, &opt.seqlen);
+            bad = irid_bench_parse_int(v, 1, 1024, &opt.seqlen);
         } else if (strcmp(a, "--samples") == 0) {
-            bad = parse_int(v, 2, 256, &opt.samples);
-        } else if (strcmp(a, "--hint-radius") == 0) {
-            char *end;
-            hint_radius = strtod(v, &end);
-            bad = *end || !(hint_radius > 0) || hint_radius > 100;
-        } else if (strcmp(a, "--seconds") == 0 || strcmp(a, "--tol-uv") == 0) {
+            bad = irid_bench_parse_int(v, 2, 256, &opt.samples);
+        } else if (strcmp(a, "--hint-radius") == 0 || strcmp(a, "--tol-uv") == 0) {
             char *end;
             double x = strtod(v, &end);
-            bad = *end || !(x > 0) || x > 1e6;
-            if (!bad && a[2] == 's')
-                seconds = x;
+            bad = *end || end == v || !(x > 0) || x > (a[2] == 'h' ? 100 : 1e6);
+            if (!bad && a[2] == 'h')
+                hint_radius = x;
             else if (!bad)
                 opt.tol_uv = x;
         } else if (strcmp(a, "--method") == 0) {
@@ -149,7 +130,7 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
         return 2;
     }
     if (opt.seqlen > 0)
-        npoints = (npoints + opt.seqlen - 1) / opt.seqlen * opt.seqlen;
+        run.npoints = (run.npoints + opt.seqlen - 1) / opt.seqlen * opt.seqlen;
     irid_err err;
     irid_patch_model m;
     if (irid_patches_load(path, &m, &err) != 0) {
@@ -160,21 +141,21 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
     irid_patches_round_to_float(&m);
     double diag = irid_patches_diagonal(&m);
     opt.hint_radius = hint_radius * diag;
-    float *pts = malloc(sizeof(float) * 3 * (size_t)npoints);
-    float *outf = malloc(sizeof(float) * IRID_DIST_OUT_FLOATS * (size_t)npoints);
-    int *outi = malloc(sizeof(int) * IRID_DIST_OUT_INTS * (size_t)npoints);
+    float *pts = malloc(sizeof(float) * 3 * (size_t)run.npoints);
+    float *outf = malloc(sizeof(float) * IRID_DIST_OUT_FLOATS * (size_t)run.npoints);
+    int *outi = malloc(sizeof(int) * IRID_DIST_OUT_INTS * (size_t)run.npoints);
     int status = 1;
     irid_cl cl;
     int have_cl = 0, have_scene = 0;
     irid_bz_scene scene;
     if (!pts || !outf || !outi) {
-        fprintf(stderr, "irid bench distance: out of memory for %d points\n", npoints);
+        fprintf(stderr, "irid bench distance: out of memory for %d points\n", run.npoints);
         goto done;
     }
     if (opt.seqlen > 0)
-        irid_bench_ray_points(&m, (unsigned long long)seed, opt.seqlen, npoints, pts);
+        irid_bench_ray_points(&m, (unsigned long long)run.seed, opt.seqlen, run.npoints, pts);
     else
-        irid_bench_distance_points(&m, (unsigned long long)seed, npoints, pts);
+        irid_bench_distance_points(&m, (unsigned long long)run.seed, run.npoints, pts);
     if (irid_cl_open(&cl, cli->device, &err) != 0) {
         fprintf(stderr, "irid bench distance: %s\n", err.msg);
         goto done;
@@ -187,7 +168,7 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
     }
     have_scene = 1;
     /* Warm-up: builds the program and runs the kernel once. */
-    int warm = npoints < 1024 ? npoints : 1024;
+    int warm = run.npoints < 1024 ? run.npoints : 1024;
     if (opt.seqlen > 0)
         warm = warm / opt.seqlen * opt.seqlen;
     if (irid_bz_device_distance(&scene.dev, pts, warm, outf, outi, NULL, &err) != 0) {
@@ -198,19 +179,19 @@ int irid_bench_distance(const irid_cli *cli, int argc, char **argv)
     const double load = irid_bench_load();
     double t0 = irid_bench_wall_s(), t = 0, c0 = irid_bench_cpu_s();
     do {
-        if (irid_bz_device_distance(&scene.dev, pts, npoints, outf, outi, NULL, &err) != 0) {
+        if (irid_bz_device_distance(&scene.dev, pts, run.npoints, outf, outi, NULL, &err) != 0) {
             fprintf(stderr, "irid bench distance: %s\n", err.msg);
             goto done;
         }
-        queries += npoints;
+        queries += run.npoints;
         t = irid_bench_wall_s() - t0;
-    } while (t < seconds);
+    } while (t < run.seconds);
     double cpu = irid_bench_cpu_s() - c0;
     /* Error on a sample, against the double reference. */
     double max_err = 0;
-    int wrong = 0, nchk = check < npoints ? check : npoints;
+    int wrong = 0, nchk = run.check < run.npoints ? run.check : run.npoints;
     for (int k = 0; k < nchk; k++) {
-        int idx = (int)((long long)k * npoints / (nchk ? nchk : 1));
+        int idx = (int)((long long)k * run.npoints / (nchk ? nchk : 1));
         double q[3] = {pts[3 * idx], pts[3 * idx + 1], pts[3 * idx + 2]};
         irid_ref_dist r;
         irid_ref_distance(&m, q, &r);

@@ -50,21 +50,11 @@ static void usage(FILE *f)
             irid_bz_native_tol_uv(), irid_bz_native_newton());
 }
 
-static int parse_int(const char *s, int lo, int hi, int *out)
-{
-    char *end;
-    long v = strtol(s, &end, 10);
-    if (*end || end == s || v < lo || v > hi)
-        return -1;
-    *out = (int)v;
-    return 0;
-}
-
 int irid_bench_distance_native(const irid_cli *cli, int argc, char **argv)
 {
     const char *path = NULL;
-    int npoints = 100000, check = 200, seed = 1, brute = 0;
-    double seconds = 2.0;
+    irid_bench_run run = irid_bench_run_default();
+    int brute = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int bad = 0;
@@ -80,18 +70,7 @@ int irid_bench_distance_native(const irid_cli *cli, int argc, char **argv)
             path = a;
             continue;
         }
-        if (!v) {
-            bad = 1;
-        } else if (strcmp(a, "--points") == 0) {
-            bad = parse_int(v, 1, 100000000, &npoints);
-        } else if (strcmp(a, "--check") == 0) {
-            bad = parse_int(v, 0, 1000000, &check);
-        } else if (strcmp(a, "--seed") == 0) {
-            bad = parse_int(v, 0, 1000000000, &seed);
-        } else if (strcmp(a, "--seconds") == 0) {
-            char *end;
-            seconds = strtod(v, &end);
-            bad = *end || end == v || !(seconds > 0) || seconds > 1e6;
+        if (irid_bench_run_option(a, v, &run, &bad)) {
         } else if (strcmp(a, "--method") == 0 || strcmp(a, "--tol-uv") == 0 || strcmp(a, "--newton") == 0 ||
                    strcmp(a, "--iters") == 0 || strcmp(a, "--samples") == 0) {
             fprintf(stderr, "irid bench distance-native: %s is a compile-time setting of the search; the native "
@@ -124,11 +103,11 @@ int irid_bench_distance_native(const irid_cli *cli, int argc, char **argv)
     int status = 1, have_buffers = 0, have_bvh = 0;
     irid_patch_buffers pb;
     irid_bvh_data bvh;
-    float *pts = malloc(sizeof(float) * 3 * (size_t)npoints);
-    float *outf = malloc(sizeof(float) * IRID_DIST_OUT_FLOATS * (size_t)npoints);
-    int *outi = malloc(sizeof(int) * IRID_DIST_OUT_INTS * (size_t)npoints);
+    float *pts = malloc(sizeof(float) * 3 * (size_t)run.npoints);
+    float *outf = malloc(sizeof(float) * IRID_DIST_OUT_FLOATS * (size_t)run.npoints);
+    int *outi = malloc(sizeof(int) * IRID_DIST_OUT_INTS * (size_t)run.npoints);
     if (!pts || !outf || !outi) {
-        fprintf(stderr, "irid bench distance-native: out of memory for %d points\n", npoints);
+        fprintf(stderr, "irid bench distance-native: out of memory for %d points\n", run.npoints);
         goto done;
     }
     if (m.count < 1) {
@@ -141,7 +120,7 @@ int irid_bench_distance_native(const irid_cli *cli, int argc, char **argv)
                 path);
         goto done;
     }
-    irid_bench_distance_points(&m, (unsigned long long)seed, npoints, pts);
+    irid_bench_distance_points(&m, (unsigned long long)run.seed, run.npoints, pts);
     if (irid_patches_to_buffers(&m, &pb, &err) != 0) {
         fprintf(stderr, "irid bench distance-native: %s: %s\n", path, err.msg);
         goto done;
@@ -154,7 +133,7 @@ int irid_bench_distance_native(const irid_cli *cli, int argc, char **argv)
     have_bvh = 1;
     const irid_bvh_data *use_bvh = brute ? NULL : &bvh;
     /* Warm-up: starts the thread pool and touches the buffers. */
-    int warm = npoints < 1024 ? npoints : 1024;
+    int warm = run.npoints < 1024 ? run.npoints : 1024;
     if (irid_bz_native_distance(&pb, use_bvh, pts, warm, outf, outi, &err) != 0) {
         fprintf(stderr, "irid bench distance-native: %s: %s\n", path, err.msg);
         goto done;
@@ -163,19 +142,19 @@ int irid_bench_distance_native(const irid_cli *cli, int argc, char **argv)
     const double load = irid_bench_load();
     double t0 = irid_bench_wall_s(), t = 0, c0 = irid_bench_cpu_s();
     do {
-        if (irid_bz_native_distance(&pb, use_bvh, pts, npoints, outf, outi, &err) != 0) {
+        if (irid_bz_native_distance(&pb, use_bvh, pts, run.npoints, outf, outi, &err) != 0) {
             fprintf(stderr, "irid bench distance-native: %s\n", err.msg);
             goto done;
         }
-        queries += npoints;
+        queries += run.npoints;
         t = irid_bench_wall_s() - t0;
-    } while (t < seconds);
+    } while (t < run.seconds);
     const double cpu = irid_bench_cpu_s() - c0;
     /* Error on a sample, against the double reference. */
     double max_err = 0;
-    int wrong = 0, nchk = check < npoints ? check : npoints;
+    int wrong = 0, nchk = run.check < run.npoints ? run.check : run.npoints;
     for (int k = 0; k < nchk; k++) {
-        int idx = (int)((long long)k * npoints / nchk);
+        int idx = (int)((long long)k * run.npoints / nchk);
         double q[3] = {pts[3 * idx], pts[3 * idx + 1], pts[3 * idx + 2]};
         irid_ref_dist r;
         irid_ref_distance(&m, q, &r);

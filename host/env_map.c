@@ -58,10 +58,9 @@ void irid_env_uplift_matrix(double K[3][3])
             K[r][c] = Pi[r][0] * M[0][c] + Pi[r][1] * M[1][c] + Pi[r][2] * M[2][c];
 }
 
-double irid_env_uplift_radiance(const double rgb[3], double lambda_nm)
+double irid_env_uplift_radiance(const double K[3][3], const double rgb[3], double lambda_nm)
 {
-    double K[3][3], c[3];
-    irid_env_uplift_matrix(K);
+    double c[3];
     for (int r = 0; r < 3; r++)
         c[r] = K[r][0] * rgb[0] + K[r][1] * rgb[1] + K[r][2] * rgb[2];
     double s = irid_env_uplift(lambda_nm, c[0], c[1], c[2]);

@@ -17,8 +17,9 @@ typedef struct irid_env_map {
 void irid_env_uplift_matrix(double K[3][3]);
 
 /* The uplifted radiance of linear sRGB rgb at lambda (nm), relative like
- * the renderer's spectra (D65 is 1 at 560 nm), clipped at 0. */
-double irid_env_uplift_radiance(const double rgb[3], double lambda_nm);
+ * the renderer's spectra (D65 is 1 at 560 nm), clipped at 0; K from
+ * irid_env_uplift_matrix. */
+double irid_env_uplift_radiance(const double K[3][3], const double rgb[3], double lambda_nm);
 
 /* Read path: R, G, B over the data window.  A non-finite value is an error
  * naming the file and the pixel; negative values are read as 0 (counted). */

@@ -705,63 +705,55 @@ done:
     return status;
 }
 
-int irid_render_camera_rays(irid_cl *cl, const irid_render_job *job, const int *pix, int npix,
-                            float *out, irid_err *err)
+/* The arguments of one of render.cl's test kernels, from argument *a on,
+ * given its input and output buffers. */
+typedef int (*aux_args_fn)(cl_kernel k, cl_uint *a, render_ctx *c, const irid_render_job *job, cl_mem in,
+                           cl_mem out, const void *user, irid_err *err);
+
+/* Run the test kernel `name` over n work items: in_bytes of `in` uploaded,
+ * out_floats floats per item read back into out. */
+static int run_aux_kernel(irid_cl *cl, const irid_render_job *job, const char *name, const void *in,
+                          size_t in_bytes, int n, int out_floats, float *out, aux_args_fn set_args,
+                          const void *user, irid_err *err)
 {
     render_ctx c;
     char features[1024];
-    if (npix < 1 || job->spp < 1)
-        return irid_fail(err, "camera rays: %d pixels, %d samples", npix, job->spp);
     if (ctx_open(&c, cl, job, features, sizeof features, err) != 0)
         return -1;
-    int status = -1, n = npix * job->spp;
+    int status = -1;
     cl_int rc;
-    cl_mem bp = NULL, bo = NULL;
-    cl_kernel k = clCreateKernel(c.prog.program, "render_camera_rays", &rc);
+    cl_mem bi = NULL, bo = NULL;
+    size_t out_bytes = sizeof(float) * (size_t)out_floats * (size_t)(n > 0 ? n : 1);
+    cl_kernel k = clCreateKernel(c.prog.program, name, &rc);
     if (rc != CL_SUCCESS) {
-        irid_cl_fail(err, "clCreateKernel(render_camera_rays)", rc);
+        irid_cl_fail(err, "clCreateKernel", rc);
+        irid_fail_context(err, "kernel %s", name);
         goto done;
     }
-    bp = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(int) * 2 * (size_t)npix,
-                        (void *)pix, &rc);
+    bi = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, in_bytes, (void *)in, &rc);
     if (rc == CL_SUCCESS)
-        bo = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, sizeof(float) * 5 * (size_t)n, NULL, &rc);
+        bo = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, out_bytes, NULL, &rc);
     if (rc != CL_SUCCESS) {
         irid_cl_fail(err, "clCreateBuffer", rc);
         goto done;
     }
     cl_uint a = 0;
-    cl_int ww = job->width, hh = job->height, spp = job->spp;
-    cl_uint seed = job->seed;
-#define ARG(v)                                                                                     \
-    do {                                                                                           \
-        cl_int arg_rc = clSetKernelArg(k, a++, sizeof(v), &(v));                                   \
-        if (arg_rc != CL_SUCCESS) {                                                                \
-            irid_cl_fail(err, "clSetKernelArg", arg_rc);                                           \
-            goto done;                                                                             \
-        }                                                                                          \
-    } while (0)
-    ARG(c.bufs[0]);
-    ARG(ww);
-    ARG(hh);
-    ARG(spp);
-    ARG(seed);
-    ARG(bp);
-    ARG(npix);
-    ARG(bo);
-#undef ARG
+    if (set_args(k, &a, &c, job, bi, bo, user, err) != 0)
+        goto done;
     size_t local = 16, global = ((size_t)n + local - 1) / local * local;
     rc = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, NULL);
     if (rc == CL_SUCCESS)
-        rc = clEnqueueReadBuffer(cl->queue, bo, CL_TRUE, 0, sizeof(float) * 5 * (size_t)n, out, 0, NULL, NULL);
+        rc = clEnqueueReadBuffer(cl->queue, bo, CL_TRUE, 0, sizeof(float) * (size_t)out_floats * (size_t)n, out,
+                                 0, NULL, NULL);
     if (rc != CL_SUCCESS) {
-        irid_cl_fail(err, "clEnqueueNDRangeKernel/ReadBuffer(render_camera_rays)", rc);
+        irid_cl_fail(err, "clEnqueueNDRangeKernel/ReadBuffer", rc);
+        irid_fail_context(err, "kernel %s", name);
         goto done;
     }
     status = 0;
 done:
-    if (bp)
-        clReleaseMemObject(bp);
+    if (bi)
+        clReleaseMemObject(bi);
     if (bo)
         clReleaseMemObject(bo);
     if (k)
@@ -770,66 +762,55 @@ done:
     return status;
 }
 
+#define AUX_ARG(v) IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof(v), &(v)))
+
+static int camera_rays_args(cl_kernel k, cl_uint *a, render_ctx *c, const irid_render_job *job, cl_mem in,
+                            cl_mem out, const void *user, irid_err *err)
+{
+    cl_int ww = job->width, hh = job->height, spp = job->spp, npix = *(const int *)user;
+    cl_uint seed = job->seed;
+    AUX_ARG(c->bufs[0]);
+    AUX_ARG(ww);
+    AUX_ARG(hh);
+    AUX_ARG(spp);
+    AUX_ARG(seed);
+    AUX_ARG(in);
+    AUX_ARG(npix);
+    AUX_ARG(out);
+    return 0;
+}
+
+static int probe_args(cl_kernel k, cl_uint *a, render_ctx *c, const irid_render_job *job, cl_mem in, cl_mem out,
+                      const void *user, irid_err *err)
+{
+    if (set_scene_args(k, a, &c->d, c->bufs, job, err) != 0)
+        return -1;
+    float eps = (float)c->d.eps;
+    cl_int n = *(const int *)user;
+    AUX_ARG(eps);
+    AUX_ARG(in);
+    AUX_ARG(n);
+    AUX_ARG(out);
+    return 0;
+}
+
+#undef AUX_ARG
+
+int irid_render_camera_rays(irid_cl *cl, const irid_render_job *job, const int *pix, int npix,
+                            float *out, irid_err *err)
+{
+    if (npix < 1 || job->spp < 1)
+        return irid_fail(err, "camera rays: %d pixels, %d samples", npix, job->spp);
+    return run_aux_kernel(cl, job, "render_camera_rays", pix, sizeof(int) * 2 * (size_t)npix, npix * job->spp, 5,
+                          out, camera_rays_args, &npix, err);
+}
+
 int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays, int n,
                       float *out, irid_err *err)
 {
-    render_ctx c;
-    char features[1024];
-    if (ctx_open(&c, cl, job, features, sizeof features, err) != 0)
-        return -1;
-    int status = -1;
-    cl_int rc;
-    cl_mem br = NULL, bo = NULL;
-    cl_kernel k = clCreateKernel(c.prog.program, "render_probe", &rc);
-    if (rc != CL_SUCCESS) {
-        irid_cl_fail(err, "clCreateKernel", rc);
-        goto done;
-    }
-    br = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-                        sizeof(float) * 6 * (size_t)(n > 0 ? n : 1), (void *)rays, &rc);
-    if (rc == CL_SUCCESS)
-        bo = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, sizeof(float) * 8 * (size_t)(n > 0 ? n : 1),
-                            NULL, &rc);
-    if (rc != CL_SUCCESS) {
-        irid_cl_fail(err, "clCreateBuffer", rc);
-        goto done;
-    }
-    cl_uint a = 0;
-    if (set_scene_args(k, &a, &c.d, c.bufs, job, err) != 0)
-        goto done;
-    float eps = (float)c.d.eps;
-#define ARG(v)                                                                                     \
-    do {                                                                                           \
-        cl_int arg_rc = clSetKernelArg(k, a++, sizeof(v), &(v));                                   \
-        if (arg_rc != CL_SUCCESS) {                                                                \
-            irid_cl_fail(err, "clSetKernelArg", arg_rc);                                           \
-            goto done;                                                                             \
-        }                                                                                          \
-    } while (0)
-    ARG(eps);
-    ARG(br);
-    ARG(n);
-    ARG(bo);
-#undef ARG
-    size_t local = 16, global = ((size_t)n + local - 1) / local * local;
-    rc = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, NULL);
-    if (rc == CL_SUCCESS)
-        rc = clEnqueueReadBuffer(cl->queue, bo, CL_TRUE, 0, sizeof(float) * 8 * (size_t)n, out, 0,
-                                 NULL, NULL);
-    if (rc != CL_SUCCESS) {
-        irid_cl_fail(err, "clEnqueueNDRangeKernel/ReadBuffer", rc);
-        goto done;
-    }
-    status = 0;
-done:
-    if (br)
-        clReleaseMemObject(br);
-    if (bo)
-        clReleaseMemObject(bo);
-    if (k)
-        clReleaseKernel(k);
-    ctx_close(&c);
-    return status;
+    static const float none[6] = {0, 0, 0, 0, 0, 1};
+    return run_aux_kernel(cl, job, "render_probe", n > 0 ? (const void *)rays : (const void *)none,
+                          sizeof(float) * 6 * (size_t)(n > 0 ? n : 1), n, 8, out, probe_args, &n, err);
 }
 
 int irid_render_write_spectral(const float *spectral, int bins, int width, int height,

@@ -106,14 +106,15 @@ static int render(irid_cl *cl, const char *path, double rgb[3], irid_err *err)
 
 static void uplift_host(void)
 {
-    double worst = 0, worst_grey = 0;
+    double worst = 0, worst_grey = 0, K[3][3];
+    irid_env_uplift_matrix(K);
     for (int t = 0; t < 12; t++) {
         const double *c = cells[t / 4 % 2][t % 4];
         double rgb[3] = {c[0], c[1], c[2]}, xyz[3] = {0, 0, 0}, ysum = 0, out[3];
         for (int i = 0; i <= 400; i++) {
             double l = 380 + i, cmf[3];
             irid_cmf(l, cmf);
-            double L = irid_env_uplift_radiance(rgb, l);
+            double L = irid_env_uplift_radiance(K, rgb, l);
             for (int k = 0; k < 3; k++)
                 xyz[k] += cmf[k] * L;
             ysum += cmf[1] * irid_d65(l) / 100.0;
@@ -126,7 +127,7 @@ static void uplift_host(void)
     }
     for (int i = 0; i <= 40; i++) {
         double l = 380 + 10 * i, g[3] = {0.4, 0.4, 0.4};
-        worst_grey = fmax(worst_grey, fabs(irid_env_uplift_radiance(g, l) - 0.4 * irid_d65(l) / 100.0) /
+        worst_grey = fmax(worst_grey, fabs(irid_env_uplift_radiance(K, g, l) - 0.4 * irid_d65(l) / 100.0) /
                                           (0.4 * irid_d65(l) / 100.0));
     }
     printf("uplift: colour round trip within %.2e, grey = D65 within %.2e (relative)\n", worst, worst_grey);
