@@ -1,6 +1,6 @@
 #!/bin/sh
 # Point-to-Bezier-surface distance: queries per second against error for every
-# method and setting of `irid bench distance` on the teapot, and the query time
+# method and setting of `irid-bench distance` on the teapot, and the query time
 # against the patch count (synth:random:P, BVH and brute force).
 # Usage: bench/distance.sh [--quick] BUILD_DIR OUT_DIR
 # Writes OUT_DIR/distance.csv (all rows), distance-plot.csv and
@@ -30,11 +30,11 @@ csv=$out/distance.csv.tmp
 echo "group,model,series,setting,arguments,impl,patches,queries_per_s,queries_per_cpu_s,max_abs_err,err_over_diag,wrong,bytes_per_patch,load,status,note" > "$csv"
 failed=0
 n=0
-# row GROUP SERIES SETTING ARGS...: one `irid bench distance` run, one CSV row.
+# row GROUP SERIES SETTING ARGS...: one `irid-bench distance` run, one CSV row.
 row() {
     group=$1; series=$2; setting=$3; shift 3
     n=$((n + 1))
-    run_row "distance-$n" "$irid" bench distance "$@"
+    run_row "distance-$n" "$irid_bench" distance "$@"
     args="$*"
     if [ "$row_rc" -ne 0 ]; then
         if why=$(unavailable "$out/raw/distance-$n.err"); then
@@ -116,7 +116,7 @@ head="| model | method | setting | arguments | load | queries/s (wall) | queries
     echo
     echo "### Methods on the 32-patch bicubic teapot"
     echo
-    echo "Command: \`$irid_shown bench distance ARGUMENTS\`, with the arguments of each row."
+    echo "Command: \`$bench_shown distance ARGUMENTS\`, with the arguments of each row."
     echo
     echo "$head"
     table teapot
@@ -127,7 +127,7 @@ head="| model | method | setting | arguments | load | queries/s (wall) | queries
     echo
     echo "### Scaling with the patch count (synth:random:P, unit-square bicubic patches)"
     echo
-    echo "Command: \`$irid_shown bench distance ARGUMENTS\`, with the arguments of each row."
+    echo "Command: \`$bench_shown distance ARGUMENTS\`, with the arguments of each row."
     echo
     echo "$head"
     table scaling

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Thin film: evaluations per second against error, for every implementation
-# and option of `irid bench film`, on the presets nacre and buprestid.
+# and option of `irid-bench film`, on the presets nacre and buprestid.
 # Usage: bench/film.sh [--quick] BUILD_DIR OUT_DIR
 # Writes OUT_DIR/film.csv (all rows), film-plot.csv and film-front.csv (the
 # measured rows and their Pareto fronts, for bench/plots/film.gp) and
@@ -26,7 +26,7 @@ echo "preset,arguments,impl,series,layers,evals_per_s,kernel_evals_per_s,evals_p
     echo "the kernel at W lanes, \`-fast\` adds \`-cl-fast-relaxed-math\`, \`native-omp*\` the same header compiled"
     echo "by gcc with OpenMP, \`reference-double\` the host double path on one core."
     echo
-    echo "Command: \`$irid_shown bench film ARGUMENTS --seconds $secs${opts:+ $opts}\`, with the arguments of each row."
+    echo "Command: \`$bench_shown film ARGUMENTS --seconds $secs${opts:+ $opts}\`, with the arguments of each row."
     echo
     echo "| stack | implementation | arguments | evaluations/s (wall) | evaluations/s (kernel only) | evaluations per CPU-second | load | max abs error vs double |"
     echo "|---|---|---|---|---|---|---|---|"
@@ -38,7 +38,7 @@ row() {
     preset=$1; series=$2; shift 2
     n=$((n + 1))
     # shellcheck disable=SC2086
-    run_row "film-$n" "$irid" bench film --preset "$preset" "$@" --seconds "$secs" $opts
+    run_row "film-$n" "$irid_bench" film --preset "$preset" "$@" --seconds "$secs" $opts
     args="--preset $preset $*"
     if [ "$row_rc" -ne 0 ]; then
         if why=$(unavailable "$out/raw/film-$n.err"); then

@@ -8,7 +8,8 @@
 # when something it measures failed; the fragment is written all the same.
 # shellcheck disable=SC2034  # the variables set here are used by the scripts that source this
 
-# bench_args "$@": sets quick (0/1), mode (quick/full), build, out, irid, root.
+# bench_args "$@": sets quick (0/1), mode (quick/full), build, out, irid,
+# irid_bench (the benchmark binary), root.
 bench_args() {
     quick=0
     if [ "${1:-}" = --quick ]; then quick=1; shift; fi
@@ -23,6 +24,7 @@ bench_args() {
     [ "$quick" = 1 ] && mode=quick
     root=$(cd "$(dirname "$0")/.." && pwd)
     irid=$build/irid
+    irid_bench=$build/irid-bench
     # Relative paths in the commands (scenes/, tests/data/) are the repository's.
     cd "$root" || exit 2
     # How the binary is named in the report: relative to the repository root
@@ -31,6 +33,7 @@ bench_args() {
         "$root"/*) irid_shown=$(cd "$build" && pwd | sed "s|^$root/||")/irid ;;
         *) irid_shown=$irid ;;
     esac
+    bench_shown=${irid_shown%/irid}/irid-bench
 }
 
 # kv KEY LINE: the value of KEY in a line of key=value pairs (values may be

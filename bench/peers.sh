@@ -29,11 +29,11 @@ echo "measurement,impl,arguments,throughput_per_s,throughput_per_cpu_s,error,loa
 : > "$md"
 failed=0
 
-# measure NAME KIND ARGS...: one `irid bench KIND` line; sets m_ok, m_impl,
+# measure NAME KIND ARGS...: one `irid-bench KIND` line; sets m_ok, m_impl,
 # m_wall, m_cpu, m_err, m_load, m_note and appends a CSV row.
 measure() {
     _name=$1; _kind=$2; shift 2
-    run_row "peers-$_name" "$irid" bench "$_kind" "$@"
+    run_row "peers-$_name" "$irid_bench" "$_kind" "$@"
     m_load=$row_load m_impl='' m_wall='' m_cpu='' m_err='' m_note='' m_ok=0
     if [ "$row_rc" -ne 0 ]; then
         if m_note=$(unavailable "$out/raw/peers-$_name.err"); then
@@ -155,7 +155,7 @@ fi
 measure film-pocl film --preset nacre --width 16 --seconds $fsecs $fopts
 fp_ok=$m_ok fp_impl=$m_impl fp_load=$m_load fp_err=$m_err fp_w=$m_wall fp_c=$m_cpu fp_status=$m_status fp_note=$m_note
 if [ "$m_ok" = 1 ]; then
-    echo "| irid $m_impl (float, OpenCL) | \`$irid_shown bench film --preset nacre --width 16 --seconds $fsecs${fopts:+ $fopts}\` | $m_load | $(si "$m_wall") | (the grid above) | |" >> "$md"
+    echo "| irid $m_impl (float, OpenCL) | \`$bench_shown film --preset nacre --width 16 --seconds $fsecs${fopts:+ $fopts}\` | $m_load | $(si "$m_wall") | (the grid above) | |" >> "$md"
     echo >> "$md"
     echo "irid / tmm throughput: $(ratio "$m_wall" "$tmm_eps") (wall)${tmm_worst:+; the largest difference is at $tmm_worst}." >> "$md"
 else
@@ -176,15 +176,15 @@ echo >> "$md"
 # shellcheck disable=SC2086
 {
     m_ok=$fp_ok m_impl=$fp_impl m_load=$fp_load m_err=$fp_err m_wall=$fp_w m_cpu=$fp_c m_status=$fp_status m_note=$fp_note
-    mrow "$irid_shown bench film --preset nacre --width 16 --seconds $fsecs${fopts:+ $fopts}" >> "$md"
+    mrow "$bench_shown film --preset nacre --width 16 --seconds $fsecs${fopts:+ $fopts}" >> "$md"
     measure film-native film --preset nacre --impl native --seconds $fsecs $fopts
-    mrow "$irid_shown bench film --preset nacre --impl native --seconds $fsecs${fopts:+ $fopts}" >> "$md"
+    mrow "$bench_shown film --preset nacre --impl native --seconds $fsecs${fopts:+ $fopts}" >> "$md"
     fn_w=$m_wall fn_c=$m_cpu
     measure dist-pocl distance $tp $dopts
-    mrow "$irid_shown bench distance $tp $dopts" >> "$md"
+    mrow "$bench_shown distance $tp $dopts" >> "$md"
     dp_w=$m_wall dp_c=$m_cpu
     measure dist-native distance-native $tp $dopts
-    mrow "$irid_shown bench distance-native $tp $dopts" >> "$md"
+    mrow "$bench_shown distance-native $tp $dopts" >> "$md"
     dn_w=$m_wall dn_c=$m_cpu
     measure film-bup film --preset buprestid --width 16 --seconds $fsecs $fopts
     fb_w=$m_wall fb_c=$m_cpu
@@ -330,10 +330,10 @@ frac() {
     frac "thin film, nacre, opencl-w16" "$fp_w" "$fp_c" "$op_film16" " (16 lanes, precompute shared by 32 wavelengths)"
     frac "thin film, nacre, native-omp" "$fn_w" "$fn_c" "$op_film1" " (1 lane, precompute shared by 32 wavelengths)"
     frac "thin film, buprestid, opencl-w16" "$fb_w" "$fb_c" "" "" "the tool counts the nacre preset only"
-    frac "point-Bezier distance, teapot, clip (OpenCL)" "$dp_w" "$dp_c" "$op_dist" " (mean over irid bench distance's first 1000 points)"
+    frac "point-Bezier distance, teapot, clip (OpenCL)" "$dp_w" "$dp_c" "$op_dist" " (mean over irid-bench distance's first 1000 points)"
     frac "point-Bezier distance, teapot, native-omp" "$dn_w" "$dn_c" "$op_dist" " (the same count)"
     echo
-    echo "The throughputs are those of the PoCL / native table above (the buprestid one: \`$irid_shown bench film --preset buprestid --width 16 --seconds $fsecs${fopts:+ $fopts}\`, load $m_load)."
+    echo "The throughputs are those of the PoCL / native table above (the buprestid one: \`$bench_shown film --preset buprestid --width 16 --seconds $fsecs${fopts:+ $fopts}\`, load $m_load)."
     echo
 } >> "$md"
 

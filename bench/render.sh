@@ -1,6 +1,6 @@
 #!/bin/sh
 # Rendering: time against mean CIEDE2000 from a high-sample reference of the
-# same scene, for every setting `irid bench render` prints (samples per pixel,
+# same scene, for every setting `irid-bench render` prints (samples per pixel,
 # wavelengths, march step, normal method, exact against marched intersection,
 # and any variant the binary adds).
 # Usage: bench/render.sh [--quick] BUILD_DIR OUT_DIR
@@ -41,9 +41,9 @@ cmds=
 failed=0
 while IFS=: read -r name args; do
     # shellcheck disable=SC2086
-    run_row "render-$name" "$irid" bench render "scenes/$name.json" $args
+    run_row "render-$name" "$irid_bench" render "scenes/$name.json" $args
     cmds="$cmds
-- \`$irid_shown bench render scenes/$name.json $args\`"
+- \`$bench_shown render scenes/$name.json $args\`"
     nrows=0
     while read -r l; do
         case $l in *variant=*) ;; *) continue ;; esac

@@ -13,8 +13,8 @@ set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 quick=
 if [ "${1:-}" = --quick ]; then quick=--quick; shift; fi
-if [ $# -ne 1 ] || [ ! -x "$1/irid" ]; then
-    echo "usage: bench/run.sh [--quick] BUILD_DIR   (BUILD_DIR/irid must exist: make build)" >&2
+if [ $# -ne 1 ] || [ ! -x "$1/irid" ] || [ ! -x "$1/irid-bench" ]; then
+    echo "usage: bench/run.sh [--quick] BUILD_DIR   (BUILD_DIR/irid and BUILD_DIR/irid-bench must exist: make build)" >&2
     exit 2
 fi
 build=$(cd "$1" && pwd)

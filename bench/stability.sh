@@ -13,10 +13,10 @@ opt=
 [ "$quick" = 1 ] && opt=--quick
 md=$out/stability.md.tmp
 # shellcheck disable=SC2086
-run_row stability "$irid" bench stability $opt
+run_row stability "$irid_bench" stability $opt
 rc=$row_rc
 {
-    echo "Command: \`$irid_shown bench stability${opt:+ $opt}\` (load $row_load)."
+    echo "Command: \`$bench_shown stability${opt:+ $opt}\` (load $row_load)."
     echo
     if [ "$rc" -ne 0 ]; then
         echo "**FAILED**: exit code $rc. Its stderr:"

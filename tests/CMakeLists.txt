@@ -1,8 +1,8 @@
 # Kernel-level and end-to-end tests.  Every test needs an OpenCL device and
 # fails (does not skip) when there is none.
 find_program(IRID_CLANG NAMES clang clang-14 clang-15 clang-16 REQUIRED)
-add_library(irid_test_harness STATIC harness.c film_golden.c render_predict.c)
-target_link_libraries(irid_test_harness PUBLIC irid_core)
+add_library(irid_test_harness STATIC harness.c)
+target_link_libraries(irid_test_harness PUBLIC irid_testref irid::irid)
 
 function(irid_test name)
   add_executable(${name} ${name}.c)
@@ -19,12 +19,16 @@ foreach(src ${IRID_TEST_SOURCES})
   irid_test(${name})
 endforeach()
 
-# Shell-level tests: every tests/cli_*.sh, given the irid binary and the
-# source directory.
+# Shell-level tests: every tests/cli_*.sh, given the irid binary, the source
+# directory and the irid-bench binary (tests/cli_distance.sh checks its line
+# format; the suite needs IRID_BUILD_BENCH, the default).
+if(NOT TARGET irid_bench)
+  message(FATAL_ERROR "the tests need irid-bench: configure with -DIRID_BUILD_BENCH=ON or -DIRID_BUILD_TESTS=OFF")
+endif()
 file(GLOB IRID_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
 foreach(script ${IRID_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME ${name} COMMAND sh ${script} $<TARGET_FILE:irid> ${CMAKE_SOURCE_DIR})
+  add_test(NAME ${name} COMMAND sh ${script} $<TARGET_FILE:irid_cli> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:irid_bench>)
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "IRID_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache")
 endforeach()
@@ -32,3 +36,10 @@ endforeach()
 
 add_test(NAME kernels_portable_spir64
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_portable.sh ${IRID_CLANG} ${CMAKE_SOURCE_DIR}/kernels)
+
+# The layer split and the installed copy: cmake --install into a temporary
+# prefix, render from another directory, build a find_package(irid) consumer.
+add_test(NAME build_layout
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/build_layout.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(build_layout PROPERTIES
+  ENVIRONMENT "IRID_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache")

@@ -1,10 +1,11 @@
 #!/bin/sh
-# irid distance / irid intersect / irid bench distance from the command
+# irid distance / irid intersect / irid-bench distance from the command
 # line: the exact CSV headers, analytic answers on a flat JSON patch, the
 # float kernel against --reference on the Utah teapot, misses, --output,
 # and errors that name file and line and exit non-zero.
 irid="$1"
 src="$2"
+irid_bench="$3"
 fail=0 pass=0
 check() { if eval "$2"; then pass=$((pass+1)); else echo "FAIL: $1"; fail=$((fail+1)); fi; }
 tmp=$(mktemp -d)
@@ -98,7 +99,7 @@ check "an unknown option is a usage error" '[ $rc -eq 2 ]'
 check "a missing argument is a usage error" '[ $rc -eq 2 ]'
 
 # the benchmark prints its key=value line
-out=$("$irid" bench distance synth:random:10 --points 200 --seconds 0.05 --check 20 2>&1); rc=$?
+out=$("$irid_bench" distance synth:random:10 --points 200 --seconds 0.05 --check 20 2>&1); rc=$?
 echo "$out"
 check "bench distance runs" '[ $rc -eq 0 ]'
 check "bench distance prints the keys" 'echo "$out" | grep -Eq "^impl=clip-bicubic-bvh patches=10 queries=[0-9]+ seconds=[0-9.]+ queries_per_s=[0-9]+ max_abs_err=[-0-9.e+]+ bytes_per_patch=[0-9.]+ "'

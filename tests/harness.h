@@ -6,8 +6,8 @@
 
 #include <stdio.h>
 
-#include "cl_launch.h"
-#include "cl_runtime.h"
+#include "cl/cl_launch.h"
+#include "cl/cl_runtime.h"
 
 typedef struct th_state {
     int passed;

@@ -31,10 +31,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bezier_device.h"
-#include "bezier_ref.h"
+#include "geom/bezier_device.h"
+#include "geom/bezier_ref.h"
 #include "harness.h"
-#include "patch_layout.h"
+#include "kernels/patch_layout.h"
 
 static uint64_t rng = 0x243F6A8885A308D3ULL;
 static double unit(void)

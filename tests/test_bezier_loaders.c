@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "harness.h"
-#include "patches.h"
+#include "geom/patches.h"
 
 static int bpt_fails(const char *text, const char *want)
 {

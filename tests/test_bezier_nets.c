@@ -23,11 +23,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bezier_distance.h"
-#include "bezier_intersect.h"
-#include "bvh.h" /* host/bvh.h: the build */
+#include "kernels/bezier_distance.h"
+#include "kernels/bezier_intersect.h"
+#include "geom/bvh.h" /* host/bvh.h: the build */
 #include "harness.h"
-#include "patches.h"
+#include "geom/patches.h"
 
 static uint64_t rng = 0xA4093822299F31D0ULL;
 static double unit(void)

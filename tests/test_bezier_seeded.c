@@ -33,10 +33,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bezier_device.h"
-#include "bezier_ref.h"
+#include "geom/bezier_device.h"
+#include "geom/bezier_ref.h"
 #include "harness.h"
-#include "patch_layout.h"
+#include "kernels/patch_layout.h"
 
 #define STEPS 32
 #define RAYS 256

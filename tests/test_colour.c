@@ -1,8 +1,8 @@
-/* irid: test_colour -- host/spectrum.c and the generated host/cie_tables.c
+/* irid: test_colour -- host/spectrum.c and the generated host/colour/cie_tables.c
  * (no OpenCL needed).  References, with the tolerance of each check:
  *   - the vendored CSV files, read at test time: the tables must hold the
  *     same doubles exactly, and tools/gen_cie_tables.sh must regenerate the
- *     committed host/cie_tables.c byte for byte;
+ *     committed host/colour/cie_tables.c byte for byte;
  *   - the published sums of the CIE 1931 functions (106.855, 106.856,
  *     106.846, given to 3 decimals: within 5e-4);
  *   - the D65 white point (0.95047, 1, 1.08883) within 2e-3, and linear sRGB
@@ -24,9 +24,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "fileutil.h"
+#include "base/fileutil.h"
 #include "harness.h"
-#include "spectrum.h"
+#include "colour/spectrum.h"
 
 static int close_abs(double got, double want, double tol)
 {
@@ -118,7 +118,7 @@ static void test_generator(const char *src)
         return;
     char out[4200], cmd[12000], committed[4200];
     snprintf(out, sizeof out, "%s/cie_tables.c", dir);
-    snprintf(committed, sizeof committed, "%s/host/cie_tables.c", src);
+    snprintf(committed, sizeof committed, "%s/host/colour/cie_tables.c", src);
     snprintf(cmd, sizeof cmd, "sh '%s/tools/gen_cie_tables.sh' '%s'", src, out);
     int rc = system(cmd);
     if (CHECK(rc == 0, "'%s' exited with status %d", cmd, rc)) {

@@ -7,7 +7,7 @@
 #include <math.h>
 
 #include "harness.h"
-#include "selftest_complex.h"
+#include "cl/selftest_complex.h"
 
 int main(void)
 {

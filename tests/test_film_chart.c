@@ -29,13 +29,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "fileutil.h"
-#include "film_chart.h"
-#include "film_eval.h"
+#include "base/fileutil.h"
+#include "film/film_chart.h"
+#include "film/film_eval.h"
 #include "harness.h"
-#include "image_png.h"
-#include "spectrum.h"
-#include "stack.h"
+#include "io/image_png.h"
+#include "colour/spectrum.h"
+#include "film/stack.h"
 
 #define FILM_N 2.0
 #define FILM_D 300.0

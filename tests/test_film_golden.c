@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "film_eval.h"
-#include "film_golden.h"
+#include "film/film_eval.h"
+#include "ref/film_golden.h"
 #include "harness.h"
 
 static const char *const names[4] = {"Rs", "Rp", "Ts", "Tp"};

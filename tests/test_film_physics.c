@@ -88,10 +88,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "film_eval.h"
+#include "film/film_eval.h"
 #include "harness.h"
-#include "materials.h"
-#include "stack.h"
+#include "film/materials.h"
+#include "film/stack.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)

@@ -23,10 +23,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "fileutil.h"
+#include "base/fileutil.h"
 #include "harness.h"
-#include "image_exr.h"
-#include "image_png.h"
+#include "io/image_exr.h"
+#include "io/image_png.h"
 
 /* ------------------------------------------------------------ helpers */
 

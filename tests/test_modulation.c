@@ -26,12 +26,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cl_errors.h"
-#include "fileutil.h"
+#include "cl/cl_errors.h"
+#include "base/fileutil.h"
 #include "harness.h"
-#include "kernel_source.h"
-#include "modulate.h"
-#include "modulation.h"
+#include "cl/kernel_source.h"
+#include "kernels/modulate.h"
+#include "scene/modulation.h"
 
 typedef struct rng {
     uint64_t s;

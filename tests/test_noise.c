@@ -24,7 +24,7 @@
 #include <string.h>
 
 #include "harness.h"
-#include "noise.h"
+#include "kernels/noise.h"
 
 /* ------------------------------------------------ independent reference */
 

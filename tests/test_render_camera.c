@@ -18,8 +18,8 @@
 #include <string.h>
 
 #include "harness.h"
-#include "render_predict.h"
-#include "render_scene.h"
+#include "ref/render_predict.h"
+#include "render/render_scene.h"
 
 #define W 40
 #define H 30

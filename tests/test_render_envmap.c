@@ -22,11 +22,11 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "env_map.h"
+#include "scene/env_map.h"
 #include "harness.h"
-#include "image_exr.h"
-#include "render_scene.h"
-#include "spectrum.h"
+#include "io/image_exr.h"
+#include "render/render_scene.h"
+#include "colour/spectrum.h"
 
 #define MW 64
 #define MH 32

@@ -17,7 +17,7 @@
 #include <string.h>
 
 #include "harness.h"
-#include "render.h"
+#include "render/render.h"
 
 #define S 0.2
 #define T 0.5

@@ -18,10 +18,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "film_eval.h"
+#include "film/film_eval.h"
 #include "harness.h"
-#include "render.h"
-#include "spectrum.h"
+#include "render/render.h"
+#include "colour/spectrum.h"
 
 static void plate(irid_patch_model *m)
 {

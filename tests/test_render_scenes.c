@@ -12,9 +12,9 @@
 #include <string.h>
 
 #include "harness.h"
-#include "image_exr.h"
-#include "render_scene.h"
-#include "spectrum.h"
+#include "io/image_exr.h"
+#include "render/render_scene.h"
+#include "colour/spectrum.h"
 
 static int render_one(irid_cl *cl, const char *path)
 {

@@ -14,9 +14,9 @@
 #include <unistd.h>
 
 #include "harness.h"
-#include "image_exr.h"
-#include "render_scene.h"
-#include "spectrum.h"
+#include "io/image_exr.h"
+#include "render/render_scene.h"
+#include "colour/spectrum.h"
 
 #define W 48
 #define H 27

@@ -8,10 +8,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "cl_errors.h"
-#include "fileutil.h"
+#include "cl/cl_errors.h"
+#include "base/fileutil.h"
 #include "harness.h"
-#include "kernel_source.h"
+#include "cl/kernel_source.h"
 
 static char tmpdir[256];
 

@@ -21,12 +21,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fileutil.h"
+#include "base/fileutil.h"
 #include "harness.h"
-#include "image_exr.h"
-#include "json_locate.h"
-#include "scene.h"
-#include "spectrum.h"
+#include "io/image_exr.h"
+#include "base/json_locate.h"
+#include "scene/scene.h"
+#include "colour/spectrum.h"
 
 static char data_dir[4096];
 

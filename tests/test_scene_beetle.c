@@ -13,9 +13,9 @@
 #include <string.h>
 
 #include "harness.h"
-#include "render_predict.h"
-#include "render_scene.h"
-#include "spectrum.h"
+#include "ref/render_predict.h"
+#include "render/render_scene.h"
+#include "colour/spectrum.h"
 
 #define W 128
 #define H 96

@@ -16,11 +16,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "film_eval.h"
+#include "film/film_eval.h"
 #include "harness.h"
-#include "render_predict.h"
-#include "render_scene.h"
-#include "spectrum.h"
+#include "ref/render_predict.h"
+#include "render/render_scene.h"
+#include "colour/spectrum.h"
 
 #define W 96
 #define H 54

@@ -1,8 +1,8 @@
 #!/bin/sh
-# tools/gen_cie_tables.sh -- regenerate host/cie_tables.c from the vendored CIE
+# tools/gen_cie_tables.sh -- regenerate host/colour/cie_tables.c from the vendored CIE
 # tables in data/colour/ (see data/colour/README.md for the sources).
 #
-# usage: tools/gen_cie_tables.sh [OUTPUT]     (default: host/cie_tables.c)
+# usage: tools/gen_cie_tables.sh [OUTPUT]     (default: host/colour/cie_tables.c)
 #
 # The C arrays hold exact decimal copies of the CSV values: each number is
 # copied as text, never reformatted, so the compiled double is the correctly
@@ -12,7 +12,7 @@
 set -eu
 
 root=$(cd "$(dirname "$0")/.." && pwd)
-out=${1:-"$root/host/cie_tables.c"}
+out=${1:-"$root/host/colour/cie_tables.c"}
 cmf_csv=data/colour/cie1931_2deg_xyz_1nm.csv
 d65_csv=data/colour/cie_d65_1nm.csv
 
@@ -71,7 +71,7 @@ trap 'rm -f "$tmp"' EXIT INT TERM
  * data/colour/cie1931_2deg_xyz_1nm.csv and data/colour/cie_d65_1nm.csv.
  * Do not edit: rerun the script.  The numbers are exact decimal copies of the
  * CSV values (sources and citations in data/colour/README.md). */
-#include "spectrum.h"
+#include "colour/spectrum.h"
 
 /* CIE 1931 2-degree standard colorimetric observer: x-bar, y-bar, z-bar from
  * IRID_CMF_FIRST_NM to IRID_CMF_LAST_NM at 1 nm. */

@@ -34,9 +34,9 @@
 extern "C" {
 #include "bench_common.h"
 #include "bezier_native.h"
-#include "film_eval.h"
-#include "patches.h"
-#include "stack.h"
+#include "film/film_eval.h"
+#include "geom/patches.h"
+#include "film/stack.h"
 }
 
 // ------------------------------------------------------------- the tally
@@ -145,8 +145,8 @@ static inline ocr irid_oc_select(bool c, ocr a, ocr b) { return oc_result(OC_SEL
 static inline ocr irid_oc_recip(ocr a) { return oc_result(OC_RECIP, 1.0f / a.v, a.konst); }
 
 #define IRID_HOST_OPCOUNT 1
-#include "bezier_distance.h" // kernels/: bezier.h, bezier_clip.h, bvh.h, patch_layout.h
-#include "film.h"            // kernels/: cplx.h
+#include "kernels/bezier_distance.h" // kernels/: bezier.h, bezier_clip.h, bvh.h, patch_layout.h
+#include "kernels/film.h"            // kernels/: cplx.h
 
 // ----------------------------------------------------------------- output
 static void print_tally(const char *what, const oc_tally &t, double scale)

@@ -1,0 +1,467 @@
+/* irid: json_locate.c -- a small JSON tokenizer that walks a path through the
+ * original text of a document to find where a value (or its key) starts.
+ *
+ * It is only ever asked about text that jansson has already accepted, but it
+ * is written not to trust that: every read is bounded by the length, and text
+ * that is not JSON where the path leads makes it give up (-1) rather than
+ * guess.  Object keys are compared after decoding their escapes, so a key
+ * written "\u0074ype" in the file is found by the path step "type". */
+#include "base/json_locate.h"
+
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------ escapes */
+
+static int hex4(const char *s, size_t n, size_t i, unsigned *out)
+{
+    if (i + 4 > n)
+        return -1;
+    unsigned v = 0;
+    for (size_t k = 0; k < 4; k++) {
+        char c = s[i + k];
+        v <<= 4;
+        if (c >= '0' && c <= '9')
+            v |= (unsigned)(c - '0');
+        else if (c >= 'a' && c <= 'f')
+            v |= (unsigned)(c - 'a' + 10);
+        else if (c >= 'A' && c <= 'F')
+            v |= (unsigned)(c - 'A' + 10);
+        else
+            return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int utf8_encode(unsigned cp, unsigned char out[4])
+{
+    if (cp < 0x80) {
+        out[0] = (unsigned char)cp;
+        return 1;
+    }
+    if (cp < 0x800) {
+        out[0] = (unsigned char)(0xC0 | (cp >> 6));
+        out[1] = (unsigned char)(0x80 | (cp & 0x3F));
+        return 2;
+    }
+    if (cp < 0x10000) {
+        out[0] = (unsigned char)(0xE0 | (cp >> 12));
+        out[1] = (unsigned char)(0x80 | ((cp >> 6) & 0x3F));
+        out[2] = (unsigned char)(0x80 | (cp & 0x3F));
+        return 3;
+    }
+    out[0] = (unsigned char)(0xF0 | (cp >> 18));
+    out[1] = (unsigned char)(0x80 | ((cp >> 12) & 0x3F));
+    out[2] = (unsigned char)(0x80 | ((cp >> 6) & 0x3F));
+    out[3] = (unsigned char)(0x80 | (cp & 0x3F));
+    return 4;
+}
+
+/* Decode one character of a JSON string body at s[*i] (a raw byte or an
+ * escape) into UTF-8 bytes.  Returns the byte count, 0 at the closing quote,
+ * -1 on a bad escape or the end of the text. */
+static int string_char(const char *s, size_t n, size_t *i, unsigned char out[4])
+{
+    if (*i >= n)
+        return -1;
+    char c = s[*i];
+    if (c == '"')
+        return 0;
+    if (c != '\\') {
+        out[0] = (unsigned char)c;
+        (*i)++;
+        return 1;
+    }
+    if (*i + 1 >= n)
+        return -1;
+    char e = s[*i + 1];
+    *i += 2;
+    switch (e) {
+    case '"': out[0] = '"'; return 1;
+    case '\\': out[0] = '\\'; return 1;
+    case '/': out[0] = '/'; return 1;
+    case 'b': out[0] = '\b'; return 1;
+    case 'f': out[0] = '\f'; return 1;
+    case 'n': out[0] = '\n'; return 1;
+    case 'r': out[0] = '\r'; return 1;
+    case 't': out[0] = '\t'; return 1;
+    case 'u': break;
+    default: return -1;
+    }
+    unsigned cp;
+    if (hex4(s, n, *i, &cp) != 0)
+        return -1;
+    *i += 4;
+    if (cp >= 0xDC00 && cp <= 0xDFFF)
+        return -1; /* a lone low surrogate */
+    if (cp >= 0xD800 && cp <= 0xDBFF) {
+        unsigned lo;
+        if (*i + 6 > n || s[*i] != '\\' || s[*i + 1] != 'u' || hex4(s, n, *i + 2, &lo) != 0 ||
+            lo < 0xDC00 || lo > 0xDFFF)
+            return -1;
+        *i += 6;
+        cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
+    }
+    return utf8_encode(cp, out);
+}
+
+/* --------------------------------------------------------------- path */
+
+typedef struct step {
+    int is_index;
+    size_t index;
+    char *key; /* decoded, inside the steps allocation */
+    size_t keylen;
+} step;
+
+/* Parse a path into steps (one allocation: the array, then the decoded
+ * keys).  Returns the step count or -1. */
+static int parse_path(const char *path, step **out)
+{
+    size_t n = strlen(path);
+    size_t maxsteps = n + 1;
+    step *st = malloc(maxsteps * sizeof *st + n + 1);
+    if (!st)
+        return -1;
+    char *keys = (char *)(st + maxsteps);
+    size_t kw = 0;
+    int ns = 0;
+    size_t i = 0;
+    while (i < n) {
+        step *s = &st[ns];
+        memset(s, 0, sizeof *s);
+        if (path[i] == '[') {
+            i++;
+            if (i < n && path[i] == '"') {
+                i++;
+                s->key = keys + kw;
+                for (;;) {
+                    unsigned char b[4];
+                    int k = string_char(path, n, &i, b);
+                    if (k < 0)
+                        goto bad;
+                    if (k == 0)
+                        break;
+                    memcpy(keys + kw, b, (size_t)k);
+                    kw += (size_t)k;
+                }
+                s->keylen = (size_t)(keys + kw - s->key);
+                i++; /* the closing quote */
+            } else {
+                if (i >= n || path[i] < '0' || path[i] > '9')
+                    goto bad;
+                s->is_index = 1;
+                while (i < n && path[i] >= '0' && path[i] <= '9') {
+                    if (s->index > (SIZE_MAX - 9) / 10)
+                        goto bad;
+                    s->index = s->index * 10 + (size_t)(path[i] - '0');
+                    i++;
+                }
+            }
+            if (i >= n || path[i] != ']')
+                goto bad;
+            i++;
+        } else {
+            if (path[i] == '.') {
+                if (ns == 0)
+                    goto bad; /* a leading dot */
+                i++;
+            } else if (ns > 0) {
+                goto bad; /* a key straight after "]" */
+            }
+            size_t start = i;
+            while (i < n && path[i] != '.' && path[i] != '[' && path[i] != ']')
+                i++;
+            if (i == start)
+                goto bad;
+            s->key = keys + kw;
+            memcpy(keys + kw, path + start, i - start);
+            kw += i - start;
+            s->keylen = i - start;
+        }
+        ns++;
+    }
+    *out = st;
+    return ns;
+bad:
+    free(st);
+    return -1;
+}
+
+/* ---------------------------------------------------------------- scan */
+
+typedef struct scanner {
+    const char *t;
+    size_t n, i;
+} scanner;
+
+static void skip_ws(scanner *s)
+{
+    while (s->i < s->n &&
+           (s->t[s->i] == ' ' || s->t[s->i] == '\t' || s->t[s->i] == '\n' || s->t[s->i] == '\r'))
+        s->i++;
+}
+
+static int at(const scanner *s, char c) { return s->i < s->n && s->t[s->i] == c; }
+
+/* At an opening quote: move past the closing one.  Returns 0 or -1. */
+static int skip_string(scanner *s)
+{
+    s->i++;
+    while (s->i < s->n) {
+        char c = s->t[s->i];
+        if (c == '"') {
+            s->i++;
+            return 0;
+        }
+        s->i += (c == '\\') ? 2 : 1;
+    }
+    return -1;
+}
+
+/* At an opening quote: compare the decoded string with key[0..len) and move
+ * past it.  Returns 1 (equal), 0 (different) or -1 (bad string). */
+static int match_string(scanner *s, const char *key, size_t len)
+{
+    s->i++;
+    size_t k = 0;
+    int equal = 1;
+    for (;;) {
+        unsigned char b[4];
+        int m = string_char(s->t, s->n, &s->i, b);
+        if (m < 0)
+            return -1;
+        if (m == 0)
+            break;
+        if (equal && (k + (size_t)m > len || memcmp(key + k, b, (size_t)m) != 0))
+            equal = 0;
+        k += (size_t)m;
+    }
+    s->i++; /* the closing quote */
+    return equal && k == len;
+}
+
+/* Skip one value.  Containers are skipped by counting brackets outside
+ * strings (no recursion, so no depth limit to hit). */
+static int skip_value(scanner *s)
+{
+    skip_ws(s);
+    if (s->i >= s->n)
+        return -1;
+    char c = s->t[s->i];
+    if (c == '"')
+        return skip_string(s);
+    if (c == '{' || c == '[') {
+        size_t depth = 0;
+        while (s->i < s->n) {
+            c = s->t[s->i];
+            if (c == '"') {
+                if (skip_string(s) != 0)
+                    return -1;
+                continue;
+            }
+            s->i++;
+            if (c == '{' || c == '[') {
+                depth++;
+            } else if (c == '}' || c == ']') {
+                if (--depth == 0)
+                    return 0;
+            }
+        }
+        return -1;
+    }
+    size_t start = s->i;
+    while (s->i < s->n) {
+        c = s->t[s->i];
+        if (c == ',' || c == ']' || c == '}' || c == ':' || c == ' ' || c == '\t' || c == '\n' ||
+            c == '\r' || c == '"' || c == '{' || c == '[')
+            break;
+        s->i++;
+    }
+    return s->i > start ? 0 : -1;
+}
+
+/* Find key in the object at s->i.  Returns 1 (s->i at the value, *keypos at
+ * the key's quote), 0 (absent) or -1. */
+static int find_key(scanner *s, const step *st, size_t *keypos)
+{
+    if (!at(s, '{'))
+        return -1;
+    s->i++;
+    skip_ws(s);
+    if (at(s, '}'))
+        return 0;
+    for (;;) {
+        skip_ws(s);
+        if (!at(s, '"'))
+            return -1;
+        *keypos = s->i;
+        int m = match_string(s, st->key, st->keylen);
+        if (m < 0)
+            return -1;
+        skip_ws(s);
+        if (!at(s, ':'))
+            return -1;
+        s->i++;
+        skip_ws(s);
+        if (m)
+            return 1;
+        if (skip_value(s) != 0)
+            return -1;
+        skip_ws(s);
+        if (at(s, '}'))
+            return 0;
+        if (!at(s, ','))
+            return -1;
+        s->i++;
+    }
+}
+
+/* Find element st->index of the array at s->i.  Returns 1, 0 or -1. */
+static int find_index(scanner *s, const step *st)
+{
+    if (!at(s, '['))
+        return -1;
+    s->i++;
+    skip_ws(s);
+    if (at(s, ']'))
+        return 0;
+    for (size_t k = 0;; k++) {
+        skip_ws(s);
+        if (k == st->index)
+            return s->i < s->n ? 1 : -1;
+        if (skip_value(s) != 0)
+            return -1;
+        skip_ws(s);
+        if (at(s, ']'))
+            return 0;
+        if (!at(s, ','))
+            return -1;
+        s->i++;
+    }
+}
+
+irid_json_pos irid_json_pos_of(const char *text, size_t len, size_t offset)
+{
+    irid_json_pos p = {1, 1, offset};
+    if (offset > len)
+        offset = len;
+    for (size_t i = 0; i < offset; i++) {
+        unsigned char c = (unsigned char)text[i];
+        if (c == '\n') {
+            p.line++;
+            p.column = 1;
+        } else if ((c & 0xC0) != 0x80) {
+            p.column++;
+        }
+    }
+    return p;
+}
+
+int irid_json_locate(const char *text, size_t len, const char *path, irid_json_target target,
+                     irid_json_pos *pos)
+{
+    irid_json_pos none = {1, 1, 0};
+    *pos = none;
+    if (!text || !path)
+        return -1;
+    step *st = NULL;
+    int ns = parse_path(path, &st);
+    if (ns < 0)
+        return -1;
+    scanner s = {text, len, 0};
+    skip_ws(&s);
+    if (s.i >= s.n) {
+        free(st);
+        return -1;
+    }
+    size_t value = s.i, keypos = 0;
+    int rc = 1;
+    for (int k = 0; k < ns; k++) {
+        int r = st[k].is_index ? find_index(&s, &st[k]) : find_key(&s, &st[k], &keypos);
+        if (r <= 0) {
+            rc = r;
+            break;
+        }
+        value = s.i;
+    }
+    int key_wanted = rc == 1 && target == IRID_JSON_AT_KEY && ns > 0 && !st[ns - 1].is_index;
+    free(st);
+    if (rc < 0)
+        return -1;
+    *pos = irid_json_pos_of(text, len, key_wanted ? keypos : value);
+    return rc;
+}
+
+/* -------------------------------------------------------- path building */
+
+static int is_identifier(const char *k)
+{
+    if (!((*k >= 'A' && *k <= 'Z') || (*k >= 'a' && *k <= 'z') || *k == '_'))
+        return 0;
+    for (k++; *k; k++)
+        if (!((*k >= 'A' && *k <= 'Z') || (*k >= 'a' && *k <= 'z') || (*k >= '0' && *k <= '9') ||
+              *k == '_'))
+            return 0;
+    return 1;
+}
+
+int irid_json_path_key(char *out, size_t cap, const char *base, const char *key)
+{
+    if (cap == 0)
+        return -1;
+    size_t w = (size_t)snprintf(out, cap, "%s", base);
+    if (w >= cap)
+        return -1;
+    if (is_identifier(key)) {
+        w += (size_t)snprintf(out + w, cap - w, "%s%s", *base ? "." : "", key);
+        return w < cap ? 0 : -1;
+    }
+    /* ["..."] with the escapes the path parser decodes. */
+    char buf[16];
+    w += (size_t)snprintf(out + w, cap - w, "[\"");
+    for (const unsigned char *k = (const unsigned char *)key; *k && w < cap; k++) {
+        if (*k == '"' || *k == '\\')
+            snprintf(buf, sizeof buf, "\\%c", *k);
+        else if (*k < 0x20)
+            snprintf(buf, sizeof buf, "\\u%04x", *k);
+        else
+            snprintf(buf, sizeof buf, "%c", *k);
+        w += (size_t)snprintf(out + w, cap - w, "%s", buf);
+    }
+    if (w < cap)
+        w += (size_t)snprintf(out + w, cap - w, "\"]");
+    return w < cap ? 0 : -1;
+}
+
+int irid_json_path_index(char *out, size_t cap, const char *base, size_t index)
+{
+    if (cap == 0)
+        return -1;
+    size_t w = (size_t)snprintf(out, cap, "%s[%zu]", base, index);
+    return w < cap ? 0 : -1;
+}
+
+/* ------------------------------------------------------------- errors */
+
+int irid_json_fail_at(irid_err *err, const char *name, const char *text, size_t len,
+                      const char *path, irid_json_target target, const char *fmt, ...)
+{
+    char msg[IRID_ERR_CAP / 2];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    irid_json_pos pos;
+    int r = text ? irid_json_locate(text, len, path, target, &pos) : -1;
+    if (r < 0)
+        return *path ? irid_fail(err, "%s: %s: %s", name, path, msg)
+                     : irid_fail(err, "%s: %s", name, msg);
+    if (!*path)
+        return irid_fail(err, "%s:%d:%d: %s", name, pos.line, pos.column, msg);
+    return irid_fail(err, "%s:%d:%d: %s: %s", name, pos.line, pos.column, path, msg);
+}

@@ -1,0 +1,140 @@
+/* irid: cmd_render.c -- `irid render SCENE.json -o OUT.exr ...`: load the
+ * scene, resolve it into a render job, render it in tiles and write the EXR
+ * and the PNG preview; end with a one-line summary. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "render/render.h"
+#include "render/render_scene.h"
+#include "scene/scene.h"
+
+static int usage(void)
+{
+    fprintf(stderr,
+            "usage: irid render SCENE.json -o OUT.exr [--png OUT.png] [--width W --height H]\n"
+            "                   [--spp N] [--wavelengths K] [--seed S] [--exposure EV]\n"
+            "                   [--spectral-exr OUT.exr]\n"
+            "                   [--device N] [--verbose]\n");
+    return 2;
+}
+
+static int parse_int(const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || end == s || *end || v < lo || v > hi)
+        return 0;
+    *out = v;
+    return 1;
+}
+
+int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
+{
+    const char *scene_path = NULL, *exr = NULL, *png = NULL, *spectral_exr = NULL;
+    long width = 0, height = 0, spp = 0, wl = 0, seed = -1;
+    double exposure = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int more = i + 1 < argc;
+        if ((strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) && more)
+            exr = argv[++i];
+        else if (strcmp(a, "--png") == 0 && more)
+            png = argv[++i];
+        else if (strcmp(a, "--spectral-exr") == 0 && more)
+            spectral_exr = argv[++i];
+        else if (strcmp(a, "--width") == 0 && more && parse_int(argv[i + 1], 1, 16384, &width))
+            i++;
+        else if (strcmp(a, "--height") == 0 && more && parse_int(argv[i + 1], 1, 16384, &height))
+            i++;
+        else if (strcmp(a, "--spp") == 0 && more && parse_int(argv[i + 1], 1, 1048576, &spp))
+            i++;
+        else if (strcmp(a, "--wavelengths") == 0 && more && parse_int(argv[i + 1], 4, 64, &wl))
+            i++;
+        else if (strcmp(a, "--seed") == 0 && more && parse_int(argv[i + 1], 0, 4294967295L, &seed))
+            i++;
+        else if (strcmp(a, "--exposure") == 0 && more)
+            exposure = atof(argv[++i]);
+        else if (a[0] != '-' && !scene_path)
+            scene_path = a;
+        else {
+            fprintf(stderr, "irid render: bad or incomplete option '%s'\n", a);
+            return usage();
+        }
+    }
+    if (!scene_path || !exr) {
+        fprintf(stderr, "irid render: give a SCENE.json and -o OUT.exr\n");
+        return usage();
+    }
+    irid_err err;
+    irid_scene sc;
+    if (irid_scene_load(scene_path, &sc, &err) != 0) {
+        fprintf(stderr, "irid render: %s\n", err.msg);
+        return 1;
+    }
+    if (width)
+        sc.camera.width = (int)width;
+    if (height)
+        sc.camera.height = (int)height;
+    if (spp)
+        sc.render.spp = (int)spp;
+    if (wl)
+        sc.render.wavelengths = (int)wl;
+    if (seed >= 0)
+        sc.render.seed = (uint32_t)seed;
+    int status = 1;
+    irid_render_job job;
+    irid_cl cl;
+    int have_cl = 0;
+    float *xyz = NULL;
+    memset(&job, 0, sizeof job);
+    if (irid_scene_validate(&sc, &err) != 0 || irid_render_job_from_scene(&sc, &job, &err) != 0)
+        goto fail;
+    if (irid_cl_open(&cl, cli->device, &err) != 0)
+        goto fail;
+    have_cl = 1;
+    cl.verbose = cli->verbose;
+    xyz = malloc(sizeof(float) * 3 * (size_t)job.width * job.height);
+    if (!xyz) {
+        irid_fail(&err, "out of memory for a %dx%d image", job.width, job.height);
+        goto fail;
+    }
+    if (spectral_exr) { /* 41 bins, 380-780 nm every 10 nm */
+        job.spectral_bins = 41;
+        job.spectral = malloc(sizeof(float) * 41 * (size_t)job.width * job.height);
+        if (!job.spectral) {
+            irid_fail(&err, "out of memory for a %dx%d spectral image", job.width, job.height);
+            goto fail;
+        }
+    }
+    irid_render_stats st;
+    if (irid_render_run(&cl, &job, xyz, &st, &err) != 0)
+        goto fail;
+    if (spectral_exr && irid_render_write_spectral(job.spectral, job.spectral_bins, job.width,
+                                                   job.height, spectral_exr, &err) != 0)
+        goto fail;
+    if (cli->verbose)
+        fprintf(stderr, "irid: %s\n", st.features);
+    if (irid_render_write(xyz, job.width, job.height, exr, png, exposure, &err) != 0)
+        goto fail;
+    printf("rendered %s: %dx%d, %d spp, %d wavelengths in %.2f s, %.3g samples/s, peak RSS %.0f MB"
+           " -> %s%s%s%s%s\n",
+           scene_path, job.width, job.height, job.spp, job.wavelengths, st.seconds,
+           st.samples_per_s, st.peak_rss_kb / 1024.0, exr, png ? ", " : "", png ? png : "",
+           spectral_exr ? ", " : "", spectral_exr ? spectral_exr : "");
+    status = 0;
+fail:
+    if (status)
+        fprintf(stderr, "irid render: %s\n", err.msg);
+    free(xyz);
+    free(job.spectral);
+    irid_render_job_free(&job);
+    if (have_cl)
+        irid_cl_close(&cl);
+    irid_scene_free(&sc);
+    return status;
+}

@@ -1,0 +1,79 @@
+/* irid: main.c -- command-line front: global options, then a subcommand. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+#ifndef IRID_VERSION
+#define IRID_VERSION "0.1.0"
+#endif
+
+typedef struct command {
+    const char *name;
+    int (*run)(const irid_cli *, int, char **);
+    const char *help;
+} command;
+
+static const command commands[] = {
+    {"devices", irid_cmd_devices, "list OpenCL devices"},
+    {"selftest", irid_cmd_selftest, "check the complex-arithmetic kernels against host double"},
+    {"film", irid_cmd_film, "reflectance and transmittance of a multilayer stack (CSV, chart)"},
+    {"distance", irid_cmd_distance, "point-to-Bezier-surface distances (CSV)"},
+    {"intersect", irid_cmd_intersect, "ray-Bezier-patch intersections (CSV)"},
+    {"render", irid_cmd_render, "render a scene to EXR (and a PNG preview)"},
+};
+#define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
+
+static void usage(FILE *f)
+{
+    fprintf(f, "irid %s -- spectral renderer of iridescent natural surfaces\n\n"
+               "usage: irid [--device N] [--verbose] COMMAND [ARGS]\n\ncommands:\n",
+            IRID_VERSION);
+    for (int i = 0; i < NCOMMANDS; i++)
+        fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].help);
+    fprintf(f, "\nenvironment: IRID_DEVICE (device number), IRID_KERNEL_DIR (load kernels from\n"
+               "disk), IRID_CACHE_DIR (compiled-kernel cache, 'off' to disable), IRID_WIDTH\n"
+               "(lane width override)\n");
+}
+
+int main(int argc, char **argv)
+{
+    irid_cli cli = {-1, 0};
+    /* Pull global options out of argv wherever they appear. */
+    int n = 1;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--device") == 0) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "irid: --device needs a device number\n");
+                return 2;
+            }
+            char *end;
+            long v = strtol(argv[++i], &end, 10);
+            if (*end || v < 0) {
+                fprintf(stderr, "irid: --device '%s' is not a device number\n", argv[i]);
+                return 2;
+            }
+            cli.device = (int)v;
+        } else if (strcmp(argv[i], "--verbose") == 0 || strcmp(argv[i], "-v") == 0) {
+            cli.verbose = 1;
+        } else {
+            argv[n++] = argv[i];
+        }
+    }
+    argc = n;
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+        strcmp(argv[1], "help") == 0) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("irid %s\n", IRID_VERSION);
+        return 0;
+    }
+    for (int i = 0; i < NCOMMANDS; i++)
+        if (strcmp(argv[1], commands[i].name) == 0)
+            return commands[i].run(&cli, argc - 1, argv + 1);
+    fprintf(stderr, "irid: unknown command '%s' (try 'irid --help')\n", argv[1]);
+    return 2;
+}

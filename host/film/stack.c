@@ -1,0 +1,457 @@
+/* irid: stack.c -- stack files (JSON), presets, validation.
+ *
+ * Schema (docs/stack-format.md):
+ *   { "ambient":   MEDIUM,
+ *     "layers":    [ LAYER | {"repeat": R, "layers": [ ... ]} , ... ],
+ *     "substrate": MEDIUM }
+ *   MEDIUM = {"n": N, "k": K} | {"material": NAME} | {"cauchy": [A, B, C?], "k": K}
+ *          | {"table": "file.csv"}   (relative to the stack file)
+ *   LAYER  = MEDIUM plus "thickness_nm".
+ */
+#include "film/stack.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_GROUP_DEPTH 8
+
+typedef struct parse_ctx {
+    irid_stack *s;
+    const char *what; /* file name for messages */
+    char dir[1024];   /* directory of the stack file, for relative tables */
+    int cap;          /* media allocated */
+    int mat_cap;      /* materials allocated */
+} parse_ctx;
+
+static int add_material(parse_ctx *c, const irid_material *m, irid_err *err)
+{
+    irid_stack *s = c->s;
+    for (int i = 0; i < s->nmaterials; i++) {
+        const irid_material *o = &s->materials[i];
+        if (strcmp(o->name, m->name) == 0 && o->kind == m->kind && o->n == m->n &&
+            o->k == m->k && o->A == m->A && o->B == m->B && o->C == m->C)
+            return i;
+    }
+    if (s->nmaterials >= IRID_STACK_MAX_MATERIALS)
+        return irid_fail(err, "%s: more than %d distinct materials", c->what,
+                         IRID_STACK_MAX_MATERIALS);
+    if (s->nmaterials == c->mat_cap) {
+        int cap = c->mat_cap ? 2 * c->mat_cap : 8;
+        irid_material *nm = realloc(s->materials, sizeof *nm * (size_t)cap);
+        if (!nm)
+            return irid_fail(err, "out of memory");
+        s->materials = nm;
+        c->mat_cap = cap;
+    }
+    s->materials[s->nmaterials] = *m;
+    return s->nmaterials++;
+}
+
+static int number(json_t *v, double *out)
+{
+    if (!json_is_number(v))
+        return 0;
+    *out = json_number_value(v);
+    return isfinite(*out);
+}
+
+/* Parse a MEDIUM object (plus thickness when is_layer); returns the material
+ * index or -1. */
+static int parse_medium(parse_ctx *c, json_t *o, const char *path, int is_layer, double *d,
+                        irid_err *err)
+{
+    if (!json_is_object(o))
+        return irid_fail(err, "%s: %s must be an object", c->what, path);
+    const char *key;
+    json_t *v;
+    json_object_foreach(o, key, v)
+    {
+        static const char *const known[] = {"n", "k", "material", "cauchy", "table",
+                                            "thickness_nm", "comment", NULL};
+        int ok = 0;
+        for (int i = 0; known[i]; i++)
+            ok |= strcmp(key, known[i]) == 0;
+        if (!ok)
+            return irid_fail(err, "%s: %s: unknown key \"%s\" (expected n, k, material, cauchy, "
+                                  "table, thickness_nm)",
+                             c->what, path, key);
+    }
+    json_t *jn = json_object_get(o, "n"), *jk = json_object_get(o, "k");
+    json_t *jm = json_object_get(o, "material"), *jc = json_object_get(o, "cauchy");
+    json_t *jt = json_object_get(o, "table"), *jd = json_object_get(o, "thickness_nm");
+    int kinds = (jn != NULL) + (jm != NULL) + (jc != NULL) + (jt != NULL);
+    if (kinds != 1)
+        return irid_fail(err, "%s: %s: give exactly one of \"n\", \"material\", \"cauchy\" or "
+                              "\"table\"",
+                         c->what, path);
+    irid_material m;
+    memset(&m, 0, sizeof m);
+    if (jm) {
+        if (!json_is_string(jm))
+            return irid_fail(err, "%s: %s.material must be a string", c->what, path);
+        if (irid_material_builtin(json_string_value(jm), &m, err) != 0)
+            return irid_fail_context(err, "%s: %s", c->what, path);
+        if (jk)
+            return irid_fail(err, "%s: %s: \"k\" cannot be combined with \"material\"", c->what,
+                             path);
+    } else if (jt) {
+        if (!json_is_string(jt))
+            return irid_fail(err, "%s: %s.table must be a file name", c->what, path);
+        char p[2048];
+        const char *t = json_string_value(jt);
+        if (t[0] == '/' || !c->dir[0])
+            snprintf(p, sizeof p, "%s", t);
+        else
+            snprintf(p, sizeof p, "%s/%s", c->dir, t);
+        if (irid_material_load_csv(p, &m, err) != 0)
+            return irid_fail_context(err, "%s: %s", c->what, path);
+    } else {
+        double n = 0, k = 0;
+        if (jk && !number(jk, &k))
+            return irid_fail(err, "%s: %s.k must be a number", c->what, path);
+        if (jn) {
+            if (!number(jn, &n))
+                return irid_fail(err, "%s: %s.n must be a number", c->what, path);
+            if (!(n > 0))
+                return irid_fail(err, "%s: %s.n = %g: the real index must be positive", c->what,
+                                 path, n);
+            m.kind = IRID_MAT_CONSTANT;
+            m.n = n;
+            snprintf(m.name, sizeof m.name, "n=%.9g k=%.9g", n, k);
+        } else {
+            double abc[3] = {0, 0, 0};
+            size_t nc = json_is_array(jc) ? json_array_size(jc) : 0;
+            if (nc < 1 || nc > 3)
+                return irid_fail(err, "%s: %s.cauchy must be [A, B] or [A, B, C] (nm)", c->what,
+                                 path);
+            for (size_t i = 0; i < nc; i++)
+                if (!number(json_array_get(jc, i), &abc[i]))
+                    return irid_fail(err, "%s: %s.cauchy[%zu] must be a number", c->what, path, i);
+            m.kind = IRID_MAT_CAUCHY;
+            m.A = abc[0];
+            m.B = abc[1];
+            m.C = abc[2];
+            snprintf(m.name, sizeof m.name, "cauchy(%.6g,%.6g,%.6g) k=%.6g", abc[0], abc[1],
+                     abc[2], k);
+        }
+        if (k < 0)
+            return irid_fail(err, "%s: %s.k = %g < 0 would be a gain medium; irid needs k >= 0",
+                             c->what, path, k);
+        m.k = k;
+        m.lmin = m.kind == IRID_MAT_CONSTANT ? 1.0 : 300.0;
+        m.lmax = m.kind == IRID_MAT_CONSTANT ? 1e6 : 1000.0;
+        m.source = "stack file";
+    }
+    if (is_layer) {
+        if (!jd || !number(jd, d))
+            return irid_fail(err, "%s: %s needs \"thickness_nm\" (a number)", c->what, path);
+        if (*d < 0)
+            return irid_fail(err, "%s: %s.thickness_nm = %g: a thickness cannot be negative",
+                             c->what, path, *d);
+    } else if (jd) {
+        return irid_fail(err, "%s: %s: ambient and substrate are half-spaces and take no "
+                              "\"thickness_nm\"",
+                         c->what, path);
+    }
+    int idx = add_material(c, &m, err);
+    if (idx < 0 || c->s->materials[idx].tab != m.tab) /* failed, or merged into an equal one */
+        irid_material_free(&m);
+    return idx;
+}
+
+static int push_medium(parse_ctx *c, int mat, double d, irid_err *err)
+{
+    irid_stack *s = c->s;
+    if (s->nmedia >= IRID_STACK_MAX_MEDIA)
+        return irid_fail(err, "%s: more than %d layers", c->what, IRID_STACK_MAX_MEDIA - 2);
+    if (s->nmedia == c->cap) {
+        int cap = c->cap ? c->cap * 2 : 64;
+        irid_medium *nm = realloc(s->media, sizeof *nm * (size_t)cap);
+        if (!nm)
+            return irid_fail(err, "out of memory");
+        s->media = nm;
+        c->cap = cap;
+    }
+    s->media[s->nmedia].material = mat;
+    s->media[s->nmedia].d_nm = d;
+    s->nmedia++;
+    return 0;
+}
+
+static int parse_layers(parse_ctx *c, json_t *arr, const char *path, int depth, irid_err *err)
+{
+    if (!json_is_array(arr))
+        return irid_fail(err, "%s: %s must be an array", c->what, path);
+    if (depth > MAX_GROUP_DEPTH)
+        return irid_fail(err, "%s: %s: repeat groups nested deeper than %d", c->what, path,
+                         MAX_GROUP_DEPTH);
+    size_t i;
+    json_t *e;
+    json_array_foreach(arr, i, e)
+    {
+        char sub[512];
+        snprintf(sub, sizeof sub, "%s[%zu]", path, i);
+        json_t *rep = json_is_object(e) ? json_object_get(e, "repeat") : NULL;
+        if (rep) {
+            json_t *inner = json_object_get(e, "layers");
+            if (!json_is_integer(rep) || json_integer_value(rep) < 0 ||
+                json_integer_value(rep) > IRID_STACK_MAX_MEDIA)
+                return irid_fail(err, "%s: %s.repeat must be a non-negative integer", c->what,
+                                 sub);
+            if (!inner || json_object_size(e) != 2)
+                return irid_fail(err, "%s: %s: a repeat group has exactly \"repeat\" and "
+                                      "\"layers\"",
+                                 c->what, sub);
+            char in[600];
+            snprintf(in, sizeof in, "%s.layers", sub);
+            for (json_int_t r = 0; r < json_integer_value(rep); r++)
+                if (parse_layers(c, inner, in, depth + 1, err) != 0)
+                    return -1;
+            continue;
+        }
+        double d = 0;
+        int mat = parse_medium(c, e, sub, 1, &d, err);
+        if (mat < 0 || push_medium(c, mat, d, err) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+static int parse_root(parse_ctx *c, json_t *root, irid_err *err)
+{
+    if (!json_is_object(root))
+        return irid_fail(err, "%s: the stack must be a JSON object", c->what);
+    const char *key;
+    json_t *v;
+    json_object_foreach(root, key, v)
+    {
+        if (strcmp(key, "ambient") && strcmp(key, "layers") && strcmp(key, "substrate") &&
+            strcmp(key, "comment") && strcmp(key, "name"))
+            return irid_fail(err, "%s: unknown key \"%s\" (expected ambient, layers, substrate)",
+                             c->what, key);
+    }
+    json_t *amb = json_object_get(root, "ambient"), *sub = json_object_get(root, "substrate");
+    json_t *lay = json_object_get(root, "layers");
+    if (!amb || !sub)
+        return irid_fail(err, "%s: a stack needs \"ambient\" and \"substrate\"", c->what);
+    double d = 0;
+    int m = parse_medium(c, amb, "ambient", 0, &d, err);
+    if (m < 0 || push_medium(c, m, 0, err) != 0)
+        return -1;
+    if (lay && parse_layers(c, lay, "layers", 0, err) != 0)
+        return -1;
+    m = parse_medium(c, sub, "substrate", 0, &d, err);
+    if (m < 0 || push_medium(c, m, 0, err) != 0)
+        return -1;
+    return 0;
+}
+
+static int parse_json(json_t *root, const char *what, const char *path, irid_stack *out,
+                      irid_err *err)
+{
+    memset(out, 0, sizeof *out);
+    parse_ctx c;
+    memset(&c, 0, sizeof c);
+    c.s = out;
+    c.what = what;
+    if (path) {
+        const char *slash = strrchr(path, '/');
+        if (slash)
+            snprintf(c.dir, sizeof c.dir, "%.*s", (int)(slash - path), path);
+    }
+    snprintf(out->name, sizeof out->name, "%s", what);
+    int rc = parse_root(&c, root, err);
+    if (rc != 0)
+        irid_stack_free(out);
+    return rc;
+}
+
+int irid_stack_load(const char *path, irid_stack *out, irid_err *err)
+{
+    json_error_t je;
+    json_t *root = json_load_file(path, JSON_REJECT_DUPLICATES, &je);
+    if (!root && je.line < 1) /* the file could not be read: no position */
+        return irid_fail(err, "%s: %s", path, je.text);
+    if (!root)
+        return irid_fail(err, "%s:%d:%d: %s", path, je.line, je.column, je.text);
+    int rc = parse_json(root, path, path, out, err);
+    json_decref(root);
+    return rc;
+}
+
+int irid_stack_parse(const char *text, const char *what, irid_stack *out, irid_err *err)
+{
+    json_error_t je;
+    json_t *root = json_loads(text, JSON_REJECT_DUPLICATES, &je);
+    if (!root)
+        return irid_fail(err, "%s:%d:%d: %s", what, je.line, je.column, je.text);
+    int rc = parse_json(root, what, NULL, out, err);
+    json_decref(root);
+    return rc;
+}
+
+/* Presets (docs/physics.md gives the reasoning and sources).
+ * nacre: 14 pairs of aragonite tablets (300-500 nm thick, Nat. Commun. 6:10097,
+ *   2015) and conchiolin protein sheets (8-30 nm, PMC2572677), on aragonite.
+ * buprestid: the paper's 6 sets of keratin, melanin, keratin and air (sec. 4.1),
+ *   on keratin.  The thicknesses put the first-order Bragg peak,
+ *   2 sum(n_i d_i) = 2 (1.553 * 62 + 1.732 * 58 + 1.0 * 78) = 549 nm by the
+ *   quarter-wave estimate, and at 532 nm in the full calculation (irid film
+ *   --preset buprestid --reference --lambda 380:780:1), near the 530 nm
+ *   reflectance peak of green Chrysochroa fulgidissima elytra (Stavenga et
+ *   al. 2011, Phil. Trans. R. Soc. B 366:709). */
+static const char nacre_json[] =
+    "{\"ambient\": {\"n\": 1.0},\n"
+    " \"layers\": [{\"repeat\": 14, \"layers\": [\n"
+    "    {\"material\": \"aragonite\", \"thickness_nm\": 350},\n"
+    "    {\"material\": \"conchiolin\", \"thickness_nm\": 25}]}],\n"
+    " \"substrate\": {\"material\": \"aragonite\"}}\n";
+static const char buprestid_json[] =
+    "{\"ambient\": {\"n\": 1.0},\n"
+    " \"layers\": [{\"repeat\": 6, \"layers\": [\n"
+    "    {\"material\": \"keratin\", \"thickness_nm\": 31},\n"
+    "    {\"material\": \"melanin\", \"thickness_nm\": 58},\n"
+    "    {\"material\": \"keratin\", \"thickness_nm\": 31},\n"
+    "    {\"material\": \"air\", \"thickness_nm\": 78}]}],\n"
+    " \"substrate\": {\"material\": \"keratin\"}}\n";
+
+const char *irid_stack_preset_json(const char *name)
+{
+    if (strcmp(name, "nacre") == 0)
+        return nacre_json;
+    if (strcmp(name, "buprestid") == 0)
+        return buprestid_json;
+    return NULL;
+}
+
+int irid_stack_preset(const char *name, irid_stack *out, irid_err *err)
+{
+    const char *j = irid_stack_preset_json(name);
+    if (!j)
+        return irid_fail(err, "unknown preset '%s' (known: nacre, buprestid)", name);
+    if (irid_stack_parse(j, name, out, err) != 0)
+        return -1;
+    snprintf(out->name, sizeof out->name, "preset %s", name);
+    return 0;
+}
+
+int irid_stack_from_arrays(int nmedia, const double *n, const double *k, const double *d,
+                           irid_stack *out, irid_err *err)
+{
+    memset(out, 0, sizeof *out);
+    if (nmedia < 2 || nmedia > IRID_STACK_MAX_MEDIA)
+        return irid_fail(err, "a stack has 2..%d media, not %d", IRID_STACK_MAX_MEDIA, nmedia);
+    parse_ctx c;
+    memset(&c, 0, sizeof c);
+    c.s = out;
+    c.what = "array stack";
+    snprintf(out->name, sizeof out->name, "array stack");
+    for (int i = 0; i < nmedia; i++) {
+        irid_material m;
+        memset(&m, 0, sizeof m);
+        m.kind = IRID_MAT_CONSTANT;
+        m.n = n[i];
+        m.k = k[i];
+        m.lmin = 1.0;
+        m.lmax = 1e6;
+        snprintf(m.name, sizeof m.name, "n=%.17g k=%.17g", n[i], k[i]);
+        if (d[i] < 0 || k[i] < 0 || !(n[i] > 0)) {
+            irid_stack_free(out);
+            return irid_fail(err, "medium %d: need n > 0, k >= 0, d >= 0", i);
+        }
+        int idx = add_material(&c, &m, err);
+        if (idx < 0 || push_medium(&c, idx, (i == 0 || i == nmedia - 1) ? 0 : d[i], err) != 0) {
+            irid_stack_free(out);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void irid_stack_thicken(irid_stack *s, double delta)
+{
+    for (int m = 1; m < s->nmedia - 1; m++)
+        s->media[m].d_nm = fmax(0.0, s->media[m].d_nm + delta);
+}
+
+int irid_stack_nk(const irid_stack *s, int m, double l, double *n, double *k, irid_err *err)
+{
+    return irid_material_nk(&s->materials[s->media[m].material], l, n, k, err);
+}
+
+int irid_stack_validate(const irid_stack *s, double lmin, double lmax, irid_err *err)
+{
+    for (int i = 0; i < s->nmaterials; i++) {
+        const irid_material *m = &s->materials[i];
+        if (lmin < m->lmin || lmax > m->lmax)
+            return irid_fail(err, "%s: wavelengths %g-%g nm are outside the data of material "
+                                  "'%s' (%g-%g nm)",
+                             s->name, lmin, lmax, m->name, m->lmin, m->lmax);
+    }
+    /* Sample every 1 nm (and the ends) for k >= 0 and a lossless ambient. */
+    for (double l = lmin;; l = fmin(lmax, l + 1.0)) {
+        for (int mi = 0; mi < s->nmedia; mi++) {
+            double n, k;
+            if (irid_stack_nk(s, mi, l, &n, &k, err) != 0)
+                return -1;
+            if (k < 0)
+                return irid_fail(err, "%s: medium %d has k = %g < 0 at %g nm (a gain medium)",
+                                 s->name, mi, k, l);
+            if (mi == 0 && k != 0)
+                return irid_fail(err, "%s: the ambient medium absorbs (k = %g at %g nm); it "
+                                      "must be lossless",
+                                 s->name, k, l);
+            if (!(n > 0))
+                return irid_fail(err, "%s: medium %d has n = %g at %g nm", s->name, mi, n, l);
+        }
+        if (l >= lmax)
+            break;
+    }
+    return 0;
+}
+
+int irid_stack_absorbs(const irid_stack *s, double lmin, double lmax)
+{
+    for (int i = 0; i < s->nmaterials; i++) {
+        const irid_material *m = &s->materials[i];
+        switch (m->kind) {
+        case IRID_MAT_CONSTANT:
+        case IRID_MAT_CAUCHY:
+            if (m->k > 0 || (m->k_decay > 0 && m->k_amp > 0))
+                return 1;
+            break;
+        case IRID_MAT_SELLMEIER:
+            break;
+        case IRID_MAT_TABLE:
+            for (int r = 0; r < m->ntab; r++)
+                if (m->tab[3 * r + 2] > 0 && m->tab[3 * r] >= lmin - 100 &&
+                    m->tab[3 * r] <= lmax + 100)
+                    return 1;
+            break;
+        }
+    }
+    return 0;
+}
+
+int irid_stack_disperses(const irid_stack *s)
+{
+    for (int i = 0; i < s->nmaterials; i++)
+        if (!irid_material_is_constant(&s->materials[i]))
+            return 1;
+    return 0;
+}
+
+void irid_stack_free(irid_stack *s)
+{
+    for (int i = 0; i < s->nmaterials; i++)
+        irid_material_free(&s->materials[i]);
+    free(s->materials);
+    s->materials = NULL;
+    free(s->media);
+    s->media = NULL;
+    s->nmedia = 0;
+    s->nmaterials = 0;
+}

@@ -1,0 +1,887 @@
+/* irid: render.c -- the renderer's host side (see render.h). */
+#define _POSIX_C_SOURCE 200809L
+#include "render/render.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "geom/bvh.h"
+#include "cl/cl_errors.h"
+#include "scene/env_map.h"
+#include "io/image_exr.h"
+#include "io/image_png.h"
+#include "kernels/render_layout.h"
+#include "colour/spectrum.h"
+
+/* Kernel time aimed at per launch: long enough to amortise the launch, short
+ * enough that no launch runs for long (GPU watchdogs, responsiveness). */
+#define TARGET_LAUNCH_MS 150.0
+#define MAX_MATERIALS_PER_STACK 8
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* an allocation count that is never 0 or negative */
+static size_t at_least_one(int n) { return n > 0 ? (size_t)n : 1; }
+
+static int upload(irid_cl *cl, const void *data, size_t bytes, cl_mem *out, irid_err *err)
+{
+    cl_int rc;
+    static const float dummy[4] = {0, 0, 0, 0};
+    if (bytes == 0) {
+        data = dummy;
+        bytes = sizeof dummy;
+    }
+    *out = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, bytes, (void *)data,
+                          &rc);
+    return rc == CL_SUCCESS ? 0 : irid_cl_fail(err, "clCreateBuffer", rc);
+}
+
+/* Host-side copies of every buffer of kernels/render_layout.h. */
+typedef struct render_data {
+    float cam[IRID_CAM_FLOATS];
+    irid_patch_buffers pb, mpb; /* exact and marched objects */
+    irid_bvh_data bvh, mbvh;
+    int *patch_object, *mpatch_object;
+    int any_march;
+    float *objects;
+    int *stacks;
+    float *media;
+    float *mat_nk;
+    float *mat_n550;
+    float *stack_n0;
+    int nmedia, nmat;
+    float lights[IRID_RENDER_MAX_LIGHTS * IRID_LIGHT_FLOATS];
+    float env[IRID_ENV_FLOATS];
+    float spec[4 * IRID_SPEC_COUNT];
+    double inv_ynorm, eps;
+    int any_base;
+} render_data;
+
+static void render_data_free(render_data *d)
+{
+    irid_patch_buffers_free(&d->pb);
+    irid_patch_buffers_free(&d->mpb);
+    irid_bvh_free(&d->bvh);
+    irid_bvh_free(&d->mbvh);
+    free(d->patch_object);
+    free(d->mpatch_object);
+    free(d->objects);
+    free(d->stacks);
+    free(d->media);
+    free(d->mat_nk);
+    free(d->mat_n550);
+    free(d->stack_n0);
+}
+
+static void v3_sub(const double *a, const double *b, double *o)
+{
+    o[0] = a[0] - b[0];
+    o[1] = a[1] - b[1];
+    o[2] = a[2] - b[2];
+}
+static void v3_cross(const double *a, const double *b, double *o)
+{
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+static int v3_normalize(double *a)
+{
+    double l = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    if (!(l > 0) || !isfinite(l))
+        return -1;
+    a[0] /= l;
+    a[1] /= l;
+    a[2] /= l;
+    return 0;
+}
+
+/* The reversed copy of stack s, for rays that meet the film from the back of
+ * a patch (kernels/render.cl, film_side): the substrate is the incident
+ * medium, the films follow in reverse order (thicknesses and modulation
+ * layer numbers kept), the ambient is behind them.  stack_n0 holds the
+ * substrate's index at 550 nm, but the kernel takes the incident index per
+ * wavelength from the substrate's own table (sd[5]).  A
+ * substrate that absorbs anywhere in 380-780 nm hides the film from the back
+ * (IRID_OBJ_STACK_BACK = -1: the back shows the base only). */
+static int reversed_stack(const irid_render_job *job, int s, render_data *d, int *mi, irid_err *err)
+{
+    const irid_stack *st = job->stacks[s];
+    const int *front = d->stacks + IRID_STACK_INTS * s;
+    int *sd = d->stacks + IRID_STACK_INTS * (job->nstacks + s);
+    const irid_material *sub = &st->materials[st->media[st->nmedia - 1].material];
+    int opaque = 0;
+    double n, k, ns;
+    for (int i = 0; i < IRID_SPEC_COUNT; i++) {
+        if (irid_material_nk(sub, IRID_SPEC_FIRST + i, &n, &k, err) != 0)
+            return -1;
+        opaque |= k > 0;
+    }
+    if (irid_material_nk(sub, 550, &ns, &k, err) != 0)
+        return -1;
+    sd[0] = *mi;
+    for (int i = 1; i < IRID_STACK_INTS; i++)
+        sd[i] = front[i];
+    sd[5] = 1 + st->media[st->nmedia - 1].material; /* enters from the substrate, per wavelength */
+    d->stack_n0[job->nstacks + s] = (float)ns;
+    for (int m = 0; m < st->nmedia; m++)
+        memcpy(d->media + 4 * (*mi + m), d->media + 4 * (front[0] + st->nmedia - 1 - m), sizeof(float) * 4);
+    *mi += st->nmedia;
+    for (int o = 0; o < job->nobjects; o++)
+        if (job->objects[o].stack == s) {
+            float *of = d->objects + IRID_OBJ_FLOATS * o;
+            of[IRID_OBJ_STACK_BACK] = opaque ? -1.0f : (float)(job->nstacks + s);
+        }
+    return 0;
+}
+
+static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
+{
+    memset(d, 0, sizeof *d);
+    /* camera */
+    double f[3], r[3], u[3];
+    v3_sub(job->at, job->from, f);
+    if (v3_normalize(f) != 0)
+        return irid_fail(err, "camera: 'from' and 'at' coincide");
+    v3_cross(f, job->up, r);
+    if (v3_normalize(r) != 0)
+        return irid_fail(err, "camera: 'up' is parallel to the view direction");
+    v3_cross(r, f, u);
+    double th = tan(job->fov_deg * (3.14159265358979323846 / 360.0));
+    double aspect = (double)job->width / job->height;
+    for (int i = 0; i < 3; i++) {
+        d->cam[i] = (float)job->from[i];
+        d->cam[3 + i] = (float)f[i];
+        d->cam[6 + i] = (float)(r[i] * th * aspect);
+        d->cam[9 + i] = (float)(u[i] * th);
+    }
+    d->cam[12] = (float)job->width;
+    d->cam[13] = (float)job->height;
+
+    /* geometry: the exactly intersected objects' patches in one set with one
+     * BVH; the marched objects' in another, whose BVH boxes are inflated by
+     * the largest shell */
+    irid_patch_model all, mall;
+    irid_patches_init(&all);
+    irid_patches_init(&mall);
+    int total = 0;
+    for (int o = 0; o < job->nobjects; o++)
+        total += job->objects[o].patches.count;
+    d->patch_object = malloc(sizeof(int) * at_least_one(total));
+    d->mpatch_object = malloc(sizeof(int) * at_least_one(total));
+    d->objects = calloc(at_least_one(job->nobjects), sizeof(float) * IRID_OBJ_FLOATS);
+    if (!d->patch_object || !d->mpatch_object || !d->objects)
+        return irid_fail(err, "out of memory");
+    int k = 0, mk = 0;
+    double shell = 0;
+    for (int o = 0; o < job->nobjects; o++) {
+        const irid_render_object *ob = &job->objects[o];
+        const irid_patch_model *m = &ob->patches;
+        for (int p = 0; p < m->count; p++) {
+            if (irid_patches_add(ob->march ? &mall : &all, m->deg[2 * p], m->deg[2 * p + 1],
+                                 m->pts + 3 * m->first[p], err) != 0) {
+                irid_patches_free(&all);
+                irid_patches_free(&mall);
+                return -1;
+            }
+            if (ob->march)
+                d->mpatch_object[mk++] = o;
+            else
+                d->patch_object[k++] = o;
+        }
+        float *of = d->objects + IRID_OBJ_FLOATS * o;
+        of[IRID_OBJ_STACK] = (float)ob->stack;
+        of[IRID_OBJ_BASE] = (float)ob->base;
+        of[IRID_OBJ_ALBEDO_K] = (float)ob->albedo.kind;
+        of[IRID_OBJ_ALBEDO_V] = (float)ob->albedo.value;
+        of[IRID_OBJ_BASE_N] = (float)ob->base_n;
+        of[IRID_OBJ_ROUGH] = (float)ob->roughness;
+        of[IRID_OBJ_ONESIDED] = (float)ob->one_sided;
+        of[IRID_OBJ_MARCH] = (float)ob->march;
+        of[IRID_OBJ_SOFT] = (float)(ob->softness > 0 ? ob->softness : 1.0);
+        of[IRID_OBJ_LIPSCHITZ] = (float)ob->lipschitz;
+        of[IRID_OBJ_DENSITY] = (float)ob->density_linear;
+        of[IRID_OBJ_THRESHOLD] = (float)ob->threshold;
+        of[IRID_OBJ_STEP] = (float)ob->step;
+        of[IRID_OBJ_TOL] = (float)ob->tol;
+        of[IRID_OBJ_GRAD_H] = (float)(ob->tol > 0 ? 4.0 * ob->tol : 1e-4);
+        d->any_base |= ob->base != 0;
+        if (ob->march) {
+            d->any_march = 1;
+            shell = ob->softness > shell ? ob->softness : shell;
+        }
+    }
+    double lo[3], hi[3], mlo[3], mhi[3];
+    irid_patches_bounds(&all, lo, hi);
+    if (mall.count) {
+        irid_patches_bounds(&mall, mlo, mhi);
+        for (int i = 0; i < 3; i++) {
+            lo[i] = all.count ? fmin(lo[i], mlo[i]) : mlo[i];
+            hi[i] = all.count ? fmax(hi[i], mhi[i]) : mhi[i];
+        }
+    }
+    double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                       (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    d->eps = 1e-5 * (diag > 0 && isfinite(diag) ? diag : 1.0);
+    int rc = irid_patches_to_buffers(&all, &d->pb, err);
+    if (rc == 0)
+        rc = irid_patches_to_buffers(&mall, &d->mpb, err);
+    irid_patches_free(&all);
+    irid_patches_free(&mall);
+    if (rc != 0 || irid_bvh_build(d->pb.pbox, d->pb.count, 0.0, &d->bvh, err) != 0 ||
+        irid_bvh_build(d->mpb.pbox, d->mpb.count, shell, &d->mbvh, err) != 0)
+        return -1;
+
+    /* stacks: media, and the n, k of each stack's materials per nm */
+    int nmedia = 0, nmat = 0;
+    for (int s = 0; s < job->nstacks; s++) {
+        nmedia += job->stacks[s]->nmedia;
+        nmat += job->stacks[s]->nmaterials;
+        if (job->stacks[s]->nmaterials > MAX_MATERIALS_PER_STACK)
+            return irid_fail(err, "%s: %d materials; a rendered stack may have %d",
+                             job->stacks[s]->name, job->stacks[s]->nmaterials,
+                             MAX_MATERIALS_PER_STACK);
+    }
+    /* stack s seen from the front at index s, its reversed copy (seen from the
+     * back) at nstacks + s: the same materials, the media in reverse order */
+    d->stacks = calloc(at_least_one(2 * job->nstacks), sizeof(int) * IRID_STACK_INTS);
+    d->media = calloc(at_least_one(2 * nmedia), sizeof(float) * 4);
+    d->mat_nk = calloc(at_least_one(nmat), sizeof(float) * 2 * IRID_SPEC_COUNT);
+    d->mat_n550 = calloc(at_least_one(nmat), sizeof(float));
+    d->stack_n0 = calloc(at_least_one(2 * job->nstacks), sizeof(float));
+    if (!d->stacks || !d->media || !d->mat_nk || !d->mat_n550 || !d->stack_n0)
+        return irid_fail(err, "out of memory");
+    int mi = 0, mm = 0, layer = 1;
+    for (int s = 0; s < job->nstacks; s++) {
+        const irid_stack *st = job->stacks[s];
+        if (irid_stack_validate(st, IRID_SPEC_FIRST, IRID_SPEC_LAST, err) != 0)
+            return -1;
+        int *sd = d->stacks + IRID_STACK_INTS * s;
+        sd[0] = mi;
+        sd[1] = st->nmedia;
+        sd[2] = !irid_stack_absorbs(st, IRID_SPEC_FIRST, IRID_SPEC_LAST);
+        sd[3] = mm;
+        sd[4] = st->nmaterials;
+        double n0, k0;
+        irid_stack_nk(st, 0, 550, &n0, &k0, err);
+        d->stack_n0[s] = (float)n0;
+        for (int m = 0; m < st->nmedia; m++) {
+            float *md = d->media + 4 * (mi + m);
+            md[0] = (float)st->media[m].material;
+            md[1] = (float)st->media[m].d_nm;
+            md[2] = (m == 0 || m == st->nmedia - 1) ? 0.0f : (float)(layer++);
+        }
+        for (int t = 0; t < st->nmaterials; t++) {
+            for (int i = 0; i < IRID_SPEC_COUNT; i++) {
+                double n, kk;
+                if (irid_material_nk(&st->materials[t], IRID_SPEC_FIRST + i, &n, &kk, err) != 0)
+                    return -1;
+                d->mat_nk[2 * ((mm + t) * IRID_SPEC_COUNT + i)] = (float)n;
+                d->mat_nk[2 * ((mm + t) * IRID_SPEC_COUNT + i) + 1] = (float)kk;
+            }
+            double n, kk;
+            irid_material_nk(&st->materials[t], 550, &n, &kk, err);
+            d->mat_n550[mm + t] = (float)n;
+        }
+        mi += st->nmedia;
+        if (reversed_stack(job, s, d, &mi, err) != 0)
+            return -1;
+        mm += st->nmaterials;
+    }
+    d->nmedia = 2 * nmedia;
+    d->nmat = nmat;
+
+    /* lights and environment */
+    for (int l = 0; l < job->nlights; l++) {
+        const irid_render_light *L = &job->lights[l];
+        float *lf = d->lights + IRID_LIGHT_FLOATS * l;
+        lf[IRID_LIGHT_TYPE] = (float)L->type;
+        for (int i = 0; i < 3; i++)
+            lf[IRID_LIGHT_POS + i] = (float)L->pos[i];
+        lf[IRID_LIGHT_RADIUS] = (float)L->radius;
+        lf[IRID_LIGHT_INTENSITY] = (float)L->intensity;
+        lf[IRID_LIGHT_SPEC_K] = (float)L->spectrum.kind;
+        lf[IRID_LIGHT_SPEC_V] = (float)L->spectrum.value;
+    }
+    d->env[IRID_ENV_TYPE] = (float)job->env_type;
+    d->env[IRID_ENV_INTENSITY] = (float)job->env_intensity;
+    d->env[IRID_ENV_ZENITH_K] = (float)job->env_zenith.kind;
+    d->env[IRID_ENV_ZENITH_V] = (float)job->env_zenith.value;
+    d->env[IRID_ENV_HORIZON_K] = (float)job->env_horizon.kind;
+    d->env[IRID_ENV_HORIZON_V] = (float)job->env_horizon.value;
+    double up[3] = {job->env_up[0], job->env_up[1], job->env_up[2]};
+    if (v3_normalize(up) != 0)
+        up[0] = 0, up[1] = 1, up[2] = 0;
+    for (int i = 0; i < 3; i++)
+        d->env[IRID_ENV_UP + i] = (float)up[i];
+    if (job->env_map && job->env_map_w > 0 && job->env_map_h > 0) {
+        double rt[9];
+        irid_env_map_frame(job->env_up, rt);
+        d->env[IRID_ENV_MAP_W] = (float)job->env_map_w;
+        d->env[IRID_ENV_MAP_H] = (float)job->env_map_h;
+        d->env[IRID_ENV_MAP_INTENSITY] = (float)job->env_map_intensity;
+        for (int i = 0; i < 9; i++)
+            d->env[IRID_ENV_MAP_FRAME + i] = (float)rt[i];
+    }
+
+    /* CIE 1931 and D65/100 per nm; Y of the D65 environment normalises to 1 */
+    double ysum = 0;
+    for (int i = 0; i < IRID_SPEC_COUNT; i++) {
+        double c[3], l = IRID_SPEC_FIRST + i;
+        irid_cmf(l, c);
+        d->spec[4 * i] = (float)c[0];
+        d->spec[4 * i + 1] = (float)c[1];
+        d->spec[4 * i + 2] = (float)c[2];
+        d->spec[4 * i + 3] = (float)(irid_d65(l) / 100.0);
+        ysum += irid_d65(l) / 100.0 * c[1];
+    }
+    d->inv_ynorm = 1.0 / ysum;
+    return 0;
+}
+
+/* The RSCENE_PARAMS of render.cl, from argument *a on. */
+static int set_scene_args(cl_kernel k, cl_uint *a, const render_data *d, cl_mem *bufs,
+                          const irid_render_job *job, irid_err *err)
+{
+#define SARG(v) IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof(v), &(v)))
+    int np = d->pb.count, nodes = d->bvh.nodes, mnp = d->mpb.count, mnodes = d->mbvh.nodes;
+    int nl = job->nlights;
+    SARG(bufs[1]);
+    SARG(bufs[2]);
+    SARG(bufs[3]);
+    SARG(np);
+    SARG(bufs[4]);
+    SARG(bufs[5]);
+    SARG(bufs[6]);
+    SARG(nodes);
+    SARG(bufs[7]);
+    SARG(bufs[17]);
+    SARG(bufs[18]);
+    SARG(bufs[19]);
+    SARG(mnp);
+    SARG(bufs[20]);
+    SARG(bufs[21]);
+    SARG(bufs[22]);
+    SARG(mnodes);
+    SARG(bufs[23]);
+    for (int b = 8; b <= 13; b++)
+        SARG(bufs[b]);
+    SARG(bufs[14]);
+    SARG(nl);
+    SARG(bufs[15]);
+    SARG(bufs[16]);
+    SARG(bufs[24]);
+#undef SARG
+    return 0;
+}
+
+static void progress(int done, int total, double t0, long long samples)
+{
+    double el = now_s() - t0;
+    double eta = done > 0 ? el * (total - done) / done : 0;
+    int bar = 30, fill = total ? done * bar / total : bar;
+    fprintf(stderr, "\r[");
+    for (int i = 0; i < bar; i++)
+        fputc(i < fill ? '#' : '.', stderr);
+    fprintf(stderr, "] %d/%d tiles  %.3g samples/s  ETA %.0f s ", done, total,
+            el > 0 ? samples / el : 0.0, eta);
+    fflush(stderr);
+}
+
+/* Everything a launch needs: host data, device buffers, the program. */
+typedef struct render_ctx {
+    render_data d;
+    cl_mem bufs[26];
+    irid_program prog;
+    int have_data;
+} render_ctx;
+
+static void ctx_close(render_ctx *c)
+{
+    for (int i = 0; i < 26; i++)
+        if (c->bufs[i])
+            clReleaseMemObject(c->bufs[i]);
+    irid_program_release(&c->prog);
+    if (c->have_data)
+        render_data_free(&c->d);
+    memset(c, 0, sizeof *c);
+}
+
+/* Build the data, the specialised program and the device buffers. */
+static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char *features,
+                    size_t fcap, irid_err *err)
+{
+    memset(c, 0, sizeof *c);
+    render_data *dp = &c->d;
+    cl_mem *bufs = c->bufs;
+    cl_int rc = CL_SUCCESS;
+    c->have_data = 1;
+    if (build_data(job, dp, err) != 0)
+        goto done;
+#define d (*dp)
+    int w = irid_cl_preferred_width(cl);
+    if (job->wavelengths < w)
+        w = job->wavelengths >= 16 ? 16 : job->wavelengths >= 8 ? 8 : job->wavelengths >= 4 ? 4 : 1;
+    int groups = (job->wavelengths + w - 1) / w;
+    int maxdeg = 0, bicubic = 1, nmarch = 0;
+    for (int o = 0; o < job->nobjects; o++) {
+        nmarch += job->objects[o].march != 0;
+        int md = irid_patches_max_degree(&job->objects[o].patches);
+        maxdeg = md > maxdeg ? md : maxdeg;
+        bicubic &= irid_patches_all_bicubic(&job->objects[o].patches);
+    }
+    /* A seeded answer is trusted within its own object's shell only when no
+     * other marched object could be nearer: with several, verify it. */
+    const int hint = job->march_hint == 1 && nmarch > 1 ? 2 : job->march_hint;
+    char opts[512], general[64] = "";
+    if (!bicubic) /* the general-degree Bezier code only when a model needs it */
+        snprintf(general, sizeof general, " -DIRID_BZ_GENERAL=%d", maxdeg);
+    snprintf(opts, sizeof opts,
+             "-DIRID_WIDTH=%d -DIRID_RENDER_GROUPS=%d -DIRID_FILM_TRANSMIT=%d%s%s%s", w, groups,
+             d.any_base, job->modulation_code ? " -DIRID_RENDER_HAVE_MOD=1" : "", general,
+             d.any_march ? " -DIRID_RENDER_MARCH=1" : "");
+    if (job->spectral && job->spectral_bins > 1) {
+        size_t n = strlen(opts);
+        snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_SPECTRAL=%d", job->spectral_bins);
+    }
+    if (d.any_march) {
+        size_t n = strlen(opts);
+        snprintf(opts + n, sizeof opts - n,
+                 " -DIRID_RENDER_MARCH_MAX_STEPS=%d -DIRID_RENDER_NORMAL_CENTRAL=%d"
+                 " -DIRID_RENDER_MARCH_HINT=%d%s%s",
+                 job->march_max_steps > 0 ? job->march_max_steps : 512, job->normal_central,
+                 hint > 0, hint == 2 ? " -DIRID_BZ_HINT_VERIFY=1" : "",
+                 job->shape_code ? " -DIRID_RENDER_HAVE_SHAPE=1" : "");
+    }
+    snprintf(features, fcap,
+             "render kernel: %d wavelengths per sample as %d x %d lanes; transmission %s; "
+             "exact Bezier-clipping intersection%s; "
+             "patches %s%s",
+             groups * w, groups, w,
+             d.any_base ? "on (a base under a film)" : "off (every base is black)",
+             d.any_march ? (hint == 0 ? ", plus ray marching of the shape-modulated "
+                                                   "hypertextures in their inflated boxes (distance by "
+                                                   "Bezier clipping at every step)"
+                            : hint == 2 ? ", plus ray marching of the shape-modulated "
+                                                     "hypertextures in their inflated boxes (distance "
+                                                     "seeded by the previous step, verified)"
+                                                   : ", plus ray marching of the shape-modulated "
+                                                     "hypertextures in their inflated boxes (distance "
+                                                     "seeded by the previous step: Newton, clipping "
+                                                     "fallback)")
+                         : "; no ray marching (no shape modulation)",
+             bicubic ? "all bicubic (fast path)" : "of general degree",
+             job->modulation_code ? "; generated film modulation functions" : "");
+    char *prelude = NULL;
+    size_t pl = (job->modulation_code ? strlen(job->modulation_code) : 0) +
+                (job->shape_code ? strlen(job->shape_code) : 0);
+    if (pl) {
+        prelude = malloc(pl + 2);
+        if (!prelude) {
+            irid_fail(err, "out of memory");
+            goto done;
+        }
+        snprintf(prelude, pl + 2, "%s\n%s", job->modulation_code ? job->modulation_code : "",
+                 job->shape_code ? job->shape_code : "");
+    }
+    rc = irid_program_build_ex(cl, "render.cl", prelude, opts, &c->prog, err);
+    free(prelude);
+    if (rc != 0)
+        goto done;
+    if (upload(cl, d.cam, sizeof d.cam, &bufs[0], err) || upload(cl, d.pb.ctrl, sizeof(float) * 3 * d.pb.npts, &bufs[1], err) ||
+        upload(cl, d.pb.table, sizeof(int) * 4 * d.pb.count, &bufs[2], err) ||
+        upload(cl, d.pb.pbox, sizeof(float) * 6 * d.pb.count, &bufs[3], err) ||
+        upload(cl, d.bvh.box, sizeof(float) * 6 * d.bvh.nodes, &bufs[4], err) ||
+        upload(cl, d.bvh.link, sizeof(int) * 2 * d.bvh.nodes, &bufs[5], err) ||
+        upload(cl, d.bvh.prim, sizeof(int) * d.bvh.count, &bufs[6], err) ||
+        upload(cl, d.patch_object, sizeof(int) * d.pb.count, &bufs[7], err) ||
+        upload(cl, d.objects, sizeof(float) * IRID_OBJ_FLOATS * job->nobjects, &bufs[8], err) ||
+        upload(cl, d.stacks, sizeof(int) * IRID_STACK_INTS * 2 * job->nstacks, &bufs[9], err) ||
+        upload(cl, d.media, sizeof(float) * 4 * d.nmedia, &bufs[10], err) ||
+        upload(cl, d.mat_nk, sizeof(float) * 2 * IRID_SPEC_COUNT * d.nmat, &bufs[11], err) ||
+        upload(cl, d.mat_n550, sizeof(float) * d.nmat, &bufs[12], err) ||
+        upload(cl, d.stack_n0, sizeof(float) * 2 * job->nstacks, &bufs[13], err) ||
+        upload(cl, d.lights, sizeof d.lights, &bufs[14], err) ||
+        upload(cl, d.env, sizeof d.env, &bufs[15], err) ||
+        upload(cl, d.spec, sizeof d.spec, &bufs[16], err) ||
+        upload(cl, d.mpb.ctrl, sizeof(float) * 3 * d.mpb.npts, &bufs[17], err) ||
+        upload(cl, d.mpb.table, sizeof(int) * 4 * d.mpb.count, &bufs[18], err) ||
+        upload(cl, d.mpb.pbox, sizeof(float) * 6 * d.mpb.count, &bufs[19], err) ||
+        upload(cl, d.mbvh.box, sizeof(float) * 6 * d.mbvh.nodes, &bufs[20], err) ||
+        upload(cl, d.mbvh.link, sizeof(int) * 2 * d.mbvh.nodes, &bufs[21], err) ||
+        upload(cl, d.mbvh.prim, sizeof(int) * d.mbvh.count, &bufs[22], err) ||
+        upload(cl, d.mpatch_object, sizeof(int) * d.mpb.count, &bufs[23], err) ||
+        upload(cl, job->env_map, job->env_map ? sizeof(float) * 4 * (size_t)job->env_map_w * job->env_map_h : 0,
+               &bufs[24], err))
+        goto done;
+#undef d
+    return 0;
+done:
+    (void)rc;
+    ctx_close(c);
+    return -1;
+}
+
+int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_render_stats *st,
+                    irid_err *err)
+{
+    memset(st, 0, sizeof *st);
+    double t0 = now_s();
+    int status = -1;
+    cl_int rc = CL_SUCCESS;
+    cl_mem accum = NULL, spec = NULL;
+    cl_kernel k = NULL;
+    float *acc = NULL, *sacc = NULL;
+    render_ctx c;
+    if (ctx_open(&c, cl, job, st->features, sizeof st->features, err) != 0)
+        return -1;
+    render_data *dp = &c.d;
+    cl_mem *bufs = c.bufs;
+#define d (*dp)
+    k = clCreateKernel(c.prog.program, "render_tile", &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clCreateKernel", rc);
+        goto done;
+    }
+    int tile = job->tile > 0 ? job->tile : 32;
+    accum = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 4 * tile * tile, NULL, &rc);
+    acc = malloc(sizeof(float) * 4 * tile * tile);
+    if (rc != CL_SUCCESS || !acc) {
+        irid_cl_fail(err, "clCreateBuffer", rc);
+        goto done;
+    }
+    int nbins = job->spectral && job->spectral_bins > 1 ? job->spectral_bins : 0;
+    size_t sbytes = sizeof(float) * 2 * (size_t)(nbins ? nbins : 1) * tile * tile;
+    spec = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sbytes, NULL, &rc);
+    sacc = nbins ? malloc(sbytes) : NULL;
+    if (rc != CL_SUCCESS || (nbins && !sacc)) {
+        irid_cl_fail(err, "clCreateBuffer", rc);
+        goto done;
+    }
+    int tiles_x = (job->width + tile - 1) / tile, tiles_y = (job->height + tile - 1) / tile;
+    int ntiles = tiles_x * tiles_y, done_tiles = 0;
+    int tty = isatty(2);
+    double ms_per_sample = -1;
+    long long samples = 0;
+    float eps = (float)d.eps, inv_ynorm = (float)d.inv_ynorm;
+
+    for (int ty = 0; ty < tiles_y; ty++)
+        for (int tx = 0; tx < tiles_x; tx++) {
+            int x0 = tx * tile, y0 = ty * tile;
+            int tw = job->width - x0 < tile ? job->width - x0 : tile;
+            int th = job->height - y0 < tile ? job->height - y0 : tile;
+            static const float zero = 0.0f;
+            rc = clEnqueueFillBuffer(cl->queue, accum, &zero, sizeof zero, 0,
+                                     sizeof(float) * 4 * tw * th, 0, NULL, NULL);
+            if (rc == CL_SUCCESS && nbins)
+                rc = clEnqueueFillBuffer(cl->queue, spec, &zero, sizeof zero, 0,
+                                         sizeof(float) * 2 * nbins * tw * th, 0, NULL, NULL);
+            if (rc != CL_SUCCESS) {
+                irid_cl_fail(err, "clEnqueueFillBuffer", rc);
+                goto done;
+            }
+            for (int s0 = 0; s0 < job->spp;) {
+                int ns = ms_per_sample > 0 ? (int)(TARGET_LAUNCH_MS / ms_per_sample) : 1;
+                if (ns < 1)
+                    ns = 1;
+                if (ns > job->spp - s0)
+                    ns = job->spp - s0;
+                cl_uint a = 0;
+                unsigned seed = job->seed;
+                int depth = job->max_depth;
+#define ARG(v)                                                                                     \
+    do {                                                                                           \
+        cl_int arg_rc = clSetKernelArg(k, a++, sizeof(v), &(v));                                   \
+        if (arg_rc != CL_SUCCESS) {                                                                \
+            irid_cl_fail(err, "clSetKernelArg", arg_rc);                                           \
+            goto done;                                                                             \
+        }                                                                                          \
+    } while (0)
+                cl_int ww = job->width, hh = job->height;
+                ARG(bufs[0]);
+                ARG(ww);
+                ARG(hh);
+                ARG(x0);
+                ARG(y0);
+                ARG(tw);
+                ARG(th);
+                int spp = job->spp;
+                ARG(s0);
+                ARG(ns);
+                ARG(spp);
+                ARG(seed);
+                ARG(depth);
+                ARG(eps);
+                ARG(inv_ynorm);
+                if (set_scene_args(k, &a, &d, bufs, job, err) != 0)
+                    goto done;
+                ARG(accum);
+                ARG(spec);
+#undef ARG
+                size_t local = 16, global = ((size_t)(tw * th) + local - 1) / local * local;
+                cl_event ev;
+                rc = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev);
+                if (rc != CL_SUCCESS) {
+                    irid_cl_fail(err, "clEnqueueNDRangeKernel", rc);
+                    goto done;
+                }
+                double ms = irid_event_ms(ev);
+                clReleaseEvent(ev);
+                if (ms > 0)
+                    ms_per_sample = ms / ns * ((double)tile * tile / (tw * th));
+                s0 += ns;
+                samples += (long long)ns * tw * th;
+            }
+            rc = clEnqueueReadBuffer(cl->queue, accum, CL_TRUE, 0, sizeof(float) * 4 * tw * th, acc,
+                                     0, NULL, NULL);
+            if (rc != CL_SUCCESS) {
+                irid_cl_fail(err, "clEnqueueReadBuffer", rc);
+                goto done;
+            }
+            if (nbins) {
+                rc = clEnqueueReadBuffer(cl->queue, spec, CL_TRUE, 0,
+                                         sizeof(float) * 2 * nbins * tw * th, sacc, 0, NULL, NULL);
+                if (rc != CL_SUCCESS) {
+                    irid_cl_fail(err, "clEnqueueReadBuffer", rc);
+                    goto done;
+                }
+                for (int y = 0; y < th; y++)
+                    for (int x = 0; x < tw; x++) {
+                        const float *a = sacc + 2 * (size_t)nbins * (y * tw + x);
+                        float *o = job->spectral +
+                                   (size_t)nbins * ((size_t)(y0 + y) * job->width + x0 + x);
+                        for (int b = 0; b < nbins; b++)
+                            o[b] = a[2 * b + 1] > 0 ? a[2 * b] / a[2 * b + 1] : 0.0f;
+                    }
+            }
+            for (int y = 0; y < th; y++)
+                for (int x = 0; x < tw; x++) {
+                    const float *a = acc + 4 * (y * tw + x);
+                    float inv = a[3] > 0 ? 1.0f / a[3] : 0.0f;
+                    float *o = xyz + 3 * ((size_t)(y0 + y) * job->width + x0 + x);
+                    o[0] = a[0] * inv;
+                    o[1] = a[1] * inv;
+                    o[2] = a[2] * inv;
+                }
+            done_tiles++;
+            if (tty)
+                progress(done_tiles, ntiles, t0, samples);
+        }
+    if (tty)
+        fputc('\n', stderr);
+    /* every value must be finite: a NaN or Inf is a bug, not something to hide */
+    for (size_t i = 0; i < (size_t)job->width * job->height * 3; i++)
+        if (!isfinite(xyz[i])) {
+            irid_fail(err, "pixel %zu has a non-finite value: a renderer bug", i / 3);
+            goto done;
+        }
+    st->seconds = now_s() - t0;
+    st->samples_per_s = samples / st->seconds;
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    st->peak_rss_kb = ru.ru_maxrss;
+    status = 0;
+done:
+#undef d
+    if (accum)
+        clReleaseMemObject(accum);
+    if (spec)
+        clReleaseMemObject(spec);
+    if (k)
+        clReleaseKernel(k);
+    free(acc);
+    free(sacc);
+    ctx_close(&c);
+    return status;
+}
+
+/* The arguments of one of render.cl's test kernels, from argument *a on,
+ * given its input and output buffers. */
+typedef int (*aux_args_fn)(cl_kernel k, cl_uint *a, render_ctx *c, const irid_render_job *job, cl_mem in,
+                           cl_mem out, const void *user, irid_err *err);
+
+/* Run the test kernel `name` over n work items: in_bytes of `in` uploaded,
+ * out_floats floats per item read back into out. */
+static int run_aux_kernel(irid_cl *cl, const irid_render_job *job, const char *name, const void *in,
+                          size_t in_bytes, int n, int out_floats, float *out, aux_args_fn set_args,
+                          const void *user, irid_err *err)
+{
+    render_ctx c;
+    char features[1024];
+    if (ctx_open(&c, cl, job, features, sizeof features, err) != 0)
+        return -1;
+    int status = -1;
+    cl_int rc;
+    cl_mem bi = NULL, bo = NULL;
+    size_t out_bytes = sizeof(float) * (size_t)out_floats * (size_t)(n > 0 ? n : 1);
+    cl_kernel k = clCreateKernel(c.prog.program, name, &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clCreateKernel", rc);
+        irid_fail_context(err, "kernel %s", name);
+        goto done;
+    }
+    bi = clCreateBuffer(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, in_bytes, (void *)in, &rc);
+    if (rc == CL_SUCCESS)
+        bo = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, out_bytes, NULL, &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clCreateBuffer", rc);
+        goto done;
+    }
+    cl_uint a = 0;
+    if (set_args(k, &a, &c, job, bi, bo, user, err) != 0)
+        goto done;
+    size_t local = 16, global = ((size_t)n + local - 1) / local * local;
+    rc = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, NULL);
+    if (rc == CL_SUCCESS)
+        rc = clEnqueueReadBuffer(cl->queue, bo, CL_TRUE, 0, sizeof(float) * (size_t)out_floats * (size_t)n, out,
+                                 0, NULL, NULL);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clEnqueueNDRangeKernel/ReadBuffer", rc);
+        irid_fail_context(err, "kernel %s", name);
+        goto done;
+    }
+    status = 0;
+done:
+    if (bi)
+        clReleaseMemObject(bi);
+    if (bo)
+        clReleaseMemObject(bo);
+    if (k)
+        clReleaseKernel(k);
+    ctx_close(&c);
+    return status;
+}
+
+#define AUX_ARG(v) IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof(v), &(v)))
+
+static int camera_rays_args(cl_kernel k, cl_uint *a, render_ctx *c, const irid_render_job *job, cl_mem in,
+                            cl_mem out, const void *user, irid_err *err)
+{
+    cl_int ww = job->width, hh = job->height, spp = job->spp, npix = *(const int *)user;
+    cl_uint seed = job->seed;
+    AUX_ARG(c->bufs[0]);
+    AUX_ARG(ww);
+    AUX_ARG(hh);
+    AUX_ARG(spp);
+    AUX_ARG(seed);
+    AUX_ARG(in);
+    AUX_ARG(npix);
+    AUX_ARG(out);
+    return 0;
+}
+
+static int probe_args(cl_kernel k, cl_uint *a, render_ctx *c, const irid_render_job *job, cl_mem in, cl_mem out,
+                      const void *user, irid_err *err)
+{
+    if (set_scene_args(k, a, &c->d, c->bufs, job, err) != 0)
+        return -1;
+    float eps = (float)c->d.eps;
+    cl_int n = *(const int *)user;
+    AUX_ARG(eps);
+    AUX_ARG(in);
+    AUX_ARG(n);
+    AUX_ARG(out);
+    return 0;
+}
+
+#undef AUX_ARG
+
+int irid_render_camera_rays(irid_cl *cl, const irid_render_job *job, const int *pix, int npix,
+                            float *out, irid_err *err)
+{
+    if (npix < 1 || job->spp < 1)
+        return irid_fail(err, "camera rays: %d pixels, %d samples", npix, job->spp);
+    return run_aux_kernel(cl, job, "render_camera_rays", pix, sizeof(int) * 2 * (size_t)npix, npix * job->spp, 5,
+                          out, camera_rays_args, &npix, err);
+}
+
+int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays, int n,
+                      float *out, irid_err *err)
+{
+    static const float none[6] = {0, 0, 0, 0, 0, 1};
+    return run_aux_kernel(cl, job, "render_probe", n > 0 ? (const void *)rays : (const void *)none,
+                          sizeof(float) * 6 * (size_t)(n > 0 ? n : 1), n, 8, out, probe_args, &n, err);
+}
+
+int irid_render_write_spectral(const float *spectral, int bins, int width, int height,
+                               const char *path, irid_err *err)
+{
+    size_t n = (size_t)width * height;
+    float *planes = malloc(sizeof(float) * n * (size_t)bins);
+    irid_exr_channel *ch = malloc(sizeof *ch * (size_t)bins);
+    char(*names)[64] = malloc(64 * (size_t)bins);
+    int rc = -1;
+    if (!planes || !ch || !names) {
+        irid_fail(err, "out of memory for the spectral image");
+        goto out;
+    }
+    for (int b = 0; b < bins; b++) {
+        double l = IRID_SPEC_FIRST + (double)(IRID_SPEC_LAST - IRID_SPEC_FIRST) * b / (bins - 1);
+        if (irid_exr_spectral_channel_name(0, l, names[b], 64, err) != 0)
+            goto out;
+        for (size_t i = 0; i < n; i++)
+            planes[(size_t)b * n + i] = spectral[i * bins + b];
+        ch[b].name = names[b];
+        ch[b].type = IRID_EXR_FLOAT;
+        ch[b].data = planes + (size_t)b * n;
+    }
+    /* the attributes of Fichet, Pacanowski & Wilkie 2021; irid's radiance
+     * is relative (the D65 environment of intensity 1 is D65 / D65(560)) */
+    irid_exr_attr attrs[2] = {{"spectralLayoutVersion", "1.0"},
+                              {"emissiveUnits", "W.m^-2.sr^-1"}};
+    irid_exr_header hdr;
+    memset(&hdr, 0, sizeof hdr);
+    hdr.display.max_x = hdr.data.max_x = width - 1;
+    hdr.display.max_y = hdr.data.max_y = height - 1;
+    hdr.attrs = attrs;
+    hdr.nattrs = 2;
+    rc = irid_exr_write(path, &hdr, ch, bins, err);
+out:
+    free(planes);
+    free(ch);
+    free(names);
+    return rc;
+}
+
+int irid_render_write(const float *xyz, int width, int height, const char *exr_path,
+                      const char *png_path, double exposure, irid_err *err)
+{
+    size_t n = (size_t)width * height;
+    float *rgba = malloc(sizeof(float) * 4 * n);
+    if (!rgba)
+        return irid_fail(err, "out of memory");
+    for (size_t i = 0; i < n; i++) {
+        double x[3] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}, rgb[3];
+        irid_xyz_to_linear_srgb(x, rgb);
+        rgba[4 * i] = (float)rgb[0];
+        rgba[4 * i + 1] = (float)rgb[1];
+        rgba[4 * i + 2] = (float)rgb[2];
+        rgba[4 * i + 3] = 1.0f;
+    }
+    int rc = 0;
+    irid_exr_box box = {0, 0, width - 1, height - 1};
+    if (exr_path)
+        rc = irid_exr_write_rgba_half(exr_path, &box, &box, rgba, err);
+    if (rc == 0 && png_path) {
+        uint8_t *px = malloc(3 * n);
+        if (!px) {
+            free(rgba);
+            return irid_fail(err, "out of memory");
+        }
+        irid_preview_image8(rgba, 4, n, exposure, px, 3);
+        rc = irid_png_write(png_path, px, width, height, 3, err);
+        free(px);
+    }
+    free(rgba);
+    return rc;
+}

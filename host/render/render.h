@@ -1,0 +1,116 @@
+/* irid: render.h -- the renderer's host side: a resolved render job (world
+ * geometry, stacks, lights, camera, settings), its device buffers, the tile
+ * loop with bounded launches, accumulation to XYZ and the output images. */
+#ifndef IRID_RENDER_H
+#define IRID_RENDER_H
+
+#include "cl/cl_runtime.h"
+#include "geom/patches.h"
+#include "film/stack.h"
+
+typedef struct irid_spec {
+    int kind;     /* 0 constant, 1 D65 (relative, 1 at 560 nm) x value, 2 blackbody */
+    double value; /* the constant, the D65 scale, or the temperature in K */
+} irid_spec;
+
+typedef struct irid_render_light {
+    int type;      /* 0 point, 1 directional, 2 sphere */
+    double pos[3]; /* position, or the direction towards the light */
+    double radius;
+    double intensity;
+    irid_spec spectrum;
+} irid_render_light;
+
+typedef struct irid_render_object {
+    irid_patch_model patches; /* world space */
+    int stack;                /* index into irid_render_job.stacks */
+    int base;                 /* 0 black, 1 diffuse, 2 thin dielectric */
+    irid_spec albedo;
+    double base_n;
+    double roughness;         /* GGX alpha; 0 = mirror-like film */
+    int one_sided;
+    /* a shape-modulated hypertexture: ray marched instead of intersected */
+    int march;
+    double softness;          /* s: the density falls from 1 on the patches to 0 at d = s */
+    int density_linear;       /* 1 - d/s (1) or 1 - (d/s)^2 (0) */
+    double threshold;         /* the surface is H = threshold */
+    double lipschitz;         /* bound of |grad H| (> 0: sphere tracing), else fixed steps */
+    double step, tol;         /* fixed step; tolerance of the bisection and least step */
+} irid_render_object;
+
+#define IRID_RENDER_MAX_LIGHTS 16
+#define IRID_RENDER_MAX_STACKS 16
+
+typedef struct irid_render_job {
+    double from[3], at[3], up[3], fov_deg;
+    int width, height;
+    irid_render_light lights[IRID_RENDER_MAX_LIGHTS];
+    int nlights;
+    int env_type; /* 0 uniform, 1 gradient (horizon to zenith along env_up) */
+    double env_up[3];
+    double env_intensity;
+    irid_spec env_zenith, env_horizon;
+    /* a lat-long environment map (replaces the sky when env_map_w > 0): band
+     * coefficients, 4 floats per texel (host/env_map.h), owned by the job */
+    float *env_map;
+    int env_map_w, env_map_h;
+    double env_map_intensity;
+    irid_render_object *objects;
+    int nobjects;
+    irid_stack *stacks[IRID_RENDER_MAX_STACKS]; /* not owned */
+    int nstacks;
+    int spp, wavelengths, max_depth, tile;
+    int march_max_steps; /* per marched ray segment */
+    int normal_central;  /* gradient normals by central (1) or one-sided (0) differences */
+    int march_hint;      /* distance queries in the march: 0 clipping from scratch, 1 seeded
+                            by the previous step (Newton), 2 seeded and verified */
+    unsigned seed;
+    const char *modulation_code; /* generated OpenCL C: irid_mod_d, irid_mod_n (may be NULL) */
+    const char *shape_code;      /* generated OpenCL C: irid_mod_shape (may be NULL) */
+    /* --spectral-exr: when non-NULL, receives width * height * spectral_bins
+     * values, the mean spectral radiance of each pixel in bins evenly spaced
+     * from 380 to 780 nm (relative units: the D65 environment of intensity 1
+     * is D65(lambda) / D65(560)) */
+    float *spectral;
+    int spectral_bins;
+} irid_render_job;
+
+typedef struct irid_render_stats {
+    double seconds;
+    double samples_per_s;
+    double rays_per_s;
+    long long rays;
+    long peak_rss_kb;
+    char features[1024]; /* the kernel specialisation, explained */
+} irid_render_stats;
+
+/* Render the job.  xyz receives width * height * 3 floats (CIE XYZ, Y = 1 for
+ * a white diffuse reflector under the D65 environment of intensity 1).
+ * Progress goes to stderr when it is a terminal. */
+int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_render_stats *st,
+                    irid_err *err);
+
+/* The camera rays of samples 0..job->spp-1 of each of npix pixels (px, py
+ * pairs in pix), with job->seed: out gets 5 floats per ray, pixel-major:
+ * the film-plane position fx, fy (pixel units) and the unit direction.  For
+ * tests. */
+int irid_render_camera_rays(irid_cl *cl, const irid_render_job *job, const int *pix, int npix,
+                            float *out, irid_err *err);
+
+/* Scene hits for n rays (origin xyz, direction xyz each): out gets 8 floats
+ * per ray: t (-1 on a miss), normal xyz, object, u, v, 0.  For tests. */
+int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays, int n,
+                      float *out, irid_err *err);
+
+/* XYZ to linear sRGB RGBA half EXR and an sRGB PNG preview (exposure in
+ * stops; values above 1 clip), both written atomically.  Either path may be
+ * NULL. */
+int irid_render_write(const float *xyz, int width, int height, const char *exr_path,
+                      const char *png_path, double exposure, irid_err *err);
+
+/* The job's spectral bins as a spectral EXR (Fichet, Pacanowski & Wilkie
+ * 2021: one FLOAT channel per bin named like S0.550,000000nm), atomically. */
+int irid_render_write_spectral(const float *spectral, int bins, int width, int height,
+                               const char *path, irid_err *err);
+
+#endif

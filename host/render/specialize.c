@@ -1,0 +1,215 @@
+/* irid: specialize.c -- a scene's modulation chains (docs/modulation.md) as
+ * the generated OpenCL C functions render.cl calls:
+ *   float irid_mod_d(int layer, float d, irid_v3 x, float u, float v)
+ *   float irid_mod_n(int material, float n550, irid_v3 x, float u, float v)
+ *   float irid_mod_shape(int object, float D, irid_v3 x, float u, float v)
+ * `layer` numbers the films of every object's stack in object order from 1,
+ * `material` the stacks' materials in the same order (as host/render.c lays
+ * them out); each dispatches to one emitted chain function.  An index chain
+ * applies to a material (every film of it), so two films of one material
+ * cannot take different index chains. */
+#include "render/specialize.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "scene/modulation.h"
+
+/* de Casteljau on one patch of a model: S(u, v). */
+static void eval_patch(const irid_patch_model *m, int p, double u, double v, double out[3])
+{
+    int du = m->deg[2 * p], dv = m->deg[2 * p + 1];
+    const double *pts = m->pts + 3 * m->first[p];
+    double row[8][3], col[8][3];
+    for (int i = 0; i <= du; i++) {
+        for (int j = 0; j <= dv; j++)
+            for (int c = 0; c < 3; c++)
+                col[j][c] = pts[3 * (i * (dv + 1) + j) + c];
+        for (int r = 1; r <= dv; r++)
+            for (int j = 0; j <= dv - r; j++)
+                for (int c = 0; c < 3; c++)
+                    col[j][c] = (1 - v) * col[j][c] + v * col[j + 1][c];
+        for (int c = 0; c < 3; c++)
+            row[i][c] = col[0][c];
+    }
+    for (int r = 1; r <= du; r++)
+        for (int i = 0; i <= du - r; i++)
+            for (int c = 0; c < 3; c++)
+                row[i][c] = (1 - u) * row[i][c] + u * row[i + 1][c];
+    memcpy(out, row[0], sizeof(double) * 3);
+}
+
+/* The smallest |S_u| and |S_v| over a 9 x 9 sample of every patch (central
+ * differences): 1/min bounds |grad u| and |grad v| near the surface. */
+static void min_speeds(const irid_patch_model *m, double *su, double *sv)
+{
+    *su = *sv = INFINITY;
+    const double h = 1e-4;
+    for (int p = 0; p < m->count; p++)
+        for (int i = 0; i <= 8; i++)
+            for (int j = 0; j <= 8; j++) {
+                double u = fmin(fmax(i / 8.0, h), 1 - h), v = fmin(fmax(j / 8.0, h), 1 - h);
+                double a[3], b[3], c[3], d[3];
+                eval_patch(m, p, u + h, v, a);
+                eval_patch(m, p, u - h, v, b);
+                eval_patch(m, p, u, v + h, c);
+                eval_patch(m, p, u, v - h, d);
+                double lu = 0, lv = 0;
+                for (int k = 0; k < 3; k++) {
+                    lu += (a[k] - b[k]) * (a[k] - b[k]);
+                    lv += (c[k] - d[k]) * (c[k] - d[k]);
+                }
+                *su = fmin(*su, sqrt(lu) / (2 * h));
+                *sv = fmin(*sv, sqrt(lv) / (2 * h));
+            }
+}
+
+static int emit(const irid_scene *sc, const irid_scene_chain *ch, const char *fn, irid_strbuf *out,
+                irid_mod_chain **parsed, irid_err *err)
+{
+    if (irid_mod_parse(ch->json, sc->file, ch->path, parsed, err) != 0)
+        return -1;
+    return irid_mod_emit(*parsed, fn, out, err);
+}
+
+int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **film_code,
+                          char **shape_code, irid_err *err)
+{
+    *film_code = *shape_code = NULL;
+    irid_strbuf fns, dsw, nsw, ssw;
+    irid_sb_init(&fns);
+    irid_sb_init(&dsw);
+    irid_sb_init(&nsw);
+    irid_sb_init(&ssw);
+    int any_film = 0, any_shape = 0, layer0 = 1, mat0 = 0, status = -1;
+    for (int o = 0; o < sc->nobjects; o++) {
+        const irid_scene_object *so = &sc->objects[o];
+        const irid_stack *st = &so->material.stack;
+        int nfilms = st->nmedia - 2;
+        /* thickness: one function per entry, dispatched per layer */
+        for (int e = 0; e < so->film.nthickness; e++) {
+            const irid_scene_film_mod *fm = &so->film.thickness[e];
+            char fn[64];
+            snprintf(fn, sizeof fn, "irid_gen_d_%d_%d", o, e);
+            irid_mod_chain *c = NULL;
+            if (emit(sc, &fm->chain, fn, &fns, &c, err) != 0)
+                goto done;
+            irid_mod_free(c);
+            for (int k = 0; k < fm->nmedia; k++)
+                irid_sb_printf(&dsw, "    case %d:\n", layer0 + fm->media[k] - 1);
+            irid_sb_printf(&dsw, "        return %s(d, x3, u, v);\n", fn);
+            any_film = 1;
+        }
+        /* index: per material */
+        int chain_of_mat[64];
+        for (int m = 0; m < 64; m++)
+            chain_of_mat[m] = -1;
+        for (int e = 0; e < so->film.nindex; e++) {
+            const irid_scene_film_mod *fm = &so->film.index[e];
+            char fn[64];
+            snprintf(fn, sizeof fn, "irid_gen_n_%d_%d", o, e);
+            irid_mod_chain *c = NULL;
+            if (emit(sc, &fm->chain, fn, &fns, &c, err) != 0)
+                goto done;
+            irid_mod_free(c);
+            for (int k = 0; k < fm->nmedia; k++) {
+                int mat = st->media[fm->media[k]].material;
+                if (mat >= 64 || (chain_of_mat[mat] >= 0 && chain_of_mat[mat] != e)) {
+                    irid_scene_fail_at(sc, err, fm->chain.path,
+                                       "film %d shares its material with a film that has another "
+                                       "index chain; index modulation applies per material",
+                                       fm->media[k]);
+                    goto done;
+                }
+                if (chain_of_mat[mat] < 0) {
+                    chain_of_mat[mat] = e;
+                    irid_sb_printf(&nsw, "    case %d:\n        return %s(n, x3, u, v);\n",
+                                   mat0 + mat, fn);
+                }
+            }
+            any_film = 1;
+        }
+        /* shape: the marched objects */
+        irid_render_object *ro = &job->objects[o];
+        const irid_scene_hypertexture *ht = &so->hypertexture;
+        if (ht->enabled && ht->shape.json) {
+            char fn[64];
+            snprintf(fn, sizeof fn, "irid_gen_shape_%d", o);
+            irid_mod_chain *c = NULL;
+            if (emit(sc, &ht->shape, fn, &fns, &c, err) != 0)
+                goto done;
+            irid_sb_printf(&ssw, "    case %d:\n        return %s(D, x3, u, v);\n", o, fn);
+            any_shape = 1;
+            ro->march = 1;
+            ro->softness = ht->softness;
+            ro->density_linear = ht->density == IRID_DENSITY_LINEAR;
+            ro->threshold = ht->threshold;
+            ro->step = irid_scene_march_step(sc, so);
+            ro->tol = irid_scene_march_tolerance(sc, so);
+            /* |grad H| <= L_in |grad D| + L_x + L_u |grad u| + L_v |grad v| */
+            double lin = irid_mod_lipschitz_range(c, IRID_MOD_WRT_IN, 0, 1);
+            double lx = irid_mod_lipschitz_range(c, IRID_MOD_WRT_X, 0, 1);
+            double lu = irid_mod_lipschitz_range(c, IRID_MOD_WRT_U, 0, 1);
+            double lv = irid_mod_lipschitz_range(c, IRID_MOD_WRT_V, 0, 1);
+            double su, sv;
+            min_speeds(&ro->patches, &su, &sv);
+            double gd = (ro->density_linear ? 1.0 : 2.0) / ht->softness;
+            double L = lin * gd + lx + (lu > 0 ? lu / su : 0) + (lv > 0 ? lv / sv : 0);
+            /* 2x: |grad u| grows off the surface with curvature; fixed steps when
+             * no finite bound is known or the scene asks for them */
+            ro->lipschitz = (sc->render.march_mode == IRID_MARCH_LIPSCHITZ && lin >= 0 && lx >= 0 &&
+                             lu >= 0 && lv >= 0 && isfinite(L) && su > 0 && sv > 0)
+                                ? 2.0 * L
+                                : 0.0;
+            irid_mod_free(c);
+        } else if (ht->enabled) {
+            ro->march = 1; /* a hypertexture without a shape chain: H = D */
+            ro->softness = ht->softness;
+            ro->density_linear = ht->density == IRID_DENSITY_LINEAR;
+            ro->threshold = ht->threshold;
+            ro->step = irid_scene_march_step(sc, so);
+            ro->tol = irid_scene_march_tolerance(sc, so);
+            ro->lipschitz = sc->render.march_mode == IRID_MARCH_LIPSCHITZ
+                                ? 2.0 * (ro->density_linear ? 1.0 : 2.0) / ht->softness
+                                : 0.0;
+        }
+        layer0 += nfilms;
+        mat0 += st->nmaterials;
+    }
+    irid_strbuf out;
+    irid_sb_init(&out);
+    if (any_film) {
+        irid_sb_printf(&out, "/* generated from %s: the film modulation chains */\n%s\n", sc->file,
+                       fns.data ? fns.data : "");
+        irid_sb_printf(&out,
+                       "IRID_FN float irid_mod_d(int layer, float d, irid_v3 x, float u, float v)\n"
+                       "{\n    float3 x3 = (float3)(x.x, x.y, x.z);\n    switch (layer) {\n%s"
+                       "    default:\n        return d;\n    }\n}\n",
+                       dsw.data ? dsw.data : "");
+        irid_sb_printf(&out,
+                       "IRID_FN float irid_mod_n(int material, float n, irid_v3 x, float u, float v)\n"
+                       "{\n    float3 x3 = (float3)(x.x, x.y, x.z);\n    switch (material) {\n%s"
+                       "    default:\n        return n;\n    }\n}\n",
+                       nsw.data ? nsw.data : "");
+        *film_code = irid_sb_take(&out);
+    }
+    if (any_shape) {
+        irid_sb_init(&out);
+        if (!any_film)
+            irid_sb_printf(&out, "/* generated from %s */\n%s\n", sc->file, fns.data ? fns.data : "");
+        irid_sb_printf(&out,
+                       "IRID_FN float irid_mod_shape(int object, float D, irid_v3 x, float u, float v)\n"
+                       "{\n    float3 x3 = (float3)(x.x, x.y, x.z);\n    switch (object) {\n%s"
+                       "    default:\n        return D;\n    }\n}\n",
+                       ssw.data);
+        *shape_code = irid_sb_take(&out);
+    }
+    status = 0;
+done:
+    irid_sb_free(&fns);
+    irid_sb_free(&dsw);
+    irid_sb_free(&nsw);
+    irid_sb_free(&ssw);
+    return status;
+}

@@ -1,0 +1,19 @@
+/* irid: specialize.h -- what a scene needs compiled into the render kernel:
+ * its modulation chains as generated OpenCL C (film thickness per layer,
+ * index per material, shape per object), and each marched object's step
+ * control (a Lipschitz bound of its hypertexture density). */
+#ifndef IRID_SPECIALIZE_H
+#define IRID_SPECIALIZE_H
+
+#include "render/render.h"
+#include "scene/scene.h"
+#include "base/strbuf.h"
+
+/* Fill the film-modulation code (irid_mod_d, irid_mod_n), the shape code
+ * (irid_mod_shape) and the marching fields of job->objects from the scene.
+ * The code is malloc'd into *film_code / *shape_code (NULL when the scene has
+ * none); errors carry the scene position of the offending chain. */
+int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **film_code,
+                          char **shape_code, irid_err *err);
+
+#endif

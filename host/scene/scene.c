@@ -1,0 +1,1649 @@
+/* irid: scene.c -- scene files: defaults, the JSON parser with positioned
+ * messages, range checks, and small helpers the renderer needs.
+ *
+ * The schema is scenes/README.md.  Every value is read through one of the
+ * getters below, which check its type and range and, on failure, report the
+ * value's line and column (host/json_locate.h) and its path.  Every object
+ * is first checked for unknown keys, so a misspelt key is an error with a
+ * suggestion, never a silent default. */
+#define _POSIX_C_SOURCE 200809L
+#include "scene/scene.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "base/fileutil.h"
+#include "colour/spectrum.h"
+
+#define PATH_CAP IRID_JSON_PATH_CAP
+
+/* What the parser works on; all of it borrowed. */
+typedef struct ctx {
+    const char *name; /* the file, for messages */
+    const char *text;
+    size_t len;
+    const char *dir;
+    irid_err *err;
+} ctx;
+
+static int fail(const ctx *c, const char *path, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int fail(const ctx *c, const char *path, const char *fmt, ...)
+{
+    char msg[IRID_ERR_CAP / 4];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return irid_json_fail_at(c->err, c->name, c->text, c->len, path, IRID_JSON_AT_VALUE, "%s",
+                             msg);
+}
+
+static int fail_key(const ctx *c, const char *path, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int fail_key(const ctx *c, const char *path, const char *fmt, ...)
+{
+    char msg[IRID_ERR_CAP / 4];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return irid_json_fail_at(c->err, c->name, c->text, c->len, path, IRID_JSON_AT_KEY, "%s", msg);
+}
+
+/* Paths are at most PATH_CAP; a cut path is only a worse message. */
+static void sub_key(char *out, const char *base, const char *key)
+{
+    (void)irid_json_path_key(out, PATH_CAP, base, key);
+}
+
+static void sub_index(char *out, const char *base, size_t i)
+{
+    (void)irid_json_path_index(out, PATH_CAP, base, i);
+}
+
+/* "a string \"40\"", "2.5", "an object" ... for "expected X, got Y". */
+static const char *describe(const json_t *v, char *buf, size_t cap)
+{
+    switch (json_typeof(v)) {
+    case JSON_OBJECT: return "an object";
+    case JSON_ARRAY: return "an array";
+    case JSON_STRING: {
+        /* At most 40 bytes, cut at a character boundary. */
+        const char *t = json_string_value(v);
+        int n = (int)strlen(t);
+        if (n > 40) {
+            n = 40;
+            while (n > 0 && ((unsigned char)t[n] & 0xC0) == 0x80)
+                n--;
+        }
+        snprintf(buf, cap, "a string \"%.*s%s\"", n, t, t[n] ? "..." : "");
+        return buf;
+    }
+    case JSON_INTEGER: snprintf(buf, cap, "%lld", (long long)json_integer_value(v)); return buf;
+    case JSON_REAL: snprintf(buf, cap, "%.17g", json_real_value(v)); return buf;
+    case JSON_TRUE: return "true";
+    case JSON_FALSE: return "false";
+    case JSON_NULL: return "null";
+    }
+    return "?";
+}
+
+static int expected(const ctx *c, const char *path, const char *what, const json_t *v)
+{
+    char buf[96];
+    return fail(c, path, "expected %s, got %s", what, describe(v, buf, sizeof buf));
+}
+
+/* ---------------------------------------------------------------- keys */
+
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63)
+        return 64;
+    size_t row[64];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = j;
+    for (size_t i = 1; i <= la; i++) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= lb; j++) {
+            size_t up = row[j];
+            int differ = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
+            size_t best = diag + (size_t)differ;
+            if (up + 1 < best)
+                best = up + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+/* The closest of names to key when it is close enough to be a typo: within
+ * a third of its length in edits, or a prefix ("fov" for "fov_deg"). */
+static const char *suggest(const char *key, const char *const *names)
+{
+    const char *best = NULL;
+    size_t bestd = (size_t)-1;
+    size_t kl = strlen(key);
+    for (int i = 0; names[i]; i++) {
+        size_t d = edit_distance(key, names[i]);
+        size_t nl = strlen(names[i]);
+        int prefix = kl >= 2 && (strncmp(key, names[i], kl < nl ? kl : nl) == 0);
+        if ((d <= (kl + 2) / 3 || prefix) && d < bestd) {
+            best = names[i];
+            bestd = d;
+        }
+    }
+    return best;
+}
+
+static void join_names(const char *const *names, char *out, size_t cap)
+{
+    size_t w = 0;
+    out[0] = '\0';
+    for (int i = 0; names[i] && w < cap; i++)
+        if (strcmp(names[i], "comment") != 0)
+            w += (size_t)snprintf(out + w, cap - w, "%s%s", w ? ", " : "", names[i]);
+}
+
+static int in_list(const char *key, const char *const *names)
+{
+    for (int i = 0; names && names[i]; i++)
+        if (strcmp(key, names[i]) == 0)
+            return 1;
+    return 0;
+}
+
+/* Every key of obj must be in `allowed`.  A key of `others` (keys of the
+ * same kind of object that do not apply to this variant, e.g. "radius" on a
+ * point light) gets "does not apply to <what>"; any other key gets "unknown
+ * key" with a suggestion. */
+static int check_keys(const ctx *c, json_t *obj, const char *path, const char *const *allowed,
+                      const char *const *others, const char *what)
+{
+    const char *key;
+    json_t *v;
+    json_object_foreach(obj, key, v)
+    {
+        (void)v;
+        if (in_list(key, allowed))
+            continue;
+        char kp[PATH_CAP], list[512];
+        sub_key(kp, path, key);
+        join_names(allowed, list, sizeof list);
+        if (in_list(key, others))
+            return fail_key(c, kp, "\"%s\" does not apply to %s (it takes %s)", key, what, list);
+        const char *s = suggest(key, allowed);
+        if (s)
+            return fail_key(c, kp, "unknown key \"%s\" (did you mean \"%s\"? expected %s)", key, s,
+                            list);
+        return fail_key(c, kp, "unknown key \"%s\" (expected %s)", key, list);
+    }
+    return 0;
+}
+
+static int need_object(const ctx *c, json_t *v, const char *path, const char *what)
+{
+    if (json_is_object(v))
+        return 0;
+    return expected(c, path, what, v);
+}
+
+/* -------------------------------------------------------------- values */
+
+typedef struct range {
+    double lo, hi;      /* -INFINITY / INFINITY: unbounded */
+    int lo_open, hi_open;
+} range;
+
+static const range ANY = {-INFINITY, INFINITY, 1, 1};
+static const range NONNEG = {0, INFINITY, 0, 1};
+static const range POSITIVE = {0, INFINITY, 1, 1};
+static const range UNIT = {0, 1, 0, 0};
+
+static int in_range(double x, range r)
+{
+    if (!isfinite(x))
+        return 0;
+    if (r.lo_open ? !(x > r.lo) : !(x >= r.lo))
+        return 0;
+    if (r.hi_open ? !(x < r.hi) : !(x <= r.hi))
+        return 0;
+    return 1;
+}
+
+static void range_text(range r, char *out, size_t cap)
+{
+    if (isinf(r.lo) && isinf(r.hi))
+        snprintf(out, cap, "finite");
+    else if (isinf(r.hi))
+        snprintf(out, cap, "%s %g", r.lo_open ? ">" : ">=", r.lo);
+    else if (isinf(r.lo))
+        snprintf(out, cap, "%s %g", r.hi_open ? "<" : "<=", r.hi);
+    else
+        snprintf(out, cap, "in %c%g, %g%c", r.lo_open ? '(' : '[', r.lo, r.hi,
+                 r.hi_open ? ')' : ']');
+}
+
+static int check_number(const ctx *c, json_t *v, const char *path, range r, double *out)
+{
+    if (!json_is_number(v))
+        return expected(c, path, "a number", v);
+    double x = json_number_value(v);
+    if (!in_range(x, r)) {
+        char t[96];
+        range_text(r, t, sizeof t);
+        return fail(c, path, "%.17g is out of range: must be %s", x, t);
+    }
+    *out = x;
+    return 0;
+}
+
+/* Optional number: 0 (absent, *out keeps its default), 1 (read) or -1. */
+static int get_number(const ctx *c, json_t *obj, const char *path, const char *key, range r,
+                      double *out)
+{
+    json_t *v = json_object_get(obj, key);
+    if (!v)
+        return 0;
+    char p[PATH_CAP];
+    sub_key(p, path, key);
+    return check_number(c, v, p, r, out) == 0 ? 1 : -1;
+}
+
+/* An integer: a JSON integer, or a number with an integral value (1e3). */
+static int check_int(const ctx *c, json_t *v, const char *path, long long lo, long long hi,
+                     long long *out)
+{
+    long long x;
+    if (json_is_integer(v)) {
+        x = (long long)json_integer_value(v);
+    } else if (json_is_real(v) && json_real_value(v) == floor(json_real_value(v)) &&
+               fabs(json_real_value(v)) < 9e15) {
+        x = (long long)json_real_value(v);
+    } else {
+        return expected(c, path, "an integer", v);
+    }
+    if (x < lo || x > hi)
+        return fail(c, path, "%lld is out of range: must be in %lld..%lld", x, lo, hi);
+    *out = x;
+    return 0;
+}
+
+static int get_int(const ctx *c, json_t *obj, const char *path, const char *key, long long lo,
+                   long long hi, int *out)
+{
+    json_t *v = json_object_get(obj, key);
+    if (!v)
+        return 0;
+    char p[PATH_CAP];
+    sub_key(p, path, key);
+    long long x;
+    if (check_int(c, v, p, lo, hi, &x) != 0)
+        return -1;
+    *out = (int)x;
+    return 1;
+}
+
+static int get_bool(const ctx *c, json_t *obj, const char *path, const char *key, int *out)
+{
+    json_t *v = json_object_get(obj, key);
+    if (!v)
+        return 0;
+    char p[PATH_CAP];
+    sub_key(p, path, key);
+    if (!json_is_boolean(v))
+        return expected(c, p, "true or false", v);
+    *out = json_is_true(v);
+    return 1;
+}
+
+static int check_vec3(const ctx *c, json_t *v, const char *path, double out[3])
+{
+    if (!json_is_array(v) || json_array_size(v) != 3)
+        return expected(c, path, "[x, y, z]", v);
+    for (size_t i = 0; i < 3; i++) {
+        char p[PATH_CAP];
+        sub_index(p, path, i);
+        if (check_number(c, json_array_get(v, i), p, ANY, &out[i]) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+static int get_vec3(const ctx *c, json_t *obj, const char *path, const char *key, double out[3])
+{
+    json_t *v = json_object_get(obj, key);
+    if (!v)
+        return 0;
+    char p[PATH_CAP];
+    sub_key(p, path, key);
+    return check_vec3(c, v, p, out) == 0 ? 1 : -1;
+}
+
+static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+/* A direction: [x, y, z], not zero, normalised. */
+static int get_dir3(const ctx *c, json_t *obj, const char *path, const char *key, double out[3])
+{
+    double v[3];
+    int r = get_vec3(c, obj, path, key, v);
+    if (r <= 0)
+        return r;
+    double n = norm3(v);
+    if (!(n > 0) || !isfinite(n)) {
+        char p[PATH_CAP];
+        sub_key(p, path, key);
+        return fail(c, p, "a direction must not be [0, 0, 0]");
+    }
+    for (int i = 0; i < 3; i++)
+        out[i] = v[i] / n;
+    return 1;
+}
+
+/* One of names, by string; *out is the index.  `what` names the choice in
+ * the message ("unknown base type \"metal\""). */
+static int get_enum(const ctx *c, json_t *obj, const char *path, const char *key,
+                    const char *const *names, const char *what, int *out)
+{
+    json_t *v = json_object_get(obj, key);
+    if (!v)
+        return 0;
+    char p[PATH_CAP], list[256];
+    sub_key(p, path, key);
+    join_names(names, list, sizeof list);
+    if (!json_is_string(v)) {
+        char buf[96];
+        return fail(c, p, "expected a string (%s), got %s", list, describe(v, buf, sizeof buf));
+    }
+    for (int i = 0; names[i]; i++)
+        if (strcmp(json_string_value(v), names[i]) == 0) {
+            *out = i;
+            return 1;
+        }
+    const char *s = suggest(json_string_value(v), names);
+    if (s)
+        return fail(c, p, "unknown %s \"%s\" (did you mean \"%s\"? expected %s)", what,
+                    json_string_value(v), s, list);
+    return fail(c, p, "unknown %s \"%s\" (expected %s)", what, json_string_value(v), list);
+}
+
+/* -------------------------------------------------------------- files */
+
+static void resolve(const char *dir, const char *p, char *out, size_t cap)
+{
+    if (p[0] == '/' || !dir || !dir[0])
+        snprintf(out, cap, "%s", p);
+    else
+        snprintf(out, cap, "%s/%s", dir, p);
+}
+
+static int ends_with_ci(const char *s, const char *suffix)
+{
+    size_t a = strlen(s), b = strlen(suffix);
+    if (a < b)
+        return 0;
+    for (size_t i = 0; i < b; i++)
+        if (tolower((unsigned char)s[a - b + i]) != suffix[i])
+            return 0;
+    return 1;
+}
+
+/* A regular file we can open for reading; why not in *why. */
+static int readable(const char *file, const char **why)
+{
+    struct stat st;
+    if (stat(file, &st) != 0) {
+        *why = strerror(errno);
+        return 0;
+    }
+    if (S_ISDIR(st.st_mode)) {
+        *why = "it is a directory";
+        return 0;
+    }
+    FILE *f = fopen(file, "rb");
+    if (!f) {
+        *why = strerror(errno);
+        return 0;
+    }
+    fclose(f);
+    return 1;
+}
+
+/* --------------------------------------- messages of the stack and patch
+ * parsers, moved into the scene file */
+
+static int path_char(char ch)
+{
+    return isalnum((unsigned char)ch) || ch == '_' || ch == '.' || ch == '[' || ch == ']';
+}
+
+/* A parser that was given `what` as the document's name wrote err->msg as
+ * "what: PATH...: message" or "what:L:C: PATH: message".  Rewrite it to point
+ * into `text` (named `name`), where that document's root is at `base`:
+ *   - the position of base + PATH when PATH is found there, else of base;
+ *   - skip_own_pos: the parser's own L:C refer to a text it was given (a
+ *     dump of an inline value), not to `text`, so drop them.
+ * With keep_own_pos (a stack file with a syntax error: its own L:C are the
+ * truth) the message is left alone.  Returns -1. */
+static int relocate(irid_err *err, const char *what, const char *name, const char *text,
+                    size_t len, const char *base, int skip_own_pos)
+{
+    size_t wl = strlen(what);
+    if (strncmp(err->msg, what, wl) != 0 || (err->msg[wl] != ':'))
+        return -1;
+    const char *rest = err->msg + wl + 1;
+    if (isdigit((unsigned char)rest[0])) {
+        if (!skip_own_pos)
+            return -1;
+        while (isdigit((unsigned char)*rest) || *rest == ':')
+            rest++;
+    }
+    while (*rest == ' ')
+        rest++;
+    size_t tl = 0;
+    while (path_char(rest[tl]))
+        tl++;
+    while (tl > 0 && rest[tl - 1] == '.')
+        tl--;
+    char tok[PATH_CAP], full[PATH_CAP];
+    snprintf(tok, sizeof tok, "%.*s", (int)tl, rest);
+    snprintf(full, sizeof full, "%s%s%s", base, (*base && tok[0] != '[') ? "." : "", tok);
+    irid_json_pos pos;
+    char out[IRID_ERR_CAP];
+    if (tl > 0 && irid_json_locate(text, len, full, IRID_JSON_AT_VALUE, &pos) == 1) {
+        /* "file:L:C: base.PATH rest-of-message" */
+        snprintf(out, sizeof out, "%s:%d:%d: %s%s", name, pos.line, pos.column, full, rest + tl);
+    } else if (irid_json_locate(text, len, base, IRID_JSON_AT_VALUE, &pos) >= 0) {
+        if (*base)
+            snprintf(out, sizeof out, "%s:%d:%d: %s: %s", name, pos.line, pos.column, base, rest);
+        else
+            snprintf(out, sizeof out, "%s:%d:%d: %s", name, pos.line, pos.column, rest);
+    } else {
+        snprintf(out, sizeof out, "%s: %s: %s", name, base, rest);
+    }
+    memcpy(err->msg, out, sizeof err->msg);
+    return -1;
+}
+
+/* "file:L:C: path: " in front of err->msg.  Returns -1. */
+static int context_at(const ctx *c, const char *path)
+{
+    char old[IRID_ERR_CAP];
+    memcpy(old, c->err->msg, sizeof old);
+    return irid_json_fail_at(c->err, c->name, c->text, c->len, path, IRID_JSON_AT_VALUE, "%s",
+                             old);
+}
+
+/* ------------------------------------------------------------- spectra */
+
+double irid_scene_spectrum_eval(const irid_scene_spectrum *s, double l_nm)
+{
+    switch (s->kind) {
+    case IRID_SPECTRUM_D65: return irid_d65(l_nm) / irid_d65(560.0);
+    case IRID_SPECTRUM_BLACKBODY: return irid_planck_relative(l_nm, s->value) / 100.0;
+    case IRID_SPECTRUM_CONSTANT: return s->value;
+    }
+    return 0.0;
+}
+
+typedef enum spectrum_use { FOR_LIGHT, FOR_ALBEDO } spectrum_use;
+
+static int parse_spectrum(const ctx *c, json_t *v, const char *path, spectrum_use use,
+                          irid_scene_spectrum *out)
+{
+    static const char *const keys[] = {"blackbody", "constant", NULL};
+    const char *forms = use == FOR_ALBEDO ? "{\"constant\": v} with v in [0, 1]"
+                                          : "\"d65\", {\"blackbody\": K} or {\"constant\": v}";
+    if (json_is_string(v)) {
+        if (strcmp(json_string_value(v), "d65") != 0 && strcmp(json_string_value(v), "D65") != 0)
+            return fail(c, path, "unknown spectrum \"%s\" (expected %s)", json_string_value(v),
+                        forms);
+        if (use == FOR_ALBEDO)
+            return fail(c, path, "an albedo is a reflectance, not an illuminant: expected %s",
+                        forms);
+        out->kind = IRID_SPECTRUM_D65;
+        out->value = 0;
+        return 0;
+    }
+    if (!json_is_object(v))
+        return expected(c, path, forms, v);
+    if (check_keys(c, v, path, keys, NULL, "a spectrum") != 0)
+        return -1;
+    if (json_object_size(v) != 1)
+        return fail(c, path, "a spectrum is exactly one of %s", forms);
+    char p[PATH_CAP];
+    if (json_object_get(v, "blackbody")) {
+        sub_key(p, path, "blackbody");
+        if (use == FOR_ALBEDO)
+            return fail(c, p, "an albedo is a reflectance, not an illuminant: expected %s", forms);
+        static const range kelvin = {100, 1e6, 0, 0};
+        out->kind = IRID_SPECTRUM_BLACKBODY;
+        return check_number(c, json_object_get(v, "blackbody"), p, kelvin, &out->value);
+    }
+    sub_key(p, path, "constant");
+    out->kind = IRID_SPECTRUM_CONSTANT;
+    return check_number(c, json_object_get(v, "constant"), p, use == FOR_ALBEDO ? UNIT : NONNEG,
+                        &out->value);
+}
+
+static int get_spectrum(const ctx *c, json_t *obj, const char *path, const char *key,
+                        spectrum_use use, irid_scene_spectrum *out)
+{
+    json_t *v = json_object_get(obj, key);
+    if (!v)
+        return 0;
+    char p[PATH_CAP];
+    sub_key(p, path, key);
+    return parse_spectrum(c, v, p, use, out) == 0 ? 1 : -1;
+}
+
+/* --------------------------------------------------------------- camera */
+
+static int parse_camera(const ctx *c, json_t *v, irid_scene_camera *cam)
+{
+    static const char *const keys[] = {"from", "at", "up", "fov_deg", "width", "height",
+                                       "comment", NULL};
+    const char *path = "camera";
+    if (need_object(c, v, path, "an object") != 0 || check_keys(c, v, path, keys, NULL, "") != 0)
+        return -1;
+    static const range fov = {0, 180, 1, 1};
+    if (get_vec3(c, v, path, "from", cam->from) < 0 || get_vec3(c, v, path, "at", cam->at) < 0 ||
+        get_dir3(c, v, path, "up", cam->up) < 0 ||
+        get_number(c, v, path, "fov_deg", fov, &cam->fov_deg) < 0 ||
+        get_int(c, v, path, "width", 1, IRID_SCENE_MAX_SIZE, &cam->width) < 0 ||
+        get_int(c, v, path, "height", 1, IRID_SCENE_MAX_SIZE, &cam->height) < 0)
+        return -1;
+    double view[3] = {cam->at[0] - cam->from[0], cam->at[1] - cam->from[1],
+                      cam->at[2] - cam->from[2]};
+    double vl = norm3(view);
+    if (!(vl > 0))
+        return fail(c, json_object_get(v, "at") ? "camera.at" : "camera.from",
+                    "camera.at equals camera.from: the view direction is undefined");
+    double cr[3] = {view[1] * cam->up[2] - view[2] * cam->up[1],
+                    view[2] * cam->up[0] - view[0] * cam->up[2],
+                    view[0] * cam->up[1] - view[1] * cam->up[0]};
+    if (norm3(cr) <= 1e-9 * vl)
+        return fail(c, json_object_get(v, "up") ? "camera.up" : "camera",
+                    "camera.up is parallel to the view direction (at - from): the camera's roll "
+                    "is undefined");
+    return 0;
+}
+
+/* --------------------------------------------------------------- lights */
+
+static int parse_light(const ctx *c, json_t *v, const char *path, irid_scene_light *l)
+{
+    static const char *const types[] = {"point", "directional", "sphere", NULL};
+    static const char *const all[] = {"type", "position", "direction", "radius", "spectrum",
+                                      "intensity", "comment", NULL};
+    static const char *const point[] = {"type", "position", "spectrum", "intensity", "comment",
+                                        NULL};
+    static const char *const directional[] = {"type", "direction", "spectrum", "intensity",
+                                              "comment", NULL};
+    static const char *const sphere[] = {"type", "position", "radius", "spectrum", "intensity",
+                                         "comment", NULL};
+    static const char *const *per_type[] = {point, directional, sphere};
+    static const char *const what[] = {"a point light", "a directional light", "a sphere light"};
+    if (need_object(c, v, path, "a light object {\"type\": ...}") != 0)
+        return -1;
+    int type = -1;
+    if (!json_object_get(v, "type"))
+        return fail(c, path, "missing key \"type\" (point, directional or sphere)");
+    if (get_enum(c, v, path, "type", types, "light type", &type) < 0)
+        return -1;
+    l->type = (irid_light_type)type;
+    if (check_keys(c, v, path, per_type[type], all, what[type]) != 0)
+        return -1;
+    if (type != IRID_LIGHT_DIRECTIONAL) {
+        if (!json_object_get(v, "position"))
+            return fail(c, path, "missing key \"position\" (%s needs one)", what[type]);
+        if (get_vec3(c, v, path, "position", l->position) < 0)
+            return -1;
+    } else {
+        if (!json_object_get(v, "direction"))
+            return fail(c, path, "missing key \"direction\" (the way the light travels)");
+        if (get_dir3(c, v, path, "direction", l->direction) < 0)
+            return -1;
+    }
+    if (type == IRID_LIGHT_SPHERE) {
+        if (!json_object_get(v, "radius"))
+            return fail(c, path, "missing key \"radius\" (a sphere light needs one)");
+        if (get_number(c, v, path, "radius", POSITIVE, &l->radius) < 0)
+            return -1;
+    }
+    if (get_spectrum(c, v, path, "spectrum", FOR_LIGHT, &l->spectrum) < 0 ||
+        get_number(c, v, path, "intensity", NONNEG, &l->intensity) < 0)
+        return -1;
+    return 0;
+}
+
+static int parse_lights(const ctx *c, json_t *v, irid_scene *s)
+{
+    if (!json_is_array(v))
+        return expected(c, "lights", "an array of lights", v);
+    size_t n = json_array_size(v);
+    if (n > IRID_SCENE_MAX_LIGHTS)
+        return fail(c, "lights", "%zu lights: at most %d", n, IRID_SCENE_MAX_LIGHTS);
+    if (n == 0)
+        return 0;
+    s->lights = calloc(n, sizeof *s->lights);
+    if (!s->lights)
+        return irid_fail(c->err, "%s: out of memory", c->name);
+    for (size_t i = 0; i < n; i++) {
+        irid_scene_light *l = &s->lights[i];
+        memset(l, 0, sizeof *l);
+        l->spectrum.kind = IRID_SPECTRUM_D65;
+        l->intensity = 1.0;
+        s->nlights = (int)i + 1;
+        char p[PATH_CAP];
+        sub_index(p, "lights", i);
+        if (parse_light(c, json_array_get(v, i), p, l) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------- environment */
+
+static int parse_environment(const ctx *c, json_t *v, irid_scene_environment *e)
+{
+    static const char *const types[] = {"uniform", "gradient", NULL};
+    static const char *const all[] = {"type", "spectrum", "zenith", "horizon", "intensity", "up",
+                                      "map", "map_intensity", "comment", NULL};
+    static const char *const uniform[] = {"type", "spectrum", "intensity", "up", "map",
+                                          "map_intensity", "comment", NULL};
+    static const char *const gradient[] = {"type", "zenith", "horizon", "intensity", "up", "map",
+                                           "map_intensity", "comment", NULL};
+    const char *path = "environment";
+    if (need_object(c, v, path, "an object") != 0)
+        return -1;
+    e->present = 1;
+    e->intensity = 1.0;
+    int type = IRID_ENV_UNIFORM;
+    if (get_enum(c, v, path, "type", types, "environment type", &type) < 0)
+        return -1;
+    e->type = (irid_env_type)type;
+    if (check_keys(c, v, path, type == IRID_ENV_UNIFORM ? uniform : gradient, all,
+                   type == IRID_ENV_UNIFORM ? "a uniform environment" : "a gradient environment") !=
+        0)
+        return -1;
+    if (get_spectrum(c, v, path, "spectrum", FOR_LIGHT, &e->spectrum) < 0 ||
+        get_spectrum(c, v, path, "zenith", FOR_LIGHT, &e->zenith) < 0 ||
+        get_spectrum(c, v, path, "horizon", FOR_LIGHT, &e->horizon) < 0 ||
+        get_number(c, v, path, "intensity", NONNEG, &e->intensity) < 0 ||
+        get_dir3(c, v, path, "up", e->up) < 0 ||
+        get_number(c, v, path, "map_intensity", NONNEG, &e->map_intensity) < 0)
+        return -1;
+    json_t *map = json_object_get(v, "map");
+    if (!map && json_object_get(v, "map_intensity"))
+        return fail_key(c, "environment.map_intensity", "\"map_intensity\" needs a \"map\"");
+    if (map) {
+        if (!json_is_string(map))
+            return expected(c, "environment.map", "a lat-long EXR file name", map);
+        const char *why;
+        resolve(c->dir, json_string_value(map), e->map, sizeof e->map);
+        if (!ends_with_ci(e->map, ".exr"))
+            return fail(c, "environment.map", "\"%s\": an environment map is an OpenEXR file "
+                                              "(.exr)",
+                        json_string_value(map));
+        if (!readable(e->map, &why))
+            return fail(c, "environment.map", "cannot read \"%s\": %s", e->map, why);
+        e->has_map = 1;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------ transform */
+
+static void mat_identity(double m[16])
+{
+    for (int i = 0; i < 16; i++)
+        m[i] = (i % 5 == 0) ? 1.0 : 0.0;
+}
+
+/* out = a b (out may alias neither). */
+static void mat_mul(const double a[16], const double b[16], double out[16])
+{
+    for (int r = 0; r < 4; r++)
+        for (int k = 0; k < 4; k++) {
+            double acc = 0;
+            for (int j = 0; j < 4; j++)
+                acc += a[4 * r + j] * b[4 * j + k];
+            out[4 * r + k] = acc;
+        }
+}
+
+/* Rotation by deg about the unit axis a (Rodrigues), right-handed. */
+static void mat_rotation(const double a[3], double deg, double m[16])
+{
+    /* Exact quarter turns keep exact zeros (cos 90 degrees is not 0 in
+     * double), so axis-aligned plates stay exactly axis-aligned. */
+    double r = fmod(deg, 360.0);
+    if (r < 0)
+        r += 360.0;
+    double cs, sn;
+    if (r == 0) {
+        cs = 1;
+        sn = 0;
+    } else if (r == 90) {
+        cs = 0;
+        sn = 1;
+    } else if (r == 180) {
+        cs = -1;
+        sn = 0;
+    } else if (r == 270) {
+        cs = 0;
+        sn = -1;
+    } else {
+        double t = r * (3.14159265358979323846 / 180.0);
+        cs = cos(t);
+        sn = sin(t);
+    }
+    double x = a[0], y = a[1], z = a[2], k = 1 - cs;
+    mat_identity(m);
+    m[0] = cs + x * x * k;
+    m[1] = x * y * k - z * sn;
+    m[2] = x * z * k + y * sn;
+    m[4] = y * x * k + z * sn;
+    m[5] = cs + y * y * k;
+    m[6] = y * z * k - x * sn;
+    m[8] = z * x * k - y * sn;
+    m[9] = z * y * k + x * sn;
+    m[10] = cs + z * z * k;
+}
+
+static int parse_rotation(const ctx *c, json_t *v, const char *path, double m[16])
+{
+    if (!json_is_array(v) || json_array_size(v) != 4)
+        return expected(c, path, "a rotation [axis_x, axis_y, axis_z, degrees]", v);
+    double q[4];
+    for (size_t i = 0; i < 4; i++) {
+        char p[PATH_CAP];
+        sub_index(p, path, i);
+        if (check_number(c, json_array_get(v, i), p, ANY, &q[i]) != 0)
+            return -1;
+    }
+    double n = norm3(q);
+    if (!(n > 0) || !isfinite(n))
+        return fail(c, path, "the rotation axis must not be [0, 0, 0]");
+    double axis[3] = {q[0] / n, q[1] / n, q[2] / n};
+    mat_rotation(axis, q[3], m);
+    return 0;
+}
+
+static int parse_transform(const ctx *c, json_t *v, const char *path, double m[16])
+{
+    static const char *const keys[] = {"translate", "scale", "rotate_deg", "comment", NULL};
+    mat_identity(m);
+    if (need_object(c, v, path, "an object {\"translate\", \"scale\", \"rotate_deg\"}") != 0 ||
+        check_keys(c, v, path, keys, NULL, "") != 0)
+        return -1;
+    double t[3] = {0, 0, 0}, sc[3] = {1, 1, 1};
+    if (get_vec3(c, v, path, "translate", t) < 0)
+        return -1;
+    json_t *js = json_object_get(v, "scale");
+    char p[PATH_CAP];
+    if (js) {
+        sub_key(p, path, "scale");
+        if (json_is_number(js)) {
+            if (check_number(c, js, p, POSITIVE, &sc[0]) != 0)
+                return -1;
+            sc[1] = sc[2] = sc[0];
+        } else if (json_is_array(js) && json_array_size(js) == 3) {
+            for (size_t i = 0; i < 3; i++) {
+                char q[PATH_CAP];
+                sub_index(q, p, i);
+                if (check_number(c, json_array_get(js, i), q, POSITIVE, &sc[i]) != 0)
+                    return -1;
+            }
+        } else {
+            return expected(c, p, "a scale factor or [sx, sy, sz]", js);
+        }
+    }
+    /* M = T R_n ... R_1 S: scale first, then the rotations in the order
+     * listed, then the translation. */
+    double acc[16], tmp[16], r[16];
+    mat_identity(acc);
+    acc[0] = sc[0];
+    acc[5] = sc[1];
+    acc[10] = sc[2];
+    json_t *jr = json_object_get(v, "rotate_deg");
+    if (jr) {
+        sub_key(p, path, "rotate_deg");
+        if (json_is_array(jr) && json_array_size(jr) > 0 && json_is_array(json_array_get(jr, 0))) {
+            for (size_t i = 0; i < json_array_size(jr); i++) {
+                char q[PATH_CAP];
+                sub_index(q, p, i);
+                if (parse_rotation(c, json_array_get(jr, i), q, r) != 0)
+                    return -1;
+                mat_mul(r, acc, tmp);
+                memcpy(acc, tmp, sizeof acc);
+            }
+        } else if (json_is_array(jr) && json_array_size(jr) == 0) {
+            /* no rotation */
+        } else {
+            if (parse_rotation(c, jr, p, r) != 0)
+                return -1;
+            mat_mul(r, acc, tmp);
+            memcpy(acc, tmp, sizeof acc);
+        }
+    }
+    acc[3] = t[0];
+    acc[7] = t[1];
+    acc[11] = t[2];
+    memcpy(m, acc, sizeof acc);
+    return 0;
+}
+
+void irid_scene_transform_point(const double m[16], const double p[3], double out[3])
+{
+    double x = p[0], y = p[1], z = p[2];
+    for (int r = 0; r < 3; r++)
+        out[r] = m[4 * r] * x + m[4 * r + 1] * y + m[4 * r + 2] * z + m[4 * r + 3];
+}
+
+void irid_scene_transform_dir(const double m[16], const double d[3], double out[3])
+{
+    double x = d[0], y = d[1], z = d[2];
+    for (int r = 0; r < 3; r++)
+        out[r] = m[4 * r] * x + m[4 * r + 1] * y + m[4 * r + 2] * z;
+}
+
+/* ------------------------------------------------------------- material */
+
+/* Resolve every relative "table" file of an inline stack against the
+ * scene's folder (stack.c resolves them against the stack file's folder,
+ * and an inline stack has none). */
+static int resolve_tables(json_t *v, const char *dir, int depth)
+{
+    if (depth > 32)
+        return 0; /* the stack parser rejects deeper nesting itself */
+    if (json_is_array(v)) {
+        size_t i;
+        json_t *e;
+        json_array_foreach(v, i, e)
+        {
+            if (resolve_tables(e, dir, depth + 1) != 0)
+                return -1;
+        }
+        return 0;
+    }
+    if (!json_is_object(v))
+        return 0;
+    const char *key;
+    json_t *e;
+    json_object_foreach(v, key, e)
+    {
+        if (strcmp(key, "table") == 0 && json_is_string(e) && json_string_value(e)[0] != '/' &&
+            dir && dir[0]) {
+            char full[IRID_SCENE_PATH_CAP];
+            resolve(dir, json_string_value(e), full, sizeof full);
+            if (json_object_set_new(v, key, json_string_nocheck(full)) != 0)
+                return -1;
+        } else if (resolve_tables(e, dir, depth + 1) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+#define INLINE_STACK "inline stack"
+#define INLINE_PATCHES "inline patches"
+
+static int load_stack(const ctx *c, json_t *v, const char *path, irid_scene_material *mat)
+{
+    irid_stack *st = &mat->stack;
+    if (json_is_string(v)) {
+        const char *sv = json_string_value(v);
+        if (strncmp(sv, "preset:", 7) == 0) {
+            if (!irid_stack_preset_json(sv + 7))
+                return fail(c, path, "unknown stack preset \"%s\" (known: nacre, buprestid)",
+                            sv + 7);
+            snprintf(mat->stack_source, sizeof mat->stack_source, "%s", sv);
+            if (irid_stack_preset(sv + 7, st, c->err) != 0)
+                return context_at(c, path);
+            return 0;
+        }
+        char file[IRID_SCENE_PATH_CAP];
+        const char *why;
+        resolve(c->dir, sv, file, sizeof file);
+        if (!readable(file, &why))
+            return fail(c, path, "cannot read stack file \"%s\": %s%s%s%s", file, why,
+                        irid_stack_preset_json(sv) ? " (a preset is written \"preset:" : "",
+                        irid_stack_preset_json(sv) ? sv : "",
+                        irid_stack_preset_json(sv) ? "\")" : "");
+        snprintf(mat->stack_source, sizeof mat->stack_source, "%s", file);
+        if (irid_stack_load(file, st, c->err) != 0) {
+            /* Point into the stack file where the stack parser named a path,
+             * then say which object's stack it was. */
+            char *stext = NULL;
+            size_t slen = 0;
+            irid_err tmp;
+            if (irid_read_file(file, &stext, &slen, &tmp) == 0) {
+                relocate(c->err, file, file, stext, slen, "", 0);
+                free(stext);
+            }
+            return context_at(c, path);
+        }
+        return 0;
+    }
+    if (!json_is_object(v))
+        return expected(c, path,
+                        "a stack: \"preset:NAME\", a stack file name or an inline stack object",
+                        v);
+    json_t *copy = json_deep_copy(v);
+    char *text = NULL;
+    if (!copy || resolve_tables(copy, c->dir, 0) != 0 ||
+        !(text = json_dumps(copy, JSON_COMPACT | JSON_ENCODE_ANY))) {
+        json_decref(copy);
+        return irid_fail(c->err, "%s: out of memory", c->name);
+    }
+    json_decref(copy);
+    snprintf(mat->stack_source, sizeof mat->stack_source, "inline");
+    int rc = irid_stack_parse(text, INLINE_STACK, st, c->err);
+    free(text);
+    if (rc != 0)
+        return relocate(c->err, INLINE_STACK, c->name, c->text, c->len, path, 1);
+    return 0;
+}
+
+static int parse_base(const ctx *c, json_t *v, const char *path, irid_scene_material *mat)
+{
+    static const char *const types[] = {"black", "diffuse", "dielectric", NULL};
+    static const char *const all[] = {"type", "albedo", "n", "comment", NULL};
+    static const char *const black[] = {"type", "comment", NULL};
+    static const char *const diffuse[] = {"type", "albedo", "comment", NULL};
+    static const char *const dielectric[] = {"type", "n", "comment", NULL};
+    static const char *const *per_type[] = {black, diffuse, dielectric};
+    static const char *const what[] = {"a black base", "a diffuse base", "a dielectric base"};
+    if (need_object(c, v, path, "a base {\"type\": \"diffuse\" | \"black\" | \"dielectric\"}") !=
+        0)
+        return -1;
+    if (!json_object_get(v, "type"))
+        return fail(c, path, "missing key \"type\" (diffuse, black or dielectric)");
+    int type = 0;
+    if (get_enum(c, v, path, "type", types, "base type", &type) < 0)
+        return -1;
+    mat->base.type = (irid_base_type)type;
+    if (check_keys(c, v, path, per_type[type], all, what[type]) != 0)
+        return -1;
+    static const range index = {0, 10, 1, 0};
+    if (get_spectrum(c, v, path, "albedo", FOR_ALBEDO, &mat->base.albedo) < 0 ||
+        get_number(c, v, path, "n", index, &mat->base.n) < 0)
+        return -1;
+    return 0;
+}
+
+static int parse_material(const ctx *c, json_t *v, const char *path, irid_scene_material *mat)
+{
+    static const char *const keys[] = {"stack", "thicken_nm", "base", "roughness", "one_sided",
+                                       "comment", NULL};
+    if (need_object(c, v, path, "a material object {\"stack\": ...}") != 0 ||
+        check_keys(c, v, path, keys, NULL, "") != 0)
+        return -1;
+    json_t *js = json_object_get(v, "stack");
+    if (!js)
+        return fail(c, path, "missing key \"stack\" (\"preset:NAME\", a stack file or an inline "
+                             "stack)");
+    char sp[PATH_CAP];
+    sub_key(sp, path, "stack");
+    if (load_stack(c, js, sp, mat) != 0)
+        return -1;
+    static const range thicken = {-1e5, 1e5, 0, 0};
+    mat->base.n = 0; /* 0: take the substrate's index below */
+    if (get_number(c, v, path, "thicken_nm", thicken, &mat->thicken_nm) < 0)
+        return -1;
+    irid_stack_thicken(&mat->stack, mat->thicken_nm);
+    if (irid_stack_validate(&mat->stack, IRID_SCENE_LAMBDA_MIN_NM, IRID_SCENE_LAMBDA_MAX_NM,
+                            c->err) != 0) {
+        if (strncmp(c->err->msg, INLINE_STACK ": ", strlen(INLINE_STACK) + 2) == 0)
+            memmove(c->err->msg, c->err->msg + strlen(INLINE_STACK) + 2,
+                    strlen(c->err->msg + strlen(INLINE_STACK) + 2) + 1);
+        return context_at(c, sp);
+    }
+    json_t *jb = json_object_get(v, "base");
+    if (jb) {
+        char bp[PATH_CAP];
+        sub_key(bp, path, "base");
+        if (parse_base(c, jb, bp, mat) != 0)
+            return -1;
+    }
+    if (mat->base.n == 0) {
+        double n, k;
+        if (irid_stack_nk(&mat->stack, mat->stack.nmedia - 1, 560.0, &n, &k, c->err) != 0)
+            return context_at(c, sp);
+        mat->base.n = n;
+    }
+    if (get_number(c, v, path, "roughness", UNIT, &mat->roughness) < 0 ||
+        get_bool(c, v, path, "one_sided", &mat->one_sided) < 0)
+        return -1;
+    return 0;
+}
+
+/* --------------------------------------------------------- hypertexture */
+
+static int get_chain(const ctx *c, json_t *obj, const char *path, const char *key,
+                     irid_scene_chain *out)
+{
+    json_t *v = json_object_get(obj, key);
+    if (!v)
+        return 0;
+    sub_key(out->path, path, key);
+    if (json_is_null(v))
+        return fail(c, out->path, "a modulation chain cannot be null (leave the key out for "
+                                  "none; see docs/modulation.md)");
+    out->json = json_incref(v);
+    return 1;
+}
+
+static int parse_hypertexture(const ctx *c, json_t *v, const char *path,
+                              irid_scene_hypertexture *h)
+{
+    static const char *const keys[] = {"softness", "density", "threshold", "shape", "comment",
+                                       NULL};
+    static const char *const densities[] = {"quadratic", "linear", NULL};
+    if (need_object(c, v, path, "an object {\"softness\": s, ...}") != 0 ||
+        check_keys(c, v, path, keys, NULL, "") != 0)
+        return -1;
+    if (!json_object_get(v, "softness"))
+        return fail(c, path, "missing key \"softness\" (the thickness s of the soft region, in "
+                             "scene units)");
+    static const range threshold = {0, 1, 0, 1};
+    int d = IRID_DENSITY_QUADRATIC;
+    if (get_number(c, v, path, "softness", POSITIVE, &h->softness) < 0 ||
+        get_enum(c, v, path, "density", densities, "density", &d) < 0 ||
+        get_number(c, v, path, "threshold", threshold, &h->threshold) < 0 ||
+        get_chain(c, v, path, "shape", &h->shape) < 0)
+        return -1;
+    h->density = (irid_density_kind)d;
+    h->enabled = 1;
+    return 0;
+}
+
+/* ----------------------------------------------------------------- film */
+
+static int cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+/* The films a "layers" selector picks: "all", "material:NAME" or a list of
+ * medium numbers 1..N. */
+static int parse_selector(const ctx *c, json_t *v, const char *path, const irid_stack *st,
+                          irid_scene_film_mod *mod)
+{
+    int nfilms = irid_stack_layers(st);
+    if (nfilms <= 0)
+        return fail(c, path, "the stack has no films to modulate (a bare interface)");
+    mod->media = malloc(sizeof(int) * (size_t)nfilms);
+    if (!mod->media)
+        return irid_fail(c->err, "%s: out of memory", c->name);
+    mod->nmedia = 0;
+    if (!v || (json_is_string(v) && strcmp(json_string_value(v), "all") == 0)) {
+        for (int j = 1; j <= nfilms; j++)
+            mod->media[mod->nmedia++] = j;
+        return 0;
+    }
+    if (json_is_string(v) && strncmp(json_string_value(v), "material:", 9) == 0) {
+        const char *name = json_string_value(v) + 9;
+        for (int j = 1; j <= nfilms; j++)
+            if (strcmp(st->materials[st->media[j].material].name, name) == 0)
+                mod->media[mod->nmedia++] = j;
+        if (mod->nmedia == 0) {
+            char list[512];
+            size_t w = 0;
+            list[0] = '\0';
+            for (int i = 0; i < st->nmaterials && w < sizeof list; i++) {
+                int used = 0;
+                for (int j = 1; j <= nfilms; j++)
+                    used |= st->media[j].material == i;
+                if (used)
+                    w += (size_t)snprintf(list + w, sizeof list - w, "%s%s", w ? ", " : "",
+                                          st->materials[i].name);
+            }
+            return fail(c, path, "no film of the stack is made of \"%s\" (its films are made of "
+                                 "%s)",
+                        name, list);
+        }
+        return 0;
+    }
+    if (json_is_string(v))
+        return fail(c, path, "unknown layer selector \"%s\" (expected \"all\", \"material:NAME\" "
+                             "or a list of film numbers 1..%d)",
+                    json_string_value(v), nfilms);
+    if (!json_is_array(v) || json_array_size(v) == 0)
+        return expected(c, path,
+                        "\"all\", \"material:NAME\" or a non-empty list of film numbers", v);
+    if (json_array_size(v) > (size_t)nfilms)
+        return fail(c, path, "%zu film numbers for a stack of %d films", json_array_size(v),
+                    nfilms);
+    for (size_t i = 0; i < json_array_size(v); i++) {
+        char p[PATH_CAP];
+        sub_index(p, path, i);
+        long long j;
+        if (check_int(c, json_array_get(v, i), p, LLONG_MIN, LLONG_MAX, &j) != 0)
+            return -1;
+        if (j < 1 || j > nfilms)
+            return fail(c, p, "there is no film %lld: the stack's films are numbered 1..%d from "
+                              "the ambient side (the paper's j)",
+                        j, nfilms);
+        for (int k = 0; k < mod->nmedia; k++)
+            if (mod->media[k] == (int)j)
+                return fail(c, p, "film %lld is listed twice", j);
+        mod->media[mod->nmedia++] = (int)j;
+    }
+    qsort(mod->media, (size_t)mod->nmedia, sizeof(int), cmp_int);
+    return 0;
+}
+
+static int parse_film_list(const ctx *c, json_t *v, const char *path, const irid_stack *st,
+                           irid_scene_film_mod **out, int *nout)
+{
+    static const char *const keys[] = {"layers", "chain", "comment", NULL};
+    if (!json_is_array(v))
+        return expected(c, path, "an array of {\"layers\": ..., \"chain\": ...}", v);
+    size_t n = json_array_size(v);
+    if (n == 0)
+        return 0;
+    *out = calloc(n, sizeof **out);
+    if (!*out)
+        return irid_fail(c->err, "%s: out of memory", c->name);
+    for (size_t i = 0; i < n; i++) {
+        irid_scene_film_mod *mod = &(*out)[i];
+        *nout = (int)i + 1;
+        char p[PATH_CAP], lp[PATH_CAP];
+        sub_index(p, path, i);
+        json_t *e = json_array_get(v, i);
+        if (need_object(c, e, p, "an object {\"layers\": ..., \"chain\": ...}") != 0 ||
+            check_keys(c, e, p, keys, NULL, "") != 0)
+            return -1;
+        if (!json_object_get(e, "chain"))
+            return fail(c, p, "missing key \"chain\" (the modulation, docs/modulation.md)");
+        sub_key(lp, p, "layers");
+        if (parse_selector(c, json_object_get(e, "layers"), json_object_get(e, "layers") ? lp : p,
+                           st, mod) != 0 ||
+            get_chain(c, e, p, "chain", &mod->chain) < 0)
+            return -1;
+        /* One chain per film and quantity: two would leave their order
+         * (compose? add?) to guesswork. */
+        for (size_t k = 0; k < i; k++)
+            for (int a = 0; a < mod->nmedia; a++)
+                for (int b = 0; b < (*out)[k].nmedia; b++)
+                    if (mod->media[a] == (*out)[k].media[b]) {
+                        char kp[PATH_CAP];
+                        sub_index(kp, path, k);
+                        return fail(c, json_object_get(e, "layers") ? lp : p,
+                                    "film %d is already modulated by %s", mod->media[a], kp);
+                    }
+    }
+    return 0;
+}
+
+static int parse_film(const ctx *c, json_t *v, const char *path, const irid_stack *st,
+                      irid_scene_film *f)
+{
+    static const char *const keys[] = {"thickness", "index", "comment", NULL};
+    if (need_object(c, v, path, "an object {\"thickness\": [...], \"index\": [...]}") != 0 ||
+        check_keys(c, v, path, keys, NULL, "") != 0)
+        return -1;
+    char p[PATH_CAP];
+    json_t *t = json_object_get(v, "thickness"), *n = json_object_get(v, "index");
+    if (t) {
+        sub_key(p, path, "thickness");
+        if (parse_film_list(c, t, p, st, &f->thickness, &f->nthickness) != 0)
+            return -1;
+    }
+    if (n) {
+        sub_key(p, path, "index");
+        if (parse_film_list(c, n, p, st, &f->index, &f->nindex) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+/* -------------------------------------------------------------- objects */
+
+static int parse_patches(const ctx *c, json_t *v, const char *path, irid_scene_object *o)
+{
+    if (json_is_string(v)) {
+        const char *sv = json_string_value(v);
+        if (strncmp(sv, "synth:", 6) == 0) {
+            irid_patch_model m;
+            irid_patches_init(&m);
+            int rc = irid_patches_synthetic(sv + 6, &m, c->err);
+            irid_patches_free(&m);
+            if (rc != 0)
+                return context_at(c, path);
+            snprintf(o->patches_file, sizeof o->patches_file, "%s", sv);
+            return 0;
+        }
+        resolve(c->dir, sv, o->patches_file, sizeof o->patches_file);
+        if (!ends_with_ci(sv, ".bpt") && !ends_with_ci(sv, ".json"))
+            return fail(c, path, "\"%s\": unknown patch file type (expected .bpt, .json or "
+                                 "synth:NAME)",
+                        sv);
+        const char *why;
+        if (!readable(o->patches_file, &why))
+            return fail(c, path, "cannot read patch file \"%s\": %s", o->patches_file, why);
+        return 0;
+    }
+    if (!json_is_object(v))
+        return expected(c, path, "a patch file name or an inline {\"patches\": [...]}", v);
+    /* Parse the inline set now, so that its errors come with the scene's
+     * positions; the renderer parses it again (irid_scene_object_patches). */
+    char *text = json_dumps(v, JSON_COMPACT);
+    if (!text)
+        return irid_fail(c->err, "%s: out of memory", c->name);
+    irid_patch_model m;
+    irid_patches_init(&m);
+    int rc = irid_patches_parse_json(text, INLINE_PATCHES, &m, c->err);
+    irid_patches_free(&m);
+    free(text);
+    if (rc != 0)
+        return relocate(c->err, INLINE_PATCHES, c->name, c->text, c->len, path, 1);
+    o->patches_inline = json_incref(v);
+    return 0;
+}
+
+static int parse_object(const ctx *c, json_t *v, const char *path, irid_scene_object *o)
+{
+    static const char *const keys[] = {"name", "patches", "transform", "material",
+                                       "hypertexture", "film", "comment", NULL};
+    if (need_object(c, v, path, "an object {\"patches\": ..., \"material\": ...}") != 0 ||
+        check_keys(c, v, path, keys, NULL, "") != 0)
+        return -1;
+    json_t *jn = json_object_get(v, "name");
+    if (jn) {
+        char p[PATH_CAP];
+        sub_key(p, path, "name");
+        if (!json_is_string(jn))
+            return expected(c, p, "a string", jn);
+        snprintf(o->name, sizeof o->name, "%s", json_string_value(jn));
+    }
+    json_t *jp = json_object_get(v, "patches"), *jm = json_object_get(v, "material");
+    if (!jp)
+        return fail(c, path, "missing key \"patches\" (a .bpt or .json file, synth:NAME, or an "
+                             "inline {\"patches\": [...]})");
+    if (!jm)
+        return fail(c, path, "missing key \"material\"");
+    char p[PATH_CAP];
+    sub_key(p, path, "patches");
+    if (parse_patches(c, jp, p, o) != 0)
+        return -1;
+    json_t *jt = json_object_get(v, "transform");
+    if (jt) {
+        sub_key(p, path, "transform");
+        if (parse_transform(c, jt, p, o->transform) != 0)
+            return -1;
+    }
+    sub_key(p, path, "material");
+    if (parse_material(c, jm, p, &o->material) != 0)
+        return -1;
+    json_t *jh = json_object_get(v, "hypertexture");
+    if (jh) {
+        sub_key(p, path, "hypertexture");
+        if (parse_hypertexture(c, jh, p, &o->hypertexture) != 0)
+            return -1;
+    }
+    json_t *jf = json_object_get(v, "film");
+    if (jf) {
+        sub_key(p, path, "film");
+        if (parse_film(c, jf, p, &o->material.stack, &o->film) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+static void object_defaults(irid_scene_object *o, size_t i)
+{
+    memset(o, 0, sizeof *o);
+    snprintf(o->path, sizeof o->path, "objects[%zu]", i);
+    snprintf(o->name, sizeof o->name, "objects[%zu]", i);
+    mat_identity(o->transform);
+    o->material.base.type = IRID_BASE_BLACK;
+    o->material.base.albedo.kind = IRID_SPECTRUM_CONSTANT;
+    o->material.base.albedo.value = 0.8;
+    o->hypertexture.density = IRID_DENSITY_QUADRATIC;
+}
+
+static int parse_objects(const ctx *c, json_t *v, irid_scene *s)
+{
+    if (!json_is_array(v))
+        return expected(c, "objects", "an array of objects", v);
+    size_t n = json_array_size(v);
+    if (n == 0)
+        return fail(c, "objects", "a scene needs at least one object");
+    if (n > IRID_SCENE_MAX_OBJECTS)
+        return fail(c, "objects", "%zu objects: at most %d", n, IRID_SCENE_MAX_OBJECTS);
+    s->objects = calloc(n, sizeof *s->objects);
+    if (!s->objects)
+        return irid_fail(c->err, "%s: out of memory", c->name);
+    for (size_t i = 0; i < n; i++) {
+        object_defaults(&s->objects[i], i);
+        s->nobjects = (int)i + 1;
+        if (parse_object(c, json_array_get(v, i), s->objects[i].path, &s->objects[i]) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+/* --------------------------------------------------------------- render */
+
+static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
+{
+    static const char *const keys[] = {"spp", "wavelengths", "max_depth", "seed", "march",
+                                       "normal", "tile", "comment", NULL};
+    static const char *const march_keys[] = {"mode", "step", "tolerance", "max_steps",
+                                             "distance", "comment", NULL};
+    static const char *const dists[] = {"seeded", "verified", "clip", NULL};
+    static const char *const modes[] = {"lipschitz", "fixed", NULL};
+    static const char *const normals[] = {"central", "one_sided", NULL};
+    const char *path = "render";
+    if (need_object(c, v, path, "an object") != 0 || check_keys(c, v, path, keys, NULL, "") != 0)
+        return -1;
+    int normal = (int)r->normal;
+    if (get_int(c, v, path, "spp", 1, 1 << 20, &r->spp) < 0 ||
+        get_int(c, v, path, "wavelengths", IRID_SCENE_MIN_WAVELENGTHS,
+                IRID_SCENE_MAX_WAVELENGTHS, &r->wavelengths) < 0 ||
+        get_int(c, v, path, "max_depth", 1, 64, &r->max_depth) < 0 ||
+        get_int(c, v, path, "tile", 1, 4096, &r->tile) < 0 ||
+        get_enum(c, v, path, "normal", normals, "normal method", &normal) < 0)
+        return -1;
+    r->normal = (irid_normal_mode)normal;
+    json_t *js = json_object_get(v, "seed");
+    if (js) {
+        long long seed;
+        if (check_int(c, js, "render.seed", 0, 4294967295LL, &seed) != 0)
+            return -1;
+        r->seed = (uint32_t)seed;
+    }
+    json_t *jm = json_object_get(v, "march");
+    if (jm) {
+        const char *mp = "render.march";
+        int mode = (int)r->march_mode, dist = (int)r->march_distance;
+        if (need_object(c, jm, mp, "an object") != 0 ||
+            check_keys(c, jm, mp, march_keys, NULL, "") != 0 ||
+            get_enum(c, jm, mp, "mode", modes, "march mode", &mode) < 0 ||
+            get_number(c, jm, mp, "step", NONNEG, &r->march_step) < 0 ||
+            get_number(c, jm, mp, "tolerance", NONNEG, &r->march_tolerance) < 0 ||
+            get_int(c, jm, mp, "max_steps", 1, 1000000, &r->march_max_steps) < 0 ||
+            get_enum(c, jm, mp, "distance", dists, "march distance method", &dist) < 0)
+            return -1;
+        r->march_mode = (irid_march_mode)mode;
+        r->march_distance = (irid_march_distance)dist;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- scene */
+
+void irid_scene_defaults(irid_scene *s)
+{
+    memset(s, 0, sizeof *s);
+    irid_scene_camera *cam = &s->camera;
+    cam->from[2] = 5.0;
+    cam->up[1] = 1.0;
+    cam->fov_deg = 40.0;
+    cam->width = 640;
+    cam->height = 480;
+    irid_scene_environment *e = &s->environment;
+    e->type = IRID_ENV_UNIFORM;
+    e->spectrum.kind = e->zenith.kind = e->horizon.kind = IRID_SPECTRUM_D65;
+    e->up[1] = 1.0;
+    e->intensity = 0.0; /* no environment: black; 1 once one is given */
+    e->map_intensity = 1.0;
+    irid_scene_render *r = &s->render;
+    r->spp = 16;
+    r->wavelengths = 16;
+    r->max_depth = 4;
+    r->seed = 0;
+    r->march_mode = IRID_MARCH_LIPSCHITZ;
+    r->march_step = 0.0;
+    r->march_tolerance = 0.0;
+    r->march_max_steps = 1024;
+    r->march_distance = IRID_MARCH_DIST_SEEDED;
+    r->normal = IRID_NORMAL_CENTRAL;
+    r->tile = 64;
+}
+
+static int parse_root(const ctx *c, json_t *root, irid_scene *s)
+{
+    static const char *const keys[] = {"camera", "lights", "environment", "objects", "render",
+                                       "comment", NULL};
+    if (!json_is_object(root))
+        return expected(c, "", "a scene object {\"camera\": ..., \"objects\": [...]}", root);
+    if (check_keys(c, root, "", keys, NULL, "") != 0)
+        return -1;
+    json_t *v;
+    if ((v = json_object_get(root, "camera")) && parse_camera(c, v, &s->camera) != 0)
+        return -1;
+    if ((v = json_object_get(root, "lights")) && parse_lights(c, v, s) != 0)
+        return -1;
+    if ((v = json_object_get(root, "environment")) &&
+        parse_environment(c, v, &s->environment) != 0)
+        return -1;
+    if ((v = json_object_get(root, "render")) && parse_render(c, v, &s->render) != 0)
+        return -1;
+    if (!(v = json_object_get(root, "objects")))
+        return fail(c, "", "missing key \"objects\" (a scene needs at least one object)");
+    if (parse_objects(c, v, s) != 0)
+        return -1;
+    return 0;
+}
+
+int irid_scene_parse(const char *text, const char *name, const char *dir, irid_scene *out,
+                     irid_err *err)
+{
+    irid_scene_defaults(out);
+    snprintf(out->file, sizeof out->file, "%s", name);
+    snprintf(out->dir, sizeof out->dir, "%s", dir ? dir : "");
+    size_t len = strlen(text);
+    out->text = malloc(len + 1);
+    if (!out->text)
+        return irid_fail(err, "%s: out of memory", name);
+    memcpy(out->text, text, len + 1);
+    out->text_len = len;
+    json_error_t je;
+    out->root = json_loadb(out->text, len, JSON_REJECT_DUPLICATES, &je);
+    if (!out->root) {
+        irid_fail(err, "%s:%d:%d: JSON syntax error: %s", name, je.line, je.column, je.text);
+        irid_scene_free(out);
+        return -1;
+    }
+    ctx c = {out->file, out->text, out->text_len, out->dir, err};
+    if (parse_root(&c, out->root, out) != 0 || irid_scene_validate(out, err) != 0) {
+        irid_scene_free(out);
+        return -1;
+    }
+    return 0;
+}
+
+int irid_scene_load(const char *path, irid_scene *out, irid_err *err)
+{
+    char *text = NULL;
+    size_t len = 0;
+    irid_scene_defaults(out);
+    if (irid_read_file(path, &text, &len, err) != 0)
+        return -1;
+    if (strlen(text) != len) {
+        free(text);
+        return irid_fail(err, "%s: the file contains a NUL byte; a scene is JSON text", path);
+    }
+    /* A UTF-8 byte order mark is not JSON, and no editor shows it as a
+     * column: skip it. */
+    const char *body = strncmp(text, "\xEF\xBB\xBF", 3) == 0 ? text + 3 : text;
+    char dir[IRID_SCENE_PATH_CAP] = "";
+    const char *slash = strrchr(path, '/');
+    if (slash)
+        snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+    int rc = irid_scene_parse(body, path, dir, out, err);
+    free(text);
+    return rc;
+}
+
+static void chain_free(irid_scene_chain *ch)
+{
+    json_decref(ch->json);
+    ch->json = NULL;
+}
+
+static void film_list_free(irid_scene_film_mod *mods, int n)
+{
+    for (int i = 0; i < n; i++) {
+        free(mods[i].media);
+        chain_free(&mods[i].chain);
+    }
+    free(mods);
+}
+
+void irid_scene_free(irid_scene *s)
+{
+    for (int i = 0; i < s->nobjects; i++) {
+        irid_scene_object *o = &s->objects[i];
+        irid_stack_free(&o->material.stack);
+        json_decref(o->patches_inline);
+        chain_free(&o->hypertexture.shape);
+        film_list_free(o->film.thickness, o->film.nthickness);
+        film_list_free(o->film.index, o->film.nindex);
+    }
+    free(s->objects);
+    free(s->lights);
+    free(s->text);
+    json_decref(s->root);
+    irid_scene_defaults(s);
+}
+
+/* ------------------------------------------------------------ validate */
+
+int irid_scene_validate(const irid_scene *s, irid_err *err)
+{
+    const char *f = s->file;
+    const irid_scene_camera *cam = &s->camera;
+    const irid_scene_render *r = &s->render;
+    if (cam->width < 1 || cam->width > IRID_SCENE_MAX_SIZE)
+        return irid_fail(err, "%s: camera.width = %d is out of range: must be in 1..%d", f,
+                         cam->width, IRID_SCENE_MAX_SIZE);
+    if (cam->height < 1 || cam->height > IRID_SCENE_MAX_SIZE)
+        return irid_fail(err, "%s: camera.height = %d is out of range: must be in 1..%d", f,
+                         cam->height, IRID_SCENE_MAX_SIZE);
+    if (!(cam->fov_deg > 0 && cam->fov_deg < 180))
+        return irid_fail(err, "%s: camera.fov_deg = %g is out of range: must be in (0, 180)", f,
+                         cam->fov_deg);
+    if (r->spp < 1 || r->spp > (1 << 20))
+        return irid_fail(err, "%s: render.spp = %d is out of range: must be in 1..%d", f, r->spp,
+                         1 << 20);
+    if (r->wavelengths < IRID_SCENE_MIN_WAVELENGTHS || r->wavelengths > IRID_SCENE_MAX_WAVELENGTHS)
+        return irid_fail(err, "%s: render.wavelengths = %d is out of range: must be in %d..%d", f,
+                         r->wavelengths, IRID_SCENE_MIN_WAVELENGTHS, IRID_SCENE_MAX_WAVELENGTHS);
+    if (r->max_depth < 1 || r->max_depth > 64)
+        return irid_fail(err, "%s: render.max_depth = %d is out of range: must be in 1..64", f,
+                         r->max_depth);
+    if (r->tile < 1 || r->tile > 4096)
+        return irid_fail(err, "%s: render.tile = %d is out of range: must be in 1..4096", f,
+                         r->tile);
+    if (r->march_max_steps < 1 || r->march_max_steps > 1000000)
+        return irid_fail(err, "%s: render.march.max_steps = %d is out of range: must be in "
+                              "1..1000000",
+                         f, r->march_max_steps);
+    if (!(r->march_step >= 0) || !isfinite(r->march_step))
+        return irid_fail(err, "%s: render.march.step = %g must be >= 0", f, r->march_step);
+    if (!(r->march_tolerance >= 0) || !isfinite(r->march_tolerance))
+        return irid_fail(err, "%s: render.march.tolerance = %g must be >= 0", f,
+                         r->march_tolerance);
+    if (s->nobjects < 1)
+        return irid_fail(err, "%s: a scene needs at least one object", f);
+    for (int i = 0; i < s->nobjects; i++) {
+        const irid_scene_object *o = &s->objects[i];
+        if (o->hypertexture.enabled && !(o->hypertexture.softness > 0))
+            return irid_fail(err, "%s: %s.hypertexture.softness = %g must be > 0", f, o->path,
+                             o->hypertexture.softness);
+        if (o->material.stack.nmedia < 2)
+            return irid_fail(err, "%s: %s.material.stack: no stack loaded", f, o->path);
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------- helpers */
+
+int irid_scene_fail_at(const irid_scene *s, irid_err *err, const char *json_path,
+                       const char *fmt, ...)
+{
+    char msg[IRID_ERR_CAP / 2];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return irid_json_fail_at(err, s->file, s->text, s->text_len, json_path, IRID_JSON_AT_VALUE,
+                             "%s", msg);
+}
+
+int irid_scene_object_patches(const irid_scene *s, int i, irid_patch_model *m, irid_err *err)
+{
+    irid_patches_init(m);
+    if (i < 0 || i >= s->nobjects)
+        return irid_fail(err, "%s: no object %d (the scene has %d)", s->file, i, s->nobjects);
+    const irid_scene_object *o = &s->objects[i];
+    char path[PATH_CAP];
+    sub_key(path, o->path, "patches");
+    int rc;
+    if (o->patches_inline) {
+        char *text = json_dumps(o->patches_inline, JSON_COMPACT);
+        if (!text)
+            return irid_fail(err, "%s: out of memory", s->file);
+        rc = irid_patches_parse_json(text, INLINE_PATCHES, m, err);
+        free(text);
+        if (rc != 0)
+            relocate(err, INLINE_PATCHES, s->file, s->text, s->text_len, path, 1);
+    } else {
+        rc = irid_patches_load(o->patches_file, m, err);
+        if (rc != 0) {
+            char old[IRID_ERR_CAP];
+            memcpy(old, err->msg, sizeof old);
+            irid_json_fail_at(err, s->file, s->text, s->text_len, path, IRID_JSON_AT_VALUE, "%s",
+                              old);
+        }
+    }
+    if (rc != 0)
+        irid_patches_free(m);
+    return rc;
+}
+
+const irid_scene_film_mod *irid_scene_film_mod_for(const irid_scene_object *o,
+                                                   irid_film_quantity q, int medium)
+{
+    const irid_scene_film_mod *mods = q == IRID_FILM_THICKNESS ? o->film.thickness : o->film.index;
+    int n = q == IRID_FILM_THICKNESS ? o->film.nthickness : o->film.nindex;
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < mods[i].nmedia; k++)
+            if (mods[i].media[k] == medium)
+                return &mods[i];
+    return NULL;
+}
+
+double irid_scene_march_step(const irid_scene *s, const irid_scene_object *o)
+{
+    if (s->render.march_step > 0)
+        return s->render.march_step;
+    return o->hypertexture.enabled ? o->hypertexture.softness / 8.0 : 0.0;
+}
+
+double irid_scene_march_tolerance(const irid_scene *s, const irid_scene_object *o)
+{
+    if (s->render.march_tolerance > 0)
+        return s->render.march_tolerance;
+    return o->hypertexture.enabled ? o->hypertexture.softness / 1000.0 : 0.0;
+}

@@ -1,0 +1,276 @@
+/* irid: scene.h -- the scene a render reads: camera, lights, environment,
+ * objects (patches, transform, film material, hypertexture, film
+ * modulation) and render settings, parsed from a JSON scene file.
+ *
+ * The schema, units and defaults are documented in scenes/README.md; the
+ * defaults below are the same.  Units: nm for thicknesses, scene units for
+ * positions and lengths, degrees for angles.  Everything geometric is in
+ * double; the renderer rounds to float when it builds device buffers.
+ *
+ * Errors name the file, line and column and the path of the offending value:
+ *     scene.json:14:22: objects[2].material.base.type: unknown base type
+ *     "metal" (expected diffuse, black, dielectric)
+ * Unknown keys are errors, every number is range checked, stacks are loaded
+ * and validated over 380-780 nm.  Patch files are only checked to exist and
+ * be readable; irid_scene_object_patches loads them.  Modulation chains are
+ * kept as JSON (with their path, for the modulation parser's messages). */
+#ifndef IRID_SCENE_H
+#define IRID_SCENE_H
+
+#include <jansson.h>
+#include <stdint.h>
+
+#include "base/irid_error.h"
+#include "base/json_locate.h"
+#include "geom/patches.h"
+#include "film/stack.h"
+
+#define IRID_SCENE_PATH_CAP 4096 /* file names */
+#define IRID_SCENE_MAX_LIGHTS 256
+#define IRID_SCENE_MAX_OBJECTS 4096
+#define IRID_SCENE_MAX_SIZE 16384  /* image width and height */
+#define IRID_SCENE_MIN_WAVELENGTHS 4
+#define IRID_SCENE_MAX_WAVELENGTHS 64
+#define IRID_SCENE_LAMBDA_MIN_NM 380.0 /* the spectral range rendered */
+#define IRID_SCENE_LAMBDA_MAX_NM 780.0
+
+/* ------------------------------------------------------------ spectra */
+
+typedef enum irid_spectrum_kind {
+    IRID_SPECTRUM_D65,       /* "d65": CIE D65, 1 at 560 nm */
+    IRID_SPECTRUM_BLACKBODY, /* {"blackbody": K}: Planck, 1 at 560 nm */
+    IRID_SPECTRUM_CONSTANT   /* {"constant": v}: v at every wavelength */
+} irid_spectrum_kind;
+
+/* A relative spectrum; the quantity it scales (radiance, irradiance,
+ * albedo) comes from where it is used. */
+typedef struct irid_scene_spectrum {
+    irid_spectrum_kind kind;
+    double value; /* blackbody: temperature in K; constant: the value */
+} irid_scene_spectrum;
+
+/* The spectrum's value at l_nm (D65 and blackbody normalised to 1 at
+ * 560 nm). */
+double irid_scene_spectrum_eval(const irid_scene_spectrum *s, double l_nm);
+
+/* ------------------------------------------------------------- camera */
+
+typedef struct irid_scene_camera {
+    double from[3]; /* eye; default (0, 0, 5) */
+    double at[3];   /* looked-at point; default (0, 0, 0) */
+    double up[3];   /* default (0, 1, 0); need not be orthogonal to the view */
+    double fov_deg; /* vertical field of view, in (0, 180); default 40 */
+    int width;      /* pixels, 1..16384; default 640 */
+    int height;     /* pixels, 1..16384; default 480 */
+} irid_scene_camera;
+
+/* ------------------------------------------------------------- lights */
+
+typedef enum irid_light_type {
+    IRID_LIGHT_POINT,       /* radiant intensity = intensity * spectrum, 1/r^2 */
+    IRID_LIGHT_DIRECTIONAL, /* irradiance (normal to the direction) = intensity * spectrum */
+    IRID_LIGHT_SPHERE       /* emitted radiance = intensity * spectrum on its surface */
+} irid_light_type;
+
+typedef struct irid_scene_light {
+    irid_light_type type;
+    double position[3];  /* point, sphere (required) */
+    double direction[3]; /* directional (required): where the light travels, unit length */
+    double radius;       /* sphere (required, > 0) */
+    irid_scene_spectrum spectrum; /* default d65 */
+    double intensity;    /* >= 0; default 1 */
+} irid_scene_light;
+
+/* -------------------------------------------------------- environment */
+
+typedef enum irid_env_type {
+    IRID_ENV_UNIFORM, /* radiance = intensity * spectrum in every direction */
+    IRID_ENV_GRADIENT /* intensity * lerp(horizon, zenith, max(0, dir . up)) */
+} irid_env_type;
+
+typedef struct irid_scene_environment {
+    int present;                 /* 0: no "environment" key, black (intensity 0) */
+    irid_env_type type;          /* default uniform */
+    irid_scene_spectrum spectrum; /* uniform; default d65 */
+    irid_scene_spectrum zenith;  /* gradient; default d65 */
+    irid_scene_spectrum horizon; /* gradient; default d65 */
+    double up[3];                /* gradient and map orientation; unit; default (0, 1, 0) */
+    double intensity;            /* >= 0; default 1 when present */
+    int has_map;
+    char map[IRID_SCENE_PATH_CAP]; /* lat-long EXR, resolved against the scene's folder */
+    double map_intensity;        /* >= 0; default 1 */
+} irid_scene_environment;
+
+/* ------------------------------------------------------------ objects */
+
+/* A modulation chain, parsed later by the modulation module: the JSON value
+ * (a reference is held; irid_scene_free drops it) and its path in the scene
+ * file, for irid_scene_fail_at. */
+typedef struct irid_scene_chain {
+    json_t *json; /* NULL: none */
+    char path[IRID_JSON_PATH_CAP];
+} irid_scene_chain;
+
+typedef enum irid_base_type {
+    IRID_BASE_BLACK,      /* light transmitted through the film is absorbed */
+    IRID_BASE_DIFFUSE,    /* a Lambertian body of the given albedo under the film */
+    IRID_BASE_DIELECTRIC  /* a clear body of index n: light refracts through and on */
+} irid_base_type;
+
+typedef struct irid_scene_base {
+    irid_base_type type;          /* default black */
+    irid_scene_spectrum albedo;   /* diffuse: {"constant": v}, v in [0, 1]; default 0.8 */
+    double n;                     /* dielectric: in (0, 10]; default the stack
+                                     substrate's n at 560 nm */
+} irid_scene_base;
+
+typedef struct irid_scene_material {
+    irid_stack stack;           /* loaded, validated, with thicken_nm applied */
+    char stack_source[IRID_SCENE_PATH_CAP]; /* "preset:NAME", the resolved file, or "inline" */
+    double thicken_nm;          /* added to every film (clamped at 0); default 0 */
+    irid_scene_base base;
+    double roughness;           /* [0, 1]; 0 is a perfect mirror; default 0 */
+    int one_sided;              /* 1: the back side sees only the base; default 0 */
+} irid_scene_material;
+
+typedef enum irid_density_kind {
+    IRID_DENSITY_QUADRATIC, /* D = 1 - (d/s)^2 (eq. 5, read as in docs/physics.md) */
+    IRID_DENSITY_LINEAR     /* D = 1 - d/s */
+} irid_density_kind;
+
+typedef struct irid_scene_hypertexture {
+    int enabled;
+    double softness;        /* s > 0, scene units (after the transform) */
+    irid_density_kind density; /* default quadratic */
+    double threshold;       /* the surface is H = threshold, inside H > threshold;
+                               in [0, 1); default 0 (the paper's H > 0) */
+    irid_scene_chain shape; /* optional: the shape modulation (eqs. 6, 24) */
+} irid_scene_hypertexture;
+
+typedef enum irid_film_quantity {
+    IRID_FILM_THICKNESS, /* d' = chain(x, u, v) applied to d (eqs. 8, 20, 22) */
+    IRID_FILM_INDEX      /* n' = chain applied to n (eqs. 9, 21) */
+} irid_film_quantity;
+
+/* One "thickness" or "index" entry: the films it applies to, resolved to
+ * medium numbers 1..N of the stack (the paper's j), ascending. */
+typedef struct irid_scene_film_mod {
+    int *media;
+    int nmedia;
+    irid_scene_chain chain;
+} irid_scene_film_mod;
+
+typedef struct irid_scene_film {
+    irid_scene_film_mod *thickness;
+    int nthickness;
+    irid_scene_film_mod *index;
+    int nindex;
+} irid_scene_film;
+
+typedef struct irid_scene_object {
+    char name[128];                 /* "name", default "objects[I]" */
+    char path[IRID_JSON_PATH_CAP];  /* "objects[I]", for messages */
+    /* Patches: exactly one of a file (resolved against the scene's folder,
+     * or "synth:NAME") and an inline {"patches": [...]} value. */
+    char patches_file[IRID_SCENE_PATH_CAP];
+    json_t *patches_inline;         /* reference held, or NULL */
+    double transform[16];           /* row-major 4x4, p' = M p, M = T R S */
+    irid_scene_material material;
+    irid_scene_hypertexture hypertexture;
+    irid_scene_film film;
+} irid_scene_object;
+
+/* ------------------------------------------------------------- render */
+
+typedef enum irid_march_mode {
+    IRID_MARCH_LIPSCHITZ, /* sphere tracing on a Lipschitz bound of the density */
+    IRID_MARCH_FIXED      /* a constant step */
+} irid_march_mode;
+
+typedef enum irid_normal_mode {
+    IRID_NORMAL_CENTRAL,  /* central differences of the density (eq. 7, 6 queries) */
+    IRID_NORMAL_ONE_SIDED /* eq. 7 as printed (3 extra queries) */
+} irid_normal_mode;
+
+typedef enum irid_march_distance {
+    IRID_MARCH_DIST_SEEDED,   /* Newton from the previous step's closest point, clipping fallback */
+    IRID_MARCH_DIST_VERIFIED, /* seeded, then the other patches clipped against its distance */
+    IRID_MARCH_DIST_CLIP      /* Bezier clipping from scratch at every step */
+} irid_march_distance;
+
+typedef struct irid_scene_render {
+    int spp;           /* samples per pixel, 1..1048576; default 16 */
+    int wavelengths;   /* per sample, 4..64; default 16 */
+    int max_depth;     /* surface interactions per path, 1..64; default 4 */
+    uint32_t seed;     /* 0..4294967295; default 0 */
+    irid_march_mode march_mode; /* default lipschitz */
+    double march_step;      /* scene units, >= 0; 0: softness / 8 (see irid_scene_march_step) */
+    double march_tolerance; /* scene units, >= 0; 0: softness / 1000 */
+    int march_max_steps;    /* per ray and marched object, 1..1000000; default 1024 */
+    irid_march_distance march_distance; /* default seeded */
+    irid_normal_mode normal; /* default central */
+    int tile;          /* square tile edge in pixels, 1..4096; default 64 */
+} irid_scene_render;
+
+/* -------------------------------------------------------------- scene */
+
+typedef struct irid_scene {
+    char file[IRID_SCENE_PATH_CAP]; /* the path given to irid_scene_load */
+    char dir[IRID_SCENE_PATH_CAP];  /* its folder ("" for the current one) */
+    char *text;                     /* the file's text, for irid_scene_fail_at */
+    size_t text_len;
+    json_t *root;
+    irid_scene_camera camera;
+    irid_scene_light *lights;
+    int nlights;
+    irid_scene_environment environment;
+    irid_scene_object *objects;
+    int nobjects;
+    irid_scene_render render;
+} irid_scene;
+
+/* Every field at its default, no objects, no lights. */
+void irid_scene_defaults(irid_scene *s);
+
+/* Parse and check a scene file.  On failure *out is left empty (safe to
+ * irid_scene_free) and err holds "file:line:col: path: message". */
+int irid_scene_load(const char *path, irid_scene *out, irid_err *err);
+
+/* The same from a text; `name` stands for the file in messages and `dir`
+ * resolves relative paths (NULL: the current folder). */
+int irid_scene_parse(const char *text, const char *name, const char *dir, irid_scene *out,
+                     irid_err *err);
+
+void irid_scene_free(irid_scene *s);
+
+/* Range checks of the values a command line may override (width, height,
+ * spp, wavelengths, seed) and of everything else that has a range, for use
+ * after the overrides.  Messages name the value's path (no position: the
+ * value may not come from the file). */
+int irid_scene_validate(const irid_scene *s, irid_err *err);
+
+/* Fail with the position of `json_path` in the scene file:
+ * "file:line:col: json_path: message" (for the modulation parser and the
+ * renderer).  Returns -1. */
+int irid_scene_fail_at(const irid_scene *s, irid_err *err, const char *json_path,
+                       const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+
+/* Load object i's patches (its file, or the inline set) untransformed into
+ * m (initialised here; free with irid_patches_free). */
+int irid_scene_object_patches(const irid_scene *s, int i, irid_patch_model *m, irid_err *err);
+
+/* p' = M p for a point, and the same without translation for a direction. */
+void irid_scene_transform_point(const double m[16], const double p[3], double out[3]);
+void irid_scene_transform_dir(const double m[16], const double d[3], double out[3]);
+
+/* The modulation entry of object o for film medium j (1..N), or NULL. */
+const irid_scene_film_mod *irid_scene_film_mod_for(const irid_scene_object *o,
+                                                   irid_film_quantity q, int medium);
+
+/* The march step and bisection tolerance for object o, in scene units
+ * (render.march.step / tolerance, or the defaults relative to the object's
+ * softness when those are 0). */
+double irid_scene_march_step(const irid_scene *s, const irid_scene_object *o);
+double irid_scene_march_tolerance(const irid_scene *s, const irid_scene_object *o);
+
+#endif
