@@ -29,7 +29,7 @@ add_custom_command(
   VERBATIM)
 
 # --- the library, layer by layer -----------------------------------------------
-set(IRID_BASE_SOURCES   base/irid_error.c base/strbuf.c base/fileutil.c base/json_locate.c)
+set(IRID_BASE_SOURCES   base/irid_error.c base/log.c base/strbuf.c base/fileutil.c base/json_locate.c)
 set(IRID_CL_SOURCES     cl/cl_runtime.c cl/cl_errors.c cl/cl_launch.c cl/kernel_cache.c
                         cl/kernel_source.c cl/selftest_complex.c)
 set(IRID_COLOUR_SOURCES colour/spectrum.c colour/cie_tables.c)
