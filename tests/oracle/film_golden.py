@@ -142,7 +142,7 @@ def draw_stack(rng):
 
 def normal_q(N, s):
     """q = N cos(theta) = sqrt(N^2 - s^2) on the branch Im q > 0, or Re q >= 0
-    where Im q = 0 (paper-notes.md). s = n0 sin(theta0) is conserved."""
+    where Im q = 0 (docs/physics.md). s = n0 sin(theta0) is conserved."""
     q = cmath.sqrt(N * N - s * s)
     if q.imag < 0.0 or (q.imag == 0.0 and q.real < 0.0):
         q = -q
@@ -164,7 +164,7 @@ def max_im_delta(stack, angle_deg, lam):
 
 def airy_reference(pol, stack, angle_deg, lam):
     """(R, T) by the bottom-up Airy recurrence, in double, written from the
-    Fresnel formulas of paper-notes.md and nothing of tmm."""
+    Fresnel formulas of docs/physics.md and nothing of tmm."""
     n0 = stack["ambient_n"]
     th0 = math.radians(angle_deg)
     s = n0 * math.sin(th0)
