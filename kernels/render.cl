@@ -272,13 +272,16 @@ typedef struct rhit {
     irid_v3 n;  /* unit; faces where the object's normal points */
     int obj;
     int n_undefined;
+    int exhausted; /* set by scene_hit, hit or miss: a marched segment ran out of steps */
 } rhit;
 
 #ifndef IRID_RENDER_MARCH
 #define IRID_RENDER_MARCH 0
 #endif
-#ifndef IRID_RENDER_NORMAL_CENTRAL
-#define IRID_RENDER_NORMAL_CENTRAL 1
+/* the march's normal: 2 the chain rule through the closest point (no
+ * distance queries), 1 central differences of H (6), 0 one-sided (eq. 7, 3) */
+#ifndef IRID_RENDER_NORMAL
+#define IRID_RENDER_NORMAL 2
 #endif
 /* distance queries in the march: 1 seeded by the previous step's closest
  * (patch, u, v), trusted inside the shell (bezier_distance.h, "seeded
@@ -324,12 +327,112 @@ IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid
     return irid_mod_shape(*obj, D, p, dq->u, dq->v);
 }
 
+/* The least step at t: a few float ulps of t, so that t + step > t. */
+IRID_FN float ulp_floor(float t) { return 4.0f * 1.1920929e-7f * fmax(fabs(t), 1e-30f) + 1e-30f; }
+
+/* The outward unit normal -grad H at x (dq the distance answer at x, H0
+ * the hypertexture there), oriented to the side where the closest patch's
+ * S_u x S_v points, so that the film's side is that of the patch (as for
+ * exact hits).
+ *
+ * IRID_RENDER_NORMAL == 2 (the default): the chain rule through
+ * H(D(d(x)), x, u(x), v(x)), with no further distance query: grad d is
+ * (x - S)/d at the closest point S; dH/dD, the explicit x-dependence and
+ * dH/du, dH/dv are central differences of the shape chain alone; grad u
+ * and grad v come from the first fundamental form of the patch at (u, v)
+ * (the curvature term d N_u is dropped: relative error d kappa).
+ * 1 / 0: central (6 distance queries) or eq. 7's one-sided (3) differences
+ * of H itself, for comparison. */
+IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz_dist *dq, int obj,
+                             const irid_bz_hint *hint, int *undefined)
+{
+    __global const float *ob = s->objects + IRID_OBJ_FLOATS * obj;
+    float e = ob[IRID_OBJ_GRAD_H];
+    irid_v3 g;
+#if IRID_RENDER_NORMAL == 2
+    (void)hint;
+    (void)H0;
+    float soft = ob[IRID_OBJ_SOFT], dd = dq->dist, xr = dd / soft;
+    int lin = ob[IRID_OBJ_DENSITY] == 1.0f;
+    float D = lin ? fmax(1.0f - xr, 0.0f) : fmax(1.0f - xr * xr, 0.0f);
+    float dD = xr < 1.0f ? (lin ? -1.0f / soft : -2.0f * xr / soft) : 0.0f;
+    irid_v3 gd = dd > 0.0f ? irid_v3_scale(irid_v3_sub(x, dq->point), 1.0f / dd)
+                           : irid_v3_scale(dq->normal, dq->side < 0 ? -1.0f : 1.0f);
+    float u = dq->u, v = dq->v;
+    const float hD = 1e-3f;
+    float HD = (irid_mod_shape(obj, D + hD, x, u, v) - irid_mod_shape(obj, D - hD, x, u, v)) /
+               (2.0f * hD);
+    g = irid_v3_scale(gd, HD * dD);
+    /* the explicit dependence on x (noise chains) */
+    float i2e = 0.5f / e;
+    g.x += (irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(e, 0, 0)), u, v) -
+            irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(-e, 0, 0)), u, v)) * i2e;
+    g.y += (irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, e, 0)), u, v) -
+            irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, -e, 0)), u, v)) * i2e;
+    g.z += (irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, 0, e)), u, v) -
+            irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, 0, -e)), u, v)) * i2e;
+    /* through u and v: grad u = (c S_u - b S_v)/det, grad v = (a S_v - b S_u)/det */
+    irid_bz_patch bp;
+    irid_bz_load(&s->mps, dq->patch, dq->point, &bp);
+    irid_bz_jet j = irid_bz_eval(&bp, u, v);
+    float a = irid_v3_dot(j.su, j.su), b = irid_v3_dot(j.su, j.sv), c = irid_v3_dot(j.sv, j.sv);
+    float det = a * c - b * b;
+    if (det > 1e-12f * a * c && a > 0.0f && c > 0.0f) {
+        float eu = e / sqrt(a), ev = e / sqrt(c);
+        float Hu = (irid_mod_shape(obj, D, x, u + eu, v) - irid_mod_shape(obj, D, x, u - eu, v)) /
+                   (2.0f * eu);
+        float Hv = (irid_mod_shape(obj, D, x, u, v + ev) - irid_mod_shape(obj, D, x, u, v - ev)) /
+                   (2.0f * ev);
+        irid_v3 gu = irid_v3_scale(irid_v3_sub(irid_v3_scale(j.su, c), irid_v3_scale(j.sv, b)), 1.0f / det);
+        irid_v3 gv = irid_v3_scale(irid_v3_sub(irid_v3_scale(j.sv, a), irid_v3_scale(j.su, b)), 1.0f / det);
+        g = irid_v3_add(g, irid_v3_add(irid_v3_scale(gu, Hu), irid_v3_scale(gv, Hv)));
+    }
+#else
+    int o2;
+    irid_bz_dist d2;
+    irid_bz_hint hg = *hint; /* the gradient samples start from x's answer, then each from the last */
+#if IRID_RENDER_NORMAL == 1
+    (void)H0;
+    g.x = hyper(s, irid_v3_add(x, irid_v3_make(e, 0, 0)), &d2, &o2, &hg) -
+          hyper(s, irid_v3_add(x, irid_v3_make(-e, 0, 0)), &d2, &o2, &hg);
+    g.y = hyper(s, irid_v3_add(x, irid_v3_make(0, e, 0)), &d2, &o2, &hg) -
+          hyper(s, irid_v3_add(x, irid_v3_make(0, -e, 0)), &d2, &o2, &hg);
+    g.z = hyper(s, irid_v3_add(x, irid_v3_make(0, 0, e)), &d2, &o2, &hg) -
+          hyper(s, irid_v3_add(x, irid_v3_make(0, 0, -e)), &d2, &o2, &hg);
+#else
+    g.x = H0 - hyper(s, irid_v3_add(x, irid_v3_make(-e, 0, 0)), &d2, &o2, &hg);
+    g.y = H0 - hyper(s, irid_v3_add(x, irid_v3_make(0, -e, 0)), &d2, &o2, &hg);
+    g.z = H0 - hyper(s, irid_v3_add(x, irid_v3_make(0, 0, -e)), &d2, &o2, &hg);
+#endif
+#endif
+    irid_v3 n = irid_v3_scale(g, -1.0f); /* outward: where H falls */
+    float nl = irid_v3_len(n);
+    *undefined = !(nl > 0.0f);
+    if (*undefined)
+        return dq->normal;
+    n = irid_v3_scale(n, 1.0f / nl);
+    /* the film's side: that of S_u x S_v at the closest point */
+    return irid_v3_dot(n, dq->normal) < 0.0f ? irid_v3_scale(n, -1.0f) : n;
+}
+
 /* Ray marching through the inflated boxes of the marched objects only
  * (paper 3.2.2): outside every shell the ray skips by the distance to the
  * shell (the distance is 1-Lipschitz) and on to the next box; inside, it
  * steps by (threshold - H) / L where the host knows a Lipschitz bound L of H
  * (sphere tracing, Hart 1996), else by the fixed step; the first step past
- * the threshold is refined by bisection. */
+ * the threshold is refined by bisection, and the hit is the bracket's
+ * outside end (H <= threshold there) within half the ray offset tmin of the
+ * surface, so that rays leaving the hit by the offset start on their side.
+ *  - No step is shorter than a few float ulps of t (ulp_floor), and a
+ *    Lipschitz step is never shorter than the tolerance nor than 1/8 of the
+ *    fixed step (where H meets the threshold at the shell's edge the bound
+ *    alone gives 0).
+ *  - A ray that starts inside the surface (H > threshold at tmin: a ray
+ *    going through a film into its base, or one that starts within the
+ *    tolerance below the surface) first leaves it, and only a later
+ *    crossing from outside is a hit.
+ * Returns 1 on a hit, 0 on a miss, 2 when the ray ran out of steps before
+ * it left the marched boxes (counted by the caller, not a silent miss). */
 IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h)
 {
     if (s->mps.count == 0)
@@ -338,21 +441,26 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     float t;
     if (!irid_bvh_ray_enter(&s->mbvh, &ray, tmin, tmax, &t))
         return 0;
+    int leaving = t <= tmin; /* the ray starts in a marched box: it may start inside */
     t = fmax(t, tmin);
     float t_prev = t;
     irid_bz_dist dq;
     int obj;
     irid_bz_hint hint;
     irid_bz_hint_init(&hint);
-    for (int i = 0; i < IRID_RENDER_MARCH_MAX_STEPS && t < tmax; i++) {
+    for (int i = 0; i < IRID_RENDER_MARCH_MAX_STEPS; i++) {
+        if (!(t < tmax))
+            return 0;
         irid_v3 p = irid_v3_add(o, irid_v3_scale(d, t));
         float H = hyper(s, p, &dq, &obj, &hint);
         __global const float *ob = s->objects + IRID_OBJ_FLOATS * obj;
         float soft = ob[IRID_OBJ_SOFT], thr = ob[IRID_OBJ_THRESHOLD], tol = ob[IRID_OBJ_TOL];
+        float floor_t = ulp_floor(t);
         if (dq.patch < 0)
             return 0;
         if (dq.dist >= soft) { /* outside every shell: skip to it, or to the next box */
-            float tn = t + (dq.dist - soft) + tol;
+            leaving = 0;
+            float tn = t + fmax(dq.dist - soft, 0.0f) + fmax(tol, floor_t);
             float te;
             if (!irid_bvh_ray_enter(&s->mbvh, &ray, tn, tmax, &te))
                 return 0;
@@ -360,52 +468,47 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             t = fmax(tn, te);
             continue;
         }
-        if (H > thr) { /* crossed: bisect on [t_prev, t] */
-            float a = t_prev, b = t;
-            for (int k = 0; k < 24 && b - a > tol; k++) {
+        float L = ob[IRID_OBJ_LIPSCHITZ], fixed = ob[IRID_OBJ_STEP];
+        float least = fmax(fmax(tol, 0.125f * fixed), floor_t);
+        if (H > thr) {
+            if (leaving) { /* started inside: step on until the ray is out */
+                t_prev = t;
+                t += L > 0.0f ? fmax((H - thr) / L, least) : fmax(fixed, floor_t);
+                continue;
+            }
+            /* crossed from outside: bisect on [t_prev, t], H(a) <= thr < H(b),
+             * to the tolerance and to half the ray offset tmin, so that a ray
+             * that leaves the hit by the offset into the surface (through the
+             * film) starts inside, and one that leaves outward starts outside */
+            float a = t_prev, b = t, btol = fmin(tol, 0.5f * tmin);
+            for (int k = 0; k < 48 && b - a > fmax(btol, ulp_floor(b)); k++) {
                 float m = 0.5f * (a + b);
+                if (!(m > a && m < b))
+                    break;
                 if (hyper(s, irid_v3_add(o, irid_v3_scale(d, m)), &dq, &obj, &hint) > thr)
                     b = m;
                 else
                     a = m;
             }
-            irid_v3 x = irid_v3_add(o, irid_v3_scale(d, b));
+            irid_v3 x = irid_v3_add(o, irid_v3_scale(d, a));
             float Hx = hyper(s, x, &dq, &obj, &hint);
-            ob = s->objects + IRID_OBJ_FLOATS * obj;
-            float e = ob[IRID_OBJ_GRAD_H];
-            /* the normal from the density gradient (eq. 7): outward is -grad H */
-            int o2;
-            irid_bz_dist dd;
-            irid_bz_hint hg = hint; /* the gradient samples start from x's answer, then each from the last */
-            float gx, gy, gz;
-#if IRID_RENDER_NORMAL_CENTRAL
-            gx = hyper(s, irid_v3_add(x, irid_v3_make(e, 0, 0)), &dd, &o2, &hg) -
-                 hyper(s, irid_v3_add(x, irid_v3_make(-e, 0, 0)), &dd, &o2, &hg);
-            gy = hyper(s, irid_v3_add(x, irid_v3_make(0, e, 0)), &dd, &o2, &hg) -
-                 hyper(s, irid_v3_add(x, irid_v3_make(0, -e, 0)), &dd, &o2, &hg);
-            gz = hyper(s, irid_v3_add(x, irid_v3_make(0, 0, e)), &dd, &o2, &hg) -
-                 hyper(s, irid_v3_add(x, irid_v3_make(0, 0, -e)), &dd, &o2, &hg);
-#else
-            gx = Hx - hyper(s, irid_v3_add(x, irid_v3_make(-e, 0, 0)), &dd, &o2, &hg);
-            gy = Hx - hyper(s, irid_v3_add(x, irid_v3_make(0, -e, 0)), &dd, &o2, &hg);
-            gz = Hx - hyper(s, irid_v3_add(x, irid_v3_make(0, 0, -e)), &dd, &o2, &hg);
-#endif
-            irid_v3 g = irid_v3_make(-gx, -gy, -gz);
-            float gl = irid_v3_len(g);
-            h->t = b;
+            if (!(dq.patch >= 0))
+                return 0;
+            int und;
+            h->n = march_normal(s, x, Hx, &dq, obj, &hint, &und);
+            h->t = a;
             h->u = dq.u;
             h->v = dq.v;
             h->obj = obj;
-            h->n_undefined = !(gl > 0.0f);
-            h->n = gl > 0.0f ? irid_v3_scale(g, 1.0f / gl) : irid_v3_scale(d, -1.0f);
+            h->n_undefined = und;
             return 1;
         }
-        float L = ob[IRID_OBJ_LIPSCHITZ];
-        float step = L > 0.0f ? fmax((thr - H) / L, tol) : ob[IRID_OBJ_STEP];
+        leaving = 0;
+        float step = L > 0.0f ? fmax((thr - H) / L, least) : fmax(fixed, floor_t);
         t_prev = t;
         t += step;
     }
-    return 0;
+    return 2;
 }
 #endif
 
@@ -415,6 +518,7 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
 {
     irid_bz_hit e = irid_bz_intersect(&s->ps, &s->bvh, o, d, tmin);
     int found = e.patch >= 0 && e.t < tmax;
+    h->exhausted = 0;
     if (found) {
         h->t = e.t;
         h->u = e.u;
@@ -426,9 +530,13 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
     }
 #if IRID_RENDER_MARCH
     rhit m;
-    if (march(s, o, d, tmin, tmax, &m)) {
+    int r = march(s, o, d, tmin, tmax, &m);
+    if (r == 1) {
         *h = m;
+        h->exhausted = 0;
         found = 1;
+    } else if (r == 2) {
+        h->exhausted = 1;
     }
 #endif
     return found;
@@ -543,7 +651,7 @@ __kernel void render_probe(RSCENE_PARAMS, float eps, __global const float *rays,
     o[4] = hit ? (float)h.obj : -1.0f;
     o[5] = hit ? h.u : 0.0f;
     o[6] = hit ? h.v : 0.0f;
-    o[7] = 0.0f;
+    o[7] = (float)h.exhausted; /* 1: a marched segment ran out of steps */
 }
 
 /* The film-plane position (pixel units) of sample smp of pixel (px, py) out

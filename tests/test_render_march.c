@@ -4,7 +4,7 @@
  *    |z| = s sqrt(1 - T) on both sides; every marched hit is there within the
  *    march tolerance (1e-4 here), by sphere tracing (Lipschitz bound 2/s) and
  *    by fixed steps (with distance queries seeded by the previous step); the
- *    gradient normal is +-z within 0.5 degree;
+ *    normal is the patch's S_u x S_v (+z) within 0.5 degree from both sides;
  *  - around a closed bicubic sphere (8 octants, radius 1 to about 1e-3), the
  *    hit lies on the offset sphere r = 1 + s sqrt(1 - T) within 2e-3 and the
  *    gradient normal is radial within 0.5 degree, by central and by
@@ -49,7 +49,7 @@ static void job_init(irid_render_job *job, irid_render_object *ob, irid_stack *s
     job->wavelengths = 16;
     job->max_depth = 1;
     job->march_max_steps = 4096;
-    job->normal_central = 1;
+    job->normal_method = 1;
 }
 
 static double angle_deg(const float *n, const double *want)
@@ -108,7 +108,8 @@ int main(void)
                     continue;
                 }
                 worst_t = fmax(worst_t, fabs(o[0] - (1.0 - off)));
-                double want[3] = {0, 0, i >= N / 2 ? -1.0 : 1.0};
+                /* the patch's S_u x S_v (+z), seen from either side */
+                double want[3] = {0, 0, 1.0};
                 worst_a = fmax(worst_a, angle_deg(o + 1, want));
             }
             printf("flat patch, %s steps: |t - analytic| <= %.2e, normal within %.3f deg, %d misses\n",
@@ -129,7 +130,7 @@ int main(void)
         irid_render_job job;
         irid_render_object ob;
         job_init(&job, &ob, &st, "sphere");
-        job.normal_central = central;
+        job.normal_method = central;
         job.march_hint = hint;
         enum { N = 24 };
         float rays[6 * N], out[8 * N];

@@ -439,7 +439,7 @@ static void test_defaults(void)
     CHECK(r->spp == 16 && r->wavelengths == 16 && r->max_depth == 4 && r->seed == 0 &&
               r->march_mode == IRID_MARCH_LIPSCHITZ && r->march_step == 0 &&
               r->march_tolerance == 0 && r->march_max_steps == 1024 &&
-              r->normal == IRID_NORMAL_CENTRAL && r->tile == 64,
+              r->normal == IRID_NORMAL_CHAIN && r->tile == 64,
           "render defaults");
     irid_scene_free(&s);
 
@@ -757,7 +757,7 @@ static void test_broken_texts(void)
          "must be in 1..64"},
         {"{" OBJ ", \"render\": {\"tile\": 0}}", "0}", 0, "render.tile", "must be in 1..4096"},
         {"{" OBJ ", \"render\": {\"normal\": \"forward\"}}", "\"forward\"", 0, "render.normal",
-         "unknown normal method \"forward\" (expected central, one_sided)"},
+         "unknown normal method \"forward\" (expected central, one_sided, chain)"},
         {"{" OBJ ", \"render\": {\"march\": {\"mode\": \"sphere\"}}}", "\"sphere\"", 0,
          "render.march.mode", "unknown march mode \"sphere\" (expected lipschitz, fixed)"},
         {"{" OBJ ", \"render\": {\"march\": {\"step\": -0.1}}}", "-0.1", 0, "render.march.step",

@@ -457,9 +457,9 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
     if (d.any_march) {
         size_t n = strlen(opts);
         snprintf(opts + n, sizeof opts - n,
-                 " -DIRID_RENDER_MARCH_MAX_STEPS=%d -DIRID_RENDER_NORMAL_CENTRAL=%d"
+                 " -DIRID_RENDER_MARCH_MAX_STEPS=%d -DIRID_RENDER_NORMAL=%d"
                  " -DIRID_RENDER_MARCH_HINT=%d%s%s",
-                 job->march_max_steps > 0 ? job->march_max_steps : 512, job->normal_central,
+                 job->march_max_steps > 0 ? job->march_max_steps : 512, job->normal_method,
                  hint > 0, hint == 2 ? " -DIRID_BZ_HINT_VERIFY=1" : "",
                  job->shape_code ? " -DIRID_RENDER_HAVE_SHAPE=1" : "");
     }

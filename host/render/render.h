@@ -61,7 +61,7 @@ typedef struct irid_render_job {
     int nstacks;
     int spp, wavelengths, max_depth, tile;
     int march_max_steps; /* per marched ray segment */
-    int normal_central;  /* gradient normals by central (1) or one-sided (0) differences */
+    int normal_method;   /* marched normals: 2 chain rule at the closest point, 1 central, 0 one-sided differences */
     int march_hint;      /* distance queries in the march: 0 clipping from scratch, 1 seeded
                             by the previous step (Newton), 2 seeded and verified */
     unsigned seed;

@@ -119,7 +119,9 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
     job->modulation_code = film_code;
     job->shape_code = shape_code;
     job->march_max_steps = r->march_max_steps;
-    job->normal_central = r->normal == IRID_NORMAL_CENTRAL;
+    job->normal_method = r->normal == IRID_NORMAL_CHAIN     ? 2
+                         : r->normal == IRID_NORMAL_CENTRAL ? 1
+                                                            : 0;
     job->march_hint = r->march_distance == IRID_MARCH_DIST_CLIP       ? 0
                       : r->march_distance == IRID_MARCH_DIST_VERIFIED ? 2
                                                                       : 1;

@@ -1351,7 +1351,7 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
                                              "distance", "comment", NULL};
     static const char *const dists[] = {"seeded", "verified", "clip", NULL};
     static const char *const modes[] = {"lipschitz", "fixed", NULL};
-    static const char *const normals[] = {"central", "one_sided", NULL};
+    static const char *const normals[] = {"central", "one_sided", "chain", NULL};
     const char *path = "render";
     if (need_object(c, v, path, "an object") != 0 || check_keys(c, v, path, keys, NULL, "") != 0)
         return -1;
@@ -1416,7 +1416,7 @@ void irid_scene_defaults(irid_scene *s)
     r->march_tolerance = 0.0;
     r->march_max_steps = 1024;
     r->march_distance = IRID_MARCH_DIST_SEEDED;
-    r->normal = IRID_NORMAL_CENTRAL;
+    r->normal = IRID_NORMAL_CHAIN;
     r->tile = 64;
 }
 

@@ -188,8 +188,9 @@ typedef enum irid_march_mode {
 } irid_march_mode;
 
 typedef enum irid_normal_mode {
-    IRID_NORMAL_CENTRAL,  /* central differences of the density (eq. 7, 6 queries) */
-    IRID_NORMAL_ONE_SIDED /* eq. 7 as printed (3 extra queries) */
+    IRID_NORMAL_CENTRAL,   /* central differences of the density (eq. 7, 6 queries) */
+    IRID_NORMAL_ONE_SIDED, /* eq. 7 as printed (3 extra queries) */
+    IRID_NORMAL_CHAIN      /* the chain rule through the closest point (no extra query; default) */
 } irid_normal_mode;
 
 typedef enum irid_march_distance {
