@@ -29,14 +29,15 @@ add_custom_command(
   VERBATIM)
 
 # --- the library, layer by layer -----------------------------------------------
-set(IRID_BASE_SOURCES   base/irid_error.c base/log.c base/strbuf.c base/fileutil.c base/json_locate.c)
+set(IRID_BASE_SOURCES   base/irid_error.c base/log.c base/strbuf.c base/fileutil.c base/json.c)
 set(IRID_CL_SOURCES     cl/cl_runtime.c cl/cl_errors.c cl/cl_launch.c cl/kernel_cache.c
                         cl/kernel_source.c cl/selftest_complex.c)
 set(IRID_COLOUR_SOURCES colour/spectrum.c colour/cie_tables.c)
-set(IRID_IO_SOURCES     io/image_exr.c io/image_png.c)
+set(IRID_IO_SOURCES     io/image_exr.c io/image_png.c io/csv.c)
 set(IRID_FILM_SOURCES   film/stack.c film/materials.c film/film_device.c film/film_reference.c
                         film/film_chart.c)
-set(IRID_GEOM_SOURCES   geom/patches.c geom/bvh.c geom/bezier_device.c geom/bezier_ref.c)
+set(IRID_GEOM_SOURCES   geom/patches.c geom/patches_bpt.c geom/patches_json.c
+                        geom/patches_models.c geom/bvh.c geom/bezier_device.c geom/bezier_ref.c)
 set(IRID_SCENE_SOURCES  scene/scene.c scene/modulation.c scene/env_map.c)
 set(IRID_RENDER_SOURCES render/render.c render/render_scene.c render/specialize.c)
 

@@ -1,5 +1,5 @@
-/* irid: test_scene -- scene files (host/scene.c) and the JSON locator
- * (host/json_locate.c); no OpenCL needed.  References:
+/* irid: test_scene -- scene files (host/scene/scene.c) and the JSON layer
+ * (host/base/json.c); no OpenCL needed.  References:
  *   - positions: every broken file in tests/data/scenes/ has its expected
  *     line and column written here, counted by hand and checked with a
  *     separate Python count of code points (not bytes) when the files were
@@ -16,6 +16,7 @@
  *   - the stack presets' layer numbering of docs/physics.md (buprestid: 6 x
  *     keratin, melanin, keratin, air). */
 #define _POSIX_C_SOURCE 200809L
+#include <jansson.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,7 +25,7 @@
 #include "base/fileutil.h"
 #include "harness.h"
 #include "io/image_exr.h"
-#include "base/json_locate.h"
+#include "base/json.h"
 #include "scene/scene.h"
 #include "colour/spectrum.h"
 
@@ -267,7 +268,7 @@ static void test_full(void)
     CHECK(m->base.type == IRID_BASE_DIFFUSE && m->base.albedo.kind == IRID_SPECTRUM_CONSTANT &&
               m->base.albedo.value == 0.9 && m->roughness == 0.1 && m->one_sided == 1,
           "material base/roughness/one_sided");
-    CHECK(!o->hypertexture.enabled && !o->hypertexture.shape.json, "no hypertexture");
+    CHECK(!o->hypertexture.enabled && !o->hypertexture.shape.chain, "no hypertexture");
     const irid_scene_film *f = &o->film;
     CHECK(f->nthickness == 2 && f->nindex == 1, "film lists %d %d", f->nthickness, f->nindex);
     if (f->nthickness == 2 && f->nindex == 1) {
@@ -282,12 +283,14 @@ static void test_full(void)
               "[2, 6] selects films 2 and 6");
         CHECK(f->index[0].nmedia == 24 && f->index[0].media[23] == 24, "all selects 24 films");
         CHECK(strcmp(f->thickness[0].chain.path, "objects[0].film.thickness[0].chain") == 0 &&
-                  json_is_array(f->thickness[0].chain.json) &&
-                  json_array_size(f->thickness[0].chain.json) == 1,
-              "chain kept as JSON with its path: %s", f->thickness[0].chain.path);
-        CHECK(json_is_object(f->thickness[1].chain.json) &&
-                  json_is_string(json_object_get(f->thickness[1].chain.json, "band")),
-              "object chain kept");
+                  irid_mod_steps(f->thickness[0].chain.chain) == 1 &&
+                  irid_mod_uses(f->thickness[0].chain.chain) ==
+                      (IRID_MOD_USES_X | IRID_MOD_USES_NOISE | IRID_MOD_USES_IN),
+              "chain parsed at load, with its path: %s", f->thickness[0].chain.path);
+        CHECK(irid_mod_steps(f->thickness[1].chain.chain) == 1 &&
+                  irid_mod_uses(f->thickness[1].chain.chain) ==
+                      (IRID_MOD_USES_U | IRID_MOD_USES_IN),
+              "band chain parsed");
         CHECK(irid_scene_film_mod_for(o, IRID_FILM_THICKNESS, 3) == &f->thickness[0] &&
                   irid_scene_film_mod_for(o, IRID_FILM_THICKNESS, 6) == &f->thickness[1] &&
                   irid_scene_film_mod_for(o, IRID_FILM_THICKNESS, 4) == NULL &&
@@ -325,7 +328,7 @@ static void test_full(void)
     const irid_scene_hypertexture *h = &o->hypertexture;
     CHECK(h->enabled && h->softness == 0.05 && h->density == IRID_DENSITY_LINEAR &&
               h->threshold == 0.25 &&
-              json_is_array(h->shape.json) &&
+              irid_mod_steps(h->shape.chain) == 1 &&
               strcmp(h->shape.path, "objects[1].hypertexture.shape") == 0,
           "hypertexture");
     CHECK(o->film.nthickness == 0 && o->film.nindex == 0, "no film modulation");
@@ -344,7 +347,7 @@ static void test_full(void)
     CHECK(m->base.type == IRID_BASE_BLACK, "black base");
     CHECK(o->hypertexture.enabled && o->hypertexture.softness == 0.2 &&
               o->hypertexture.density == IRID_DENSITY_QUADRATIC &&
-              o->hypertexture.threshold == 0 && !o->hypertexture.shape.json,
+              o->hypertexture.threshold == 0 && !o->hypertexture.shape.chain,
           "hypertexture defaults");
 
     const irid_scene_render *r = &s.render;
@@ -532,7 +535,7 @@ static void test_broken_files(void)
         CHECK(rc == -1 && strncmp(err.msg, want, strlen(want)) == 0 &&
                   strstr(err.msg, b->contains) != NULL,
               "%s:\n    got  %s\n    want %s...%s", b->file, err.msg, want, b->contains);
-        CHECK(s.nobjects == 0 && s.text == NULL && s.root == NULL,
+        CHECK(s.nobjects == 0 && s.text == NULL,
               "%s: a failed load leaves the scene empty", b->file);
         irid_scene_free(&s);
     }
@@ -794,6 +797,110 @@ static void test_broken_texts(void)
     }
 }
 
+/* One load that must fail: the message must start with "mem.json:LINE:COL:
+ * PATH: " and contain `contains`, and the record's fields must say the
+ * same (code, file, line, column). */
+static void expect_load_error(const char *what, const char *text, int line, int col,
+                              const char *path, const char *contains, irid_err_code code)
+{
+    irid_scene s;
+    irid_err err;
+    memset(&err, 0, sizeof err);
+    int rc = irid_scene_parse(text, "mem.json", data_dir, &s, &err);
+    char want[1024];
+    if (path[0])
+        snprintf(want, sizeof want, "mem.json:%d:%d: %s: ", line, col, path);
+    else
+        snprintf(want, sizeof want, "mem.json:%d:%d: ", line, col);
+    CHECK(rc == -1 && col > 0 && strncmp(err.msg, want, strlen(want)) == 0 &&
+              strstr(err.msg, contains) != NULL,
+          "%s: at load time\n    got  %s\n    want %s...%s", what, err.msg, want, contains);
+    CHECK(err.code == code && strcmp(err.file, "mem.json") == 0 && err.line == line &&
+              err.column == col,
+          "%s: fields code %s file \"%s\" %d:%d, want %s mem.json %d:%d", what,
+          irid_err_code_name(err.code), err.file, err.line, err.column, irid_err_code_name(code),
+          line, col);
+    CHECK(s.nobjects == 0 && s.text == NULL, "%s: a failed load leaves the scene empty", what);
+    irid_scene_free(&s);
+}
+
+/* Inline patch sets and modulation chains are parsed when the scene loads:
+ * their errors are load errors at the scene file's line and column, with
+ * the error record's fields set. */
+static void test_load_time_errors(void)
+{
+    /* A modulation chain: a clamp with lo > hi, at the clamp's value. */
+    const char *t1 = "{" OBJ_WITH("\"film\": {\"thickness\": [{\"chain\": [{\"clamp\": [5, 1]}]}]}") "}";
+    expect_load_error("chain clamp", t1, 1, col_of(t1, "[5, 1]", 0),
+                      "objects[0].film.thickness[0].chain[0].clamp", "lo = 5 is above hi = 1",
+                      IRID_E_PARSE);
+    /* A misspelt step operation: at the key, with a suggestion. */
+    const char *t2 = "{" OBJ_WITH("\"film\": {\"index\": [{\"chain\": [{\"ad\": 0.1}]}]}") "}";
+    expect_load_error("chain key", t2, 1, col_of(t2, "\"ad\"", 0),
+                      "objects[0].film.index[0].chain[0]",
+                      "unknown key \"ad\" (did you mean \"add\"?", IRID_E_PARSE);
+    /* A hypertexture shape chain on line 3. */
+    const char *t3 = "{\"objects\": [\n"
+                     " {\"patches\": \"synth:flat\", \"material\": {\"stack\": \"preset:nacre\"},\n"
+                     "  \"hypertexture\": {\"softness\": 0.1, \"shape\": [{\"add\": \"x\"}]}}]}";
+    const char *line3 = strstr(t3, "  \"hypertexture");
+    expect_load_error("shape chain", t3, 3, col_of(line3, "\"x\"", 0),
+                      "objects[0].hypertexture.shape[0].add", "\"x\" is the 3-D position",
+                      IRID_E_PARSE);
+    /* An inline patch set: a point with two coordinates. */
+    const char *t4 = "{\"objects\": [{\"patches\": {\"patches\": [{\"degree\": [1, 1], \"points\": "
+                     "[[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1]]}]}, \"material\": {\"stack\": "
+                     "\"preset:nacre\"}}]}";
+    expect_load_error("inline patch", t4, 1, col_of(t4, "[1, 1]]", 0),
+                      "objects[0].patches.patches[0].points[3]", "expected a point [x, y, z]",
+                      IRID_E_PARSE);
+    /* An inline patch with an unknown key. */
+    const char *t5 = "{\"objects\": [{\"patches\": {\"patches\": [{\"degree\": [1, 1], \"point\": "
+                     "[]}]}, \"material\": {\"stack\": \"preset:nacre\"}}]}";
+    expect_load_error("inline patch key", t5, 1, col_of(t5, "[]}", 0),
+                      "objects[0].patches.patches[0].point", "unknown key", IRID_E_PARSE);
+}
+
+/* The error record's fields for a syntax error (jansson's position), a bad
+ * key with a suggestion, a range error and an error inside a stack file
+ * (the innermost position: the stack file's). */
+static void test_error_fields(void)
+{
+    const char *syn = "{\"camera\": {\"fov_deg\": 40,}, " OBJ "}";
+    json_error_t je;
+    json_t *r = json_loads(syn, 0, &je);
+    json_decref(r);
+    CHECK(r == NULL, "the text is not JSON");
+    expect_load_error("syntax", syn, je.line, je.column, "", "JSON syntax error", IRID_E_PARSE);
+
+    const char *key = "{\"camera\": {\"fov\": 40}, " OBJ "}";
+    expect_load_error("did you mean", key, 1, col_of(key, "\"fov\"", 0), "camera.fov",
+                      "unknown key \"fov\" (did you mean \"fov_deg\"?", IRID_E_PARSE);
+
+    const char *range = "{" OBJ ", \"render\": {\"spp\": 0}}";
+    expect_load_error("range", range, 1, col_of(range, "0}", 0), "render.spp",
+                      "must be in 1..1048576", IRID_E_RANGE);
+
+    char path[8192];
+    data_path(path, sizeof path, "bad_stack_file.json");
+    irid_scene s;
+    irid_err err;
+    memset(&err, 0, sizeof err);
+    CHECK(irid_scene_load(path, &s, &err) == -1, "bad stack file fails");
+    size_t n = strlen(err.file), m = strlen("stack_bad_material.json");
+    CHECK(err.code == IRID_E_PARSE && n >= m &&
+              strcmp(err.file + n - m, "stack_bad_material.json") == 0 && err.line == 5 &&
+              err.column == 5,
+          "stack file error fields: %s %s:%d:%d", irid_err_code_name(err.code), err.file,
+          err.line, err.column);
+    irid_scene_free(&s);
+
+    /* Plain irid_fail clears the fields. */
+    irid_fail(&err, "plain");
+    CHECK(err.code == IRID_E_FAIL && err.file[0] == '\0' && err.line == 0 && err.column == 0,
+          "irid_fail resets the fields");
+}
+
 /* A scene's positions do not depend on its line endings. */
 static void test_line_endings(void)
 {
@@ -860,6 +967,8 @@ int main(void)
     test_defaults();
     test_broken_files();
     test_broken_texts();
+    test_load_time_errors();
+    test_error_fields();
     test_line_endings();
     test_readme_example(src);
     return th_finish("test_scene");

@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "base/fileutil.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,12 +14,12 @@ int irid_read_file(const char *path, char **out, size_t *len, irid_err *err)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
-        return irid_fail(err, "%s: cannot open: %s", path, strerror(errno));
+        return irid_fail_at(err, IRID_E_IO, path, 0, 0, "%s: cannot open: %s", path, strerror(errno));
     size_t cap = 65536, n = 0;
     char *buf = malloc(cap + 1);
     if (!buf) {
         fclose(f);
-        return irid_fail(err, "%s: out of memory", path);
+        return irid_fail_code(err, IRID_E_NOMEM, "%s: out of memory", path);
     }
     for (;;) {
         size_t got = fread(buf + n, 1, cap - n, f);
@@ -30,7 +31,7 @@ int irid_read_file(const char *path, char **out, size_t *len, irid_err *err)
         if (!nb) {
             free(buf);
             fclose(f);
-            return irid_fail(err, "%s: out of memory", path);
+            return irid_fail_code(err, IRID_E_NOMEM, "%s: out of memory", path);
         }
         buf = nb;
     }
@@ -38,7 +39,7 @@ int irid_read_file(const char *path, char **out, size_t *len, irid_err *err)
     fclose(f);
     if (bad) {
         free(buf);
-        return irid_fail(err, "%s: read error", path);
+        return irid_fail_at(err, IRID_E_IO, path, 0, 0, "%s: read error", path);
     }
     buf[n] = '\0';
     *out = buf;
@@ -98,4 +99,15 @@ int irid_mkdirs(const char *path, irid_err *err)
         }
     }
     return 0;
+}
+
+int irid_path_has_suffix(const char *path, const char *suffix)
+{
+    size_t a = strlen(path), b = strlen(suffix);
+    if (a < b)
+        return 0;
+    for (size_t i = 0; i < b; i++)
+        if (tolower((unsigned char)path[a - b + i]) != suffix[i])
+            return 0;
+    return 1;
 }

@@ -20,6 +20,9 @@ void irid_temp_path(const char *path, char *out, size_t cap);
 /* Rename tmp over path; on failure remove tmp and report. */
 int irid_commit_temp(const char *tmp, const char *path, irid_err *err);
 
+/* 1 when path ends with suffix (a lower-case ".ext"), case ignored. */
+int irid_path_has_suffix(const char *path, const char *suffix);
+
 /* mkdir -p. */
 int irid_mkdirs(const char *path, irid_err *err);
 

@@ -10,8 +10,11 @@
  */
 #include "film/stack.h"
 
+#include "base/fileutil.h"
+
 #include <jansson.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,10 +24,41 @@
 typedef struct parse_ctx {
     irid_stack *s;
     const char *what; /* file name for messages */
+    irid_json_doc doc; /* the document read (text NULL: messages without positions) */
+    const char *base; /* the stack's path in it ("" for a stack file) */
     char dir[1024];   /* directory of the stack file, for relative tables */
     int cap;          /* media allocated */
     int mat_cap;      /* materials allocated */
 } parse_ctx;
+
+/* "name:L:C: message" at path (the message names the path itself). */
+static int sfail(parse_ctx *c, irid_err *err, const char *path, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+static int sfail(parse_ctx *c, irid_err *err, const char *path, const char *fmt, ...)
+{
+    char msg[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return irid_json_fail_where(&c->doc, err, path, IRID_JSON_AT_VALUE, "%s", msg);
+}
+
+/* The same for a message about the whole stack: "name:L:C: BASE: message"
+ * (no BASE for a stack file). */
+static int rfail(parse_ctx *c, irid_err *err, const char *path, irid_json_target t,
+                 const char *fmt, ...) __attribute__((format(printf, 5, 6)));
+static int rfail(parse_ctx *c, irid_err *err, const char *path, irid_json_target t,
+                 const char *fmt, ...)
+{
+    char msg[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return irid_json_fail_where(&c->doc, err, path, t, "%s%s%s", c->base,
+                                c->base[0] ? ": " : "", msg);
+}
 
 static int add_material(parse_ctx *c, const irid_material *m, irid_err *err)
 {
@@ -36,13 +70,13 @@ static int add_material(parse_ctx *c, const irid_material *m, irid_err *err)
             return i;
     }
     if (s->nmaterials >= IRID_STACK_MAX_MATERIALS)
-        return irid_fail(err, "%s: more than %d distinct materials", c->what,
-                         IRID_STACK_MAX_MATERIALS);
+        return rfail(c, err, c->base, IRID_JSON_AT_VALUE, "more than %d distinct materials",
+                     IRID_STACK_MAX_MATERIALS);
     if (s->nmaterials == c->mat_cap) {
         int cap = c->mat_cap ? 2 * c->mat_cap : 8;
         irid_material *nm = realloc(s->materials, sizeof *nm * (size_t)cap);
         if (!nm)
-            return irid_fail(err, "out of memory");
+            return irid_fail_code(err, IRID_E_NOMEM, "out of memory");
         s->materials = nm;
         c->mat_cap = cap;
     }
@@ -63,43 +97,42 @@ static int number(json_t *v, double *out)
 static int parse_medium(parse_ctx *c, json_t *o, const char *path, int is_layer, double *d,
                         irid_err *err)
 {
+    static const char *const known[] = {"n", "k", "material", "cauchy", "table",
+                                        "thickness_nm", "comment", NULL};
+    char kp[IRID_JSON_PATH_CAP];
     if (!json_is_object(o))
-        return irid_fail(err, "%s: %s must be an object", c->what, path);
-    const char *key;
-    json_t *v;
-    json_object_foreach(o, key, v)
-    {
-        static const char *const known[] = {"n", "k", "material", "cauchy", "table",
-                                            "thickness_nm", "comment", NULL};
-        int ok = 0;
-        for (int i = 0; known[i]; i++)
-            ok |= strcmp(key, known[i]) == 0;
-        if (!ok)
-            return irid_fail(err, "%s: %s: unknown key \"%s\" (expected n, k, material, cauchy, "
-                                  "table, thickness_nm)",
-                             c->what, path, key);
+        return sfail(c, err, path, "%s must be an object", path);
+    const char *key = irid_json_unknown_key(o, known);
+    if (key) {
+        char text[1024];
+        irid_json_unknown_key_text(text, sizeof text, key, known,
+                                   "n, k, material, cauchy, table, thickness_nm");
+        irid_json_path_key(kp, sizeof kp, path, key);
+        irid_json_fail_where(&c->doc, err, kp, IRID_JSON_AT_KEY, "%s: %s", path, text);
+        return -1;
     }
     json_t *jn = json_object_get(o, "n"), *jk = json_object_get(o, "k");
     json_t *jm = json_object_get(o, "material"), *jc = json_object_get(o, "cauchy");
     json_t *jt = json_object_get(o, "table"), *jd = json_object_get(o, "thickness_nm");
     int kinds = (jn != NULL) + (jm != NULL) + (jc != NULL) + (jt != NULL);
     if (kinds != 1)
-        return irid_fail(err, "%s: %s: give exactly one of \"n\", \"material\", \"cauchy\" or "
-                              "\"table\"",
-                         c->what, path);
+        return sfail(c, err, path,
+                     "%s: give exactly one of \"n\", \"material\", \"cauchy\" or \"table\"",
+                     path);
     irid_material m;
     memset(&m, 0, sizeof m);
     if (jm) {
+        irid_json_path_key(kp, sizeof kp, path, "material");
         if (!json_is_string(jm))
-            return irid_fail(err, "%s: %s.material must be a string", c->what, path);
+            return sfail(c, err, kp, "%s must be a string", kp);
         if (irid_material_builtin(json_string_value(jm), &m, err) != 0)
-            return irid_fail_context(err, "%s: %s", c->what, path);
+            return irid_json_context_at(&c->doc, err, path);
         if (jk)
-            return irid_fail(err, "%s: %s: \"k\" cannot be combined with \"material\"", c->what,
-                             path);
+            return sfail(c, err, path, "%s: \"k\" cannot be combined with \"material\"", path);
     } else if (jt) {
+        irid_json_path_key(kp, sizeof kp, path, "table");
         if (!json_is_string(jt))
-            return irid_fail(err, "%s: %s.table must be a file name", c->what, path);
+            return sfail(c, err, kp, "%s must be a file name", kp);
         char p[2048];
         const char *t = json_string_value(jt);
         if (t[0] == '/' || !c->dir[0])
@@ -107,29 +140,33 @@ static int parse_medium(parse_ctx *c, json_t *o, const char *path, int is_layer,
         else
             snprintf(p, sizeof p, "%s/%s", c->dir, t);
         if (irid_material_load_csv(p, &m, err) != 0)
-            return irid_fail_context(err, "%s: %s", c->what, path);
+            return irid_json_context_at(&c->doc, err, path);
     } else {
         double n = 0, k = 0;
+        irid_json_path_key(kp, sizeof kp, path, "k");
         if (jk && !number(jk, &k))
-            return irid_fail(err, "%s: %s.k must be a number", c->what, path);
+            return sfail(c, err, kp, "%s must be a number", kp);
         if (jn) {
+            irid_json_path_key(kp, sizeof kp, path, "n");
             if (!number(jn, &n))
-                return irid_fail(err, "%s: %s.n must be a number", c->what, path);
+                return sfail(c, err, kp, "%s must be a number", kp);
             if (!(n > 0))
-                return irid_fail(err, "%s: %s.n = %g: the real index must be positive", c->what,
-                                 path, n);
+                return sfail(c, err, kp, "%s = %g: the real index must be positive", kp, n);
             m.kind = IRID_MAT_CONSTANT;
             m.n = n;
             snprintf(m.name, sizeof m.name, "n=%.9g k=%.9g", n, k);
         } else {
             double abc[3] = {0, 0, 0};
             size_t nc = json_is_array(jc) ? json_array_size(jc) : 0;
+            irid_json_path_key(kp, sizeof kp, path, "cauchy");
             if (nc < 1 || nc > 3)
-                return irid_fail(err, "%s: %s.cauchy must be [A, B] or [A, B, C] (nm)", c->what,
-                                 path);
+                return sfail(c, err, kp, "%s must be [A, B] or [A, B, C] (nm)", kp);
             for (size_t i = 0; i < nc; i++)
-                if (!number(json_array_get(jc, i), &abc[i]))
-                    return irid_fail(err, "%s: %s.cauchy[%zu] must be a number", c->what, path, i);
+                if (!number(json_array_get(jc, i), &abc[i])) {
+                    char ip[IRID_JSON_PATH_CAP];
+                    irid_json_path_index(ip, sizeof ip, kp, i);
+                    return sfail(c, err, ip, "%s must be a number", ip);
+                }
             m.kind = IRID_MAT_CAUCHY;
             m.A = abc[0];
             m.B = abc[1];
@@ -137,24 +174,30 @@ static int parse_medium(parse_ctx *c, json_t *o, const char *path, int is_layer,
             snprintf(m.name, sizeof m.name, "cauchy(%.6g,%.6g,%.6g) k=%.6g", abc[0], abc[1],
                      abc[2], k);
         }
-        if (k < 0)
-            return irid_fail(err, "%s: %s.k = %g < 0 would be a gain medium; irid needs k >= 0",
-                             c->what, path, k);
+        if (k < 0) {
+            irid_json_path_key(kp, sizeof kp, path, "k");
+            sfail(c, err, kp, "%s = %g < 0 would be a gain medium; irid needs k >= 0", kp, k);
+            err->code = IRID_E_PHYSICS;
+            return -1;
+        }
         m.k = k;
         m.lmin = m.kind == IRID_MAT_CONSTANT ? 1.0 : 300.0;
         m.lmax = m.kind == IRID_MAT_CONSTANT ? 1e6 : 1000.0;
         m.source = "stack file";
     }
     if (is_layer) {
+        irid_json_path_key(kp, sizeof kp, path, "thickness_nm");
         if (!jd || !number(jd, d))
-            return irid_fail(err, "%s: %s needs \"thickness_nm\" (a number)", c->what, path);
-        if (*d < 0)
-            return irid_fail(err, "%s: %s.thickness_nm = %g: a thickness cannot be negative",
-                             c->what, path, *d);
+            return sfail(c, err, jd ? kp : path, "%s needs \"thickness_nm\" (a number)", path);
+        if (*d < 0) {
+            sfail(c, err, kp, "%s = %g: a thickness cannot be negative", kp, *d);
+            err->code = IRID_E_RANGE;
+            return -1;
+        }
     } else if (jd) {
-        return irid_fail(err, "%s: %s: ambient and substrate are half-spaces and take no "
-                              "\"thickness_nm\"",
-                         c->what, path);
+        return sfail(c, err, path,
+                     "%s: ambient and substrate are half-spaces and take no \"thickness_nm\"",
+                     path);
     }
     int idx = add_material(c, &m, err);
     if (idx < 0 || c->s->materials[idx].tab != m.tab) /* failed, or merged into an equal one */
@@ -166,12 +209,13 @@ static int push_medium(parse_ctx *c, int mat, double d, irid_err *err)
 {
     irid_stack *s = c->s;
     if (s->nmedia >= IRID_STACK_MAX_MEDIA)
-        return irid_fail(err, "%s: more than %d layers", c->what, IRID_STACK_MAX_MEDIA - 2);
+        return rfail(c, err, c->base, IRID_JSON_AT_VALUE, "more than %d layers",
+                     IRID_STACK_MAX_MEDIA - 2);
     if (s->nmedia == c->cap) {
         int cap = c->cap ? c->cap * 2 : 64;
         irid_medium *nm = realloc(s->media, sizeof *nm * (size_t)cap);
         if (!nm)
-            return irid_fail(err, "out of memory");
+            return irid_fail_code(err, IRID_E_NOMEM, "out of memory");
         s->media = nm;
         c->cap = cap;
     }
@@ -184,29 +228,31 @@ static int push_medium(parse_ctx *c, int mat, double d, irid_err *err)
 static int parse_layers(parse_ctx *c, json_t *arr, const char *path, int depth, irid_err *err)
 {
     if (!json_is_array(arr))
-        return irid_fail(err, "%s: %s must be an array", c->what, path);
+        return sfail(c, err, path, "%s must be an array", path);
     if (depth > MAX_GROUP_DEPTH)
-        return irid_fail(err, "%s: %s: repeat groups nested deeper than %d", c->what, path,
-                         MAX_GROUP_DEPTH);
+        return sfail(c, err, path, "%s: repeat groups nested deeper than %d", path,
+                     MAX_GROUP_DEPTH);
     size_t i;
     json_t *e;
     json_array_foreach(arr, i, e)
     {
-        char sub[512];
-        snprintf(sub, sizeof sub, "%s[%zu]", path, i);
+        char sub[IRID_JSON_PATH_CAP];
+        irid_json_path_index(sub, sizeof sub, path, i);
         json_t *rep = json_is_object(e) ? json_object_get(e, "repeat") : NULL;
         if (rep) {
             json_t *inner = json_object_get(e, "layers");
             if (!json_is_integer(rep) || json_integer_value(rep) < 0 ||
                 json_integer_value(rep) > IRID_STACK_MAX_MEDIA)
-                return irid_fail(err, "%s: %s.repeat must be a non-negative integer", c->what,
-                                 sub);
+            {
+                char rp[IRID_JSON_PATH_CAP];
+                irid_json_path_key(rp, sizeof rp, sub, "repeat");
+                return sfail(c, err, rp, "%s must be a non-negative integer", rp);
+            }
             if (!inner || json_object_size(e) != 2)
-                return irid_fail(err, "%s: %s: a repeat group has exactly \"repeat\" and "
-                                      "\"layers\"",
-                                 c->what, sub);
-            char in[600];
-            snprintf(in, sizeof in, "%s.layers", sub);
+                return sfail(c, err, sub,
+                             "%s: a repeat group has exactly \"repeat\" and \"layers\"", sub);
+            char in[IRID_JSON_PATH_CAP];
+            irid_json_path_key(in, sizeof in, sub, "layers");
             for (json_int_t r = 0; r < json_integer_value(rep); r++)
                 if (parse_layers(c, inner, in, depth + 1, err) != 0)
                     return -1;
@@ -222,73 +268,117 @@ static int parse_layers(parse_ctx *c, json_t *arr, const char *path, int depth, 
 
 static int parse_root(parse_ctx *c, json_t *root, irid_err *err)
 {
+    static const char *const known[] = {"ambient", "layers", "substrate", "comment", "name",
+                                        NULL};
     if (!json_is_object(root))
-        return irid_fail(err, "%s: the stack must be a JSON object", c->what);
-    const char *key;
-    json_t *v;
-    json_object_foreach(root, key, v)
-    {
-        if (strcmp(key, "ambient") && strcmp(key, "layers") && strcmp(key, "substrate") &&
-            strcmp(key, "comment") && strcmp(key, "name"))
-            return irid_fail(err, "%s: unknown key \"%s\" (expected ambient, layers, substrate)",
-                             c->what, key);
+        return rfail(c, err, c->base, IRID_JSON_AT_VALUE, "the stack must be a JSON object");
+    const char *key = irid_json_unknown_key(root, known);
+    if (key) {
+        char text[1024], kp[IRID_JSON_PATH_CAP];
+        irid_json_unknown_key_text(text, sizeof text, key, known, "ambient, layers, substrate");
+        irid_json_path_key(kp, sizeof kp, c->base, key);
+        return rfail(c, err, kp, IRID_JSON_AT_KEY, "%s", text);
     }
     json_t *amb = json_object_get(root, "ambient"), *sub = json_object_get(root, "substrate");
     json_t *lay = json_object_get(root, "layers");
     if (!amb || !sub)
-        return irid_fail(err, "%s: a stack needs \"ambient\" and \"substrate\"", c->what);
+        return rfail(c, err, c->base, IRID_JSON_AT_VALUE,
+                     "a stack needs \"ambient\" and \"substrate\"");
+    char ap[IRID_JSON_PATH_CAP], lp[IRID_JSON_PATH_CAP], sp[IRID_JSON_PATH_CAP];
+    irid_json_path_key(ap, sizeof ap, c->base, "ambient");
+    irid_json_path_key(lp, sizeof lp, c->base, "layers");
+    irid_json_path_key(sp, sizeof sp, c->base, "substrate");
     double d = 0;
-    int m = parse_medium(c, amb, "ambient", 0, &d, err);
+    int m = parse_medium(c, amb, ap, 0, &d, err);
     if (m < 0 || push_medium(c, m, 0, err) != 0)
         return -1;
-    if (lay && parse_layers(c, lay, "layers", 0, err) != 0)
+    if (lay && parse_layers(c, lay, lp, 0, err) != 0)
         return -1;
-    m = parse_medium(c, sub, "substrate", 0, &d, err);
+    m = parse_medium(c, sub, sp, 0, &d, err);
     if (m < 0 || push_medium(c, m, 0, err) != 0)
         return -1;
     return 0;
 }
 
-static int parse_json(json_t *root, const char *what, const char *path, irid_stack *out,
-                      irid_err *err)
+/* Read the stack root (at `path` in doc); tables relative to dir (NULL:
+ * the current folder); the stack is named `name`. */
+static int parse_json(const json_t *root, const irid_json_doc *doc, const char *path,
+                      const char *dir, const char *name, irid_stack *out, irid_err *err)
 {
     memset(out, 0, sizeof *out);
     parse_ctx c;
     memset(&c, 0, sizeof c);
     c.s = out;
-    c.what = what;
-    if (path) {
-        const char *slash = strrchr(path, '/');
-        if (slash)
-            snprintf(c.dir, sizeof c.dir, "%.*s", (int)(slash - path), path);
-    }
-    snprintf(out->name, sizeof out->name, "%s", what);
-    int rc = parse_root(&c, root, err);
+    c.what = doc->name;
+    c.doc = *doc;
+    c.base = path ? path : "";
+    snprintf(c.dir, sizeof c.dir, "%s", dir ? dir : "");
+    snprintf(out->name, sizeof out->name, "%s", name);
+    int rc = parse_root(&c, (json_t *)root, err);
     if (rc != 0)
         irid_stack_free(out);
     return rc;
 }
 
+/* The folder of a file path ("" for the current one). */
+static void dir_of(const char *path, char *out, size_t cap)
+{
+    const char *slash = strrchr(path, '/');
+    snprintf(out, cap, "%.*s", slash ? (int)(slash - path) : 0, path);
+}
+
+int irid_stack_from_json(const struct json_t *v, const irid_json_doc *doc, const char *path,
+                         const char *dir, const char *name, irid_stack *out, irid_err *err)
+{
+    return parse_json(v, doc, path, dir, name, out, err);
+}
+
 int irid_stack_load(const char *path, irid_stack *out, irid_err *err)
 {
     json_error_t je;
+    memset(out, 0, sizeof *out);
     json_t *root = json_load_file(path, JSON_REJECT_DUPLICATES, &je);
     if (!root && je.line < 1) /* the file could not be read: no position */
-        return irid_fail(err, "%s: %s", path, je.text);
+        return irid_fail_at(err, IRID_E_IO, path, 0, 0, "%s: %s", path, je.text);
     if (!root)
-        return irid_fail(err, "%s:%d:%d: %s", path, je.line, je.column, je.text);
-    int rc = parse_json(root, path, path, out, err);
+        return irid_fail_at(err, IRID_E_PARSE, path, je.line, je.column, "%s:%d:%d: %s", path,
+                            je.line, je.column, je.text);
+    char dir[1024];
+    dir_of(path, dir, sizeof dir);
+    irid_json_doc doc = {path, NULL, 0}; /* schema messages as "file: path: ..." */
+    int rc = parse_json(root, &doc, "", dir, path, out, err);
     json_decref(root);
+    return rc;
+}
+
+int irid_stack_load_located(const char *path, irid_stack *out, irid_err *err)
+{
+    char *text = NULL;
+    size_t len = 0;
+    memset(out, 0, sizeof *out);
+    if (irid_read_file(path, &text, &len, err) != 0)
+        return -1;
+    irid_json_doc doc = {path, text, len};
+    json_t *root;
+    int rc = irid_json_parse(&doc, "", &root, err);
+    if (rc == 0) {
+        char dir[1024];
+        dir_of(path, dir, sizeof dir);
+        rc = parse_json(root, &doc, "", dir, path, out, err);
+        json_decref(root);
+    }
+    free(text);
     return rc;
 }
 
 int irid_stack_parse(const char *text, const char *what, irid_stack *out, irid_err *err)
 {
-    json_error_t je;
-    json_t *root = json_loads(text, JSON_REJECT_DUPLICATES, &je);
-    if (!root)
-        return irid_fail(err, "%s:%d:%d: %s", what, je.line, je.column, je.text);
-    int rc = parse_json(root, what, NULL, out, err);
+    irid_json_doc doc = {what, text, strlen(text)};
+    json_t *root;
+    memset(out, 0, sizeof *out);
+    if (irid_json_parse(&doc, "", &root, err) != 0)
+        return -1;
+    int rc = parse_json(root, &doc, "", NULL, what, out, err);
     json_decref(root);
     return rc;
 }
@@ -387,7 +477,7 @@ int irid_stack_validate(const irid_stack *s, double lmin, double lmax, irid_err 
     for (int i = 0; i < s->nmaterials; i++) {
         const irid_material *m = &s->materials[i];
         if (lmin < m->lmin || lmax > m->lmax)
-            return irid_fail(err, "%s: wavelengths %g-%g nm are outside the data of material "
+            return irid_fail_code(err, IRID_E_PHYSICS, "%s: wavelengths %g-%g nm are outside the data of material "
                                   "'%s' (%g-%g nm)",
                              s->name, lmin, lmax, m->name, m->lmin, m->lmax);
     }
@@ -398,14 +488,14 @@ int irid_stack_validate(const irid_stack *s, double lmin, double lmax, irid_err 
             if (irid_stack_nk(s, mi, l, &n, &k, err) != 0)
                 return -1;
             if (k < 0)
-                return irid_fail(err, "%s: medium %d has k = %g < 0 at %g nm (a gain medium)",
+                return irid_fail_code(err, IRID_E_PHYSICS, "%s: medium %d has k = %g < 0 at %g nm (a gain medium)",
                                  s->name, mi, k, l);
             if (mi == 0 && k != 0)
-                return irid_fail(err, "%s: the ambient medium absorbs (k = %g at %g nm); it "
+                return irid_fail_code(err, IRID_E_PHYSICS, "%s: the ambient medium absorbs (k = %g at %g nm); it "
                                       "must be lossless",
                                  s->name, k, l);
             if (!(n > 0))
-                return irid_fail(err, "%s: medium %d has n = %g at %g nm", s->name, mi, n, l);
+                return irid_fail_code(err, IRID_E_PHYSICS, "%s: medium %d has n = %g at %g nm", s->name, mi, n, l);
         }
         if (l >= lmax)
             break;

@@ -4,6 +4,7 @@
 #define IRID_STACK_H
 
 #include "base/irid_error.h"
+#include "base/json.h"
 #include "film/materials.h"
 
 #define IRID_STACK_MAX_MEDIA 4098 /* up to 4096 films */
@@ -24,11 +25,25 @@ typedef struct irid_stack {
 
 static inline int irid_stack_layers(const irid_stack *s) { return s->nmedia - 2; }
 
-/* Parse a stack from a JSON file. Errors give file, line and column. */
+/* Parse a stack from a JSON file.  Syntax errors give file, line and
+ * column; schema errors file and path ("stack.json: layers[1]: ..."). */
 int irid_stack_load(const char *path, irid_stack *out, irid_err *err);
 
-/* Parse a stack from a JSON text (`what` names it in errors). */
+/* The same with every error at its line and column
+ * ("stack.json:5:5: layers[1]: ..."): for a stack file a scene names. */
+int irid_stack_load_located(const char *path, irid_stack *out, irid_err *err);
+
+/* Parse a stack from a JSON text (`what` names it in errors, which give
+ * line and column). */
 int irid_stack_parse(const char *json, const char *what, irid_stack *out, irid_err *err);
+
+/* Read the stack value v that lies at `path` in doc (an inline stack of a
+ * scene is read in the scene's document, so that its messages point into
+ * the scene file: "scene.json:8:36: objects[0].material.stack.layers[1]...").
+ * Relative "table" files resolve against dir (NULL: the current folder);
+ * the stack is named `name` (irid_stack.name). */
+int irid_stack_from_json(const struct json_t *v, const irid_json_doc *doc, const char *path,
+                         const char *dir, const char *name, irid_stack *out, irid_err *err);
 
 /* The named presets: "nacre" and "buprestid" (see docs/physics.md). */
 int irid_stack_preset(const char *name, irid_stack *out, irid_err *err);

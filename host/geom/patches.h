@@ -1,13 +1,19 @@
-/* irid: patches.h -- Bezier patch models: the .bpt and JSON loaders, the
- * float device buffers (layout in kernels/patch_layout.h), synthetic test
- * models, and the CSV query files that `irid distance` and `irid intersect`
- * read. */
+/* irid: patches.h -- Bezier patch models: the model and its float device
+ * buffers (layout in kernels/patch_layout.h; patches.c), the .bpt reader
+ * (patches_bpt.c), the JSON reader (patches_json.c) and synthetic test
+ * models (patches_models.c).  The CSV query files that `irid distance` and
+ * `irid intersect` read are io/csv.h, included here for them. */
 #ifndef IRID_PATCHES_H
 #define IRID_PATCHES_H
 
 #include <stddef.h>
 
 #include "base/irid_error.h"
+#include "base/json.h"
+#include "io/csv.h"
+
+#define IRID_PATCH_MAX_DEGREE 7
+#define IRID_PATCH_MAX_COUNT 10000000
 
 /* A patch set in double, as parsed.  Patch p has degree du x dv = deg[2p],
  * deg[2p+1] and (du+1)(dv+1) control points from pts + 3 * first[p], row by
@@ -27,11 +33,22 @@ void irid_patches_free(irid_patch_model *m);
 /* Append one patch (degrees 1..7, finite points). */
 int irid_patches_add(irid_patch_model *m, int du, int dv, const double *pts, irid_err *err);
 
+/* dst (initialised here) = a copy of src. */
+int irid_patches_copy(const irid_patch_model *src, irid_patch_model *dst, irid_err *err);
+
 /* Load PATH: "*.bpt" (Utah teapot text), "*.json" (schema in patches.c) or
  * "synth:NAME" (irid_patches_synthetic).  Errors name file and line. */
 int irid_patches_load(const char *path, irid_patch_model *m, irid_err *err);
 int irid_patches_parse_bpt(const char *text, const char *name, irid_patch_model *m, irid_err *err);
 int irid_patches_parse_json(const char *text, const char *name, irid_patch_model *m, irid_err *err);
+
+/* Read the patch set v (an object {"patches": [...]}) that lies at `path` in
+ * doc (path "" for a patch file; a scene's inline set is read in the scene's
+ * document, so that its messages point into the scene file):
+ *     scene.json:5:81: objects[0].patches.patches[1].points[3]: expected ...
+ * Patches are appended to m. */
+int irid_patches_from_json(const struct json_t *v, const irid_json_doc *doc, const char *path,
+                           irid_patch_model *m, irid_err *err);
 
 /* Synthetic models, all in units of about one patch size:
  *   octant     bicubic approximation of a unit-sphere octant; the pole is a
@@ -68,12 +85,5 @@ typedef struct irid_patch_buffers {
 int irid_patches_to_buffers(const irid_patch_model *m, irid_patch_buffers *b, irid_err *err);
 void irid_patch_buffers_free(irid_patch_buffers *b);
 size_t irid_patch_buffers_bytes(const irid_patch_buffers *b);
-
-/* A CSV file of rows of `ncols` numbers separated by commas (spaces around
- * them allowed).  The first line may be a header (it is skipped when its
- * first field is not a number); blank lines are skipped.  *rows receives
- * ncols * *nrows doubles (malloc'd).  A bad line is an error naming
- * path:line:column. */
-int irid_read_csv_rows(const char *path, int ncols, double **rows, int *nrows, irid_err *err);
 
 #endif

@@ -8,6 +8,7 @@
 
 #include "render/render_scene.h"
 
+#include "base/log.h"
 #include "scene/env_map.h"
 #include "render/specialize.h"
 
@@ -58,9 +59,10 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
             return irid_scene_fail_at(sc, err, "environment.map", "%s", why);
         }
         if (map.clipped || map.negative)
-            fprintf(stderr, "irid: %s: %d texels with negative values read as 0, %d too saturated for the "
-                            "RGB-to-spectrum uplift (their spectra are clipped at 0; docs/renderer.md)\n",
-                    e->map, map.negative, map.clipped);
+            irid_logf(IRID_LOG_WARN,
+                      "%s: %d texels with negative values read as 0, %d too saturated for the "
+                      "RGB-to-spectrum uplift (their spectra are clipped at 0; docs/renderer.md)",
+                      e->map, map.negative, map.clipped);
         job->env_map = map.coef;
         job->env_map_w = map.width;
         job->env_map_h = map.height;
@@ -77,7 +79,7 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
                                   sc->nobjects, IRID_RENDER_MAX_STACKS);
     job->objects = calloc((size_t)(sc->nobjects > 0 ? sc->nobjects : 1), sizeof *job->objects);
     if (!job->objects)
-        return irid_fail(err, "out of memory");
+        return irid_fail_code(err, IRID_E_NOMEM, "out of memory");
     for (int i = 0; i < sc->nobjects; i++) {
         const irid_scene_object *so = &sc->objects[i];
         irid_render_object *o = &job->objects[job->nobjects++];
@@ -91,7 +93,7 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
             double *pts = malloc(sizeof(double) * 3 * (size_t)np);
             if (!pts) {
                 irid_patches_free(&m);
-                return irid_fail(err, "out of memory");
+                return irid_fail_code(err, IRID_E_NOMEM, "out of memory");
             }
             for (int q = 0; q < np; q++)
                 irid_scene_transform_point(so->transform, m.pts + 3 * (m.first[p] + q), pts + 3 * q);

@@ -65,12 +65,11 @@ static void min_speeds(const irid_patch_model *m, double *su, double *sv)
             }
 }
 
-static int emit(const irid_scene *sc, const irid_scene_chain *ch, const char *fn, irid_strbuf *out,
-                irid_mod_chain **parsed, irid_err *err)
+/* The chains were parsed when the scene loaded (their errors are load-time
+ * errors with the scene's positions); what is left can only fail here. */
+static int emit(const irid_scene_chain *ch, const char *fn, irid_strbuf *out, irid_err *err)
 {
-    if (irid_mod_parse(ch->json, sc->file, ch->path, parsed, err) != 0)
-        return -1;
-    return irid_mod_emit(*parsed, fn, out, err);
+    return irid_mod_emit(ch->chain, fn, out, err);
 }
 
 int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **film_code,
@@ -92,10 +91,8 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
             const irid_scene_film_mod *fm = &so->film.thickness[e];
             char fn[64];
             snprintf(fn, sizeof fn, "irid_gen_d_%d_%d", o, e);
-            irid_mod_chain *c = NULL;
-            if (emit(sc, &fm->chain, fn, &fns, &c, err) != 0)
+            if (emit(&fm->chain, fn, &fns, err) != 0)
                 goto done;
-            irid_mod_free(c);
             for (int k = 0; k < fm->nmedia; k++)
                 irid_sb_printf(&dsw, "    case %d:\n", layer0 + fm->media[k] - 1);
             irid_sb_printf(&dsw, "        return %s(d, x3, u, v);\n", fn);
@@ -109,10 +106,8 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
             const irid_scene_film_mod *fm = &so->film.index[e];
             char fn[64];
             snprintf(fn, sizeof fn, "irid_gen_n_%d_%d", o, e);
-            irid_mod_chain *c = NULL;
-            if (emit(sc, &fm->chain, fn, &fns, &c, err) != 0)
+            if (emit(&fm->chain, fn, &fns, err) != 0)
                 goto done;
-            irid_mod_free(c);
             for (int k = 0; k < fm->nmedia; k++) {
                 int mat = st->media[fm->media[k]].material;
                 if (mat >= 64 || (chain_of_mat[mat] >= 0 && chain_of_mat[mat] != e)) {
@@ -133,11 +128,11 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
         /* shape: the marched objects */
         irid_render_object *ro = &job->objects[o];
         const irid_scene_hypertexture *ht = &so->hypertexture;
-        if (ht->enabled && ht->shape.json) {
+        if (ht->enabled && ht->shape.chain) {
             char fn[64];
             snprintf(fn, sizeof fn, "irid_gen_shape_%d", o);
-            irid_mod_chain *c = NULL;
-            if (emit(sc, &ht->shape, fn, &fns, &c, err) != 0)
+            const irid_mod_chain *c = ht->shape.chain;
+            if (emit(&ht->shape, fn, &fns, err) != 0)
                 goto done;
             irid_sb_printf(&ssw, "    case %d:\n        return %s(D, x3, u, v);\n", o, fn);
             any_shape = 1;
@@ -162,7 +157,6 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
                              lu >= 0 && lv >= 0 && isfinite(L) && su > 0 && sv > 0)
                                 ? 2.0 * L
                                 : 0.0;
-            irid_mod_free(c);
         } else if (ht->enabled) {
             ro->march = 1; /* a hypertexture without a shape chain: H = D */
             ro->softness = ht->softness;

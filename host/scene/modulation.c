@@ -24,7 +24,9 @@
 #include "scene/modulation.h"
 
 #include <float.h>
+#include <jansson.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -86,16 +88,39 @@ static const double g23_band[4] = {0.6, 0.8, 0.05, 10.0};
 
 typedef struct parse_ctx {
     irid_mod_chain *c;
-    const char *file;
+    const irid_json_doc *doc; /* the chain's document (for positions, when it has a text) */
     irid_err *err;
 } parse_ctx;
+
+/* "file:L:C: message" at path (the message names the path itself), through
+ * the JSON layer; "file: message" when the text is not known. */
+static int mfail(parse_ctx *p, const char *path, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int mfail(parse_ctx *p, const char *path, const char *fmt, ...)
+{
+    char msg[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return irid_json_fail_where(p->doc, p->err, path, IRID_JSON_AT_VALUE, "%s", msg);
+}
+
+/* An unknown key of the object at path: at the key, with a suggestion. */
+static int unknown_key(parse_ctx *p, const char *path, const char *key,
+                       const char *const *known, const char *expect)
+{
+    char text[1024], kp[PATH_CAP];
+    irid_json_unknown_key_text(text, sizeof text, key, known, expect);
+    irid_json_path_key(kp, sizeof kp, path, key);
+    return irid_json_fail_where(p->doc, p->err, kp, IRID_JSON_AT_KEY, "%s: %s", path, text);
+}
 
 static int new_node(parse_ctx *p, mod_kind kind, const char *path)
 {
     irid_mod_chain *c = p->c;
     if (c->nnodes >= IRID_MOD_MAX_NODES)
-        return irid_fail(p->err, "%s: %s: the chain has more than %d expression nodes", p->file,
-                         path, IRID_MOD_MAX_NODES);
+        return mfail(p, path, "%s: the chain has more than %d expression nodes", path, IRID_MOD_MAX_NODES);
     mod_node *n = &c->nodes[c->nnodes];
     memset(n, 0, sizeof *n);
     n->kind = kind;
@@ -108,8 +133,7 @@ static int set_args(parse_ctx *p, int i, const int *a, int na, const char *path)
 {
     irid_mod_chain *c = p->c;
     if (c->nargs + na > IRID_MOD_MAX_NODES)
-        return irid_fail(p->err, "%s: %s: the chain has too many expression arguments", p->file,
-                         path);
+        return mfail(p, path, "%s: the chain has too many expression arguments", path);
     mod_node *n = &c->nodes[i];
     n->arg = c->nargs;
     n->nargs = na;
@@ -126,10 +150,10 @@ static int get_number(parse_ctx *p, const json_t *v, const char *path, const cha
                       double *out)
 {
     if (!json_is_number(v))
-        return irid_fail(p->err, "%s: %s: %s must be a number", p->file, path, what);
+        return mfail(p, path, "%s: %s must be a number", path, what);
     double d = json_number_value(v);
     if (!isfinite(d) || fabs(d) > FLT_MAX)
-        return irid_fail(p->err, "%s: %s: %s = %g does not fit in a float", p->file, path, what,
+        return mfail(p, path, "%s: %s = %g does not fit in a float", path, what,
                          d);
     *out = d;
     return 0;
@@ -141,8 +165,7 @@ static int get_number3(parse_ctx *p, const json_t *v, const char *path, const ch
 {
     if (allow3 && json_is_array(v)) {
         if (json_array_size(v) != 3)
-            return irid_fail(p->err, "%s: %s: \"%s\" must be a number or [x, y, z]", p->file,
-                             path, what);
+            return mfail(p, path, "%s: \"%s\" must be a number or [x, y, z]", path, what);
         for (int i = 0; i < 3; i++) {
             char w[64];
             snprintf(w, sizeof w, "%s[%d]", what, i);
@@ -164,18 +187,8 @@ static int get_number3(parse_ctx *p, const json_t *v, const char *path, const ch
 static int check_keys(parse_ctx *p, const json_t *o, const char *path,
                       const char *const *known, const char *expect)
 {
-    const char *key;
-    json_t *v;
-    json_object_foreach((json_t *)o, key, v)
-    {
-        int ok = 0;
-        for (int i = 0; known[i]; i++)
-            ok |= strcmp(key, known[i]) == 0;
-        if (!ok)
-            return irid_fail(p->err, "%s: %s: unknown key \"%s\" (expected %s)", p->file, path,
-                             key, expect);
-    }
-    return 0;
+    const char *key = irid_json_unknown_key(o, known);
+    return key ? unknown_key(p, path, key, known, expect) : 0;
 }
 
 static int parse_expr(parse_ctx *p, const json_t *e, const char *path, int depth);
@@ -185,16 +198,14 @@ static int parse_noise(parse_ctx *p, const json_t *o, const char *path, int dept
 {
     static const char *const known[] = {"of", "frequency", "amplitude", "offset", NULL};
     if (!json_is_object(o))
-        return irid_fail(p->err, "%s: %s must be an object {\"of\": \"x\", \"frequency\": F, "
-                                 "\"amplitude\": A, \"offset\": O}",
-                         p->file, path);
+        return mfail(p, path, "%s must be an object {\"of\": \"x\", \"frequency\": F, "
+                                 "\"amplitude\": A, \"offset\": O}", path);
     if (check_keys(p, o, path, known, "of, frequency, amplitude, offset") != 0)
         return -1;
     const json_t *of = json_object_get(o, "of");
     if (!of)
-        return irid_fail(p->err, "%s: %s: missing key \"of\" (\"x\" for the position, \"u\", "
-                                 "\"v\" or an expression)",
-                         p->file, path);
+        return mfail(p, path, "%s: missing key \"of\" (\"x\" for the position, \"u\", "
+                                 "\"v\" or an expression)", path);
     int is_x = json_is_string(of) && strcmp(json_string_value(of), "x") == 0;
     double freq[3] = {1, 1, 1}, off[3] = {0, 0, 0}, amp = 1;
     const json_t *jf = json_object_get(o, "frequency"), *jo = json_object_get(o, "offset");
@@ -253,13 +264,12 @@ static int parse_ridge(parse_ctx *p, const json_t *r, const char *path, int dept
         for (int k = 0; k < 3; k++) {
             part[k] = json_object_get(r, names[k]);
             if (!part[k])
-                return irid_fail(p->err, "%s: %s: missing key \"%s\"", p->file, path, names[k]);
+                return mfail(p, path, "%s: missing key \"%s\"", path, names[k]);
             snprintf(sub[k], sizeof sub[k], "%s.%s", path, names[k]);
         }
     } else {
-        return irid_fail(p->err, "%s: %s must be [t, height, width] or {\"t\": ..., \"height\": "
-                                 "..., \"width\": ...}",
-                         p->file, path);
+        return mfail(p, path, "%s must be [t, height, width] or {\"t\": ..., \"height\": "
+                                 "..., \"width\": ...}", path);
     }
     int a[3];
     for (int k = 0; k < 3; k++)
@@ -283,8 +293,7 @@ static int parse_band(parse_ctx *p, const json_t *b, const char *path, int depth
     if (json_is_object(b) && !json_object_get(b, "of") &&
         (json_object_get(b, "from") || json_object_get(b, "to") || json_object_get(b, "ramp") ||
          json_object_get(b, "height")))
-        return irid_fail(p->err, "%s: %s: missing key \"of\" (the band's argument, e.g. \"u\")",
-                         p->file, path);
+        return mfail(p, path, "%s: missing key \"of\" (the band's argument, e.g. \"u\")", path);
     if (json_is_object(b) && json_object_get(b, "of")) {
         if (check_keys(p, b, path, known, "of, from, to, ramp, height") != 0)
             return -1;
@@ -298,11 +307,9 @@ static int parse_band(parse_ctx *p, const json_t *b, const char *path, int depth
                 return -1;
         }
         if (!(k[0] < k[1]))
-            return irid_fail(p->err, "%s: %s: \"from\" (%g) must be below \"to\" (%g)", p->file,
-                             path, k[0], k[1]);
+            return mfail(p, path, "%s: \"from\" (%g) must be below \"to\" (%g)", path, k[0], k[1]);
         if (!(k[2] > 0 && k[2] <= 0.5 * (k[1] - k[0])))
-            return irid_fail(p->err, "%s: %s: \"ramp\" = %g must be in (0, (to - from)/2 = %g]",
-                             p->file, path, k[2], 0.5 * (k[1] - k[0]));
+            return mfail(p, path, "%s: \"ramp\" = %g must be in (0, (to - from)/2 = %g]", path, k[2], 0.5 * (k[1] - k[0]));
     }
     int a = parse_expr(p, of, sub, depth + 1);
     if (a < 0)
@@ -319,10 +326,9 @@ static int parse_list(parse_ctx *p, mod_kind kind, const json_t *l, const char *
 {
     size_t n = json_is_array(l) ? json_array_size(l) : 0;
     if (n < 1)
-        return irid_fail(p->err, "%s: %s must be a non-empty array of expressions", p->file,
-                         path);
+        return mfail(p, path, "%s must be a non-empty array of expressions", path);
     if (n > MAX_ARITY)
-        return irid_fail(p->err, "%s: %s has %zu terms (at most %d)", p->file, path, n,
+        return mfail(p, path, "%s has %zu terms (at most %d)", path, n,
                          MAX_ARITY);
     int a[MAX_ARITY];
     for (size_t j = 0; j < n; j++) {
@@ -340,7 +346,7 @@ static int parse_list(parse_ctx *p, mod_kind kind, const json_t *l, const char *
 static int parse_expr(parse_ctx *p, const json_t *e, const char *path, int depth)
 {
     if (depth > IRID_MOD_MAX_DEPTH)
-        return irid_fail(p->err, "%s: %s: expressions nested deeper than %d", p->file, path,
+        return mfail(p, path, "%s: expressions nested deeper than %d", path,
                          IRID_MOD_MAX_DEPTH);
     if (json_is_number(e)) {
         double d;
@@ -361,20 +367,16 @@ static int parse_expr(parse_ctx *p, const json_t *e, const char *path, int depth
             return i;
         }
         if (strcmp(s, "x") == 0)
-            return irid_fail(p->err, "%s: %s: \"x\" is the 3-D position and not a number; use it "
-                                     "through {\"noise\": {\"of\": \"x\", ...}}",
-                             p->file, path);
-        return irid_fail(p->err, "%s: %s: unknown variable \"%s\" (expected \"u\" or \"v\")",
-                         p->file, path, s);
+            return mfail(p, path, "%s: \"x\" is the 3-D position and not a number; use it "
+                                     "through {\"noise\": {\"of\": \"x\", ...}}", path);
+        return mfail(p, path, "%s: unknown variable \"%s\" (expected \"u\" or \"v\")", path, s);
     }
     if (!json_is_object(e))
-        return irid_fail(p->err, "%s: %s: expected a number, \"u\", \"v\" or an object such as "
-                                 "{\"noise\": ...}",
-                         p->file, path);
+        return mfail(p, path, "%s: expected a number, \"u\", \"v\" or an object such as "
+                                 "{\"noise\": ...}", path);
     if (json_object_size(e) != 1)
-        return irid_fail(p->err, "%s: %s: an expression object has exactly one key (noise, f0, "
-                                 "ridge, band, sum, product, neg); this one has %zu",
-                         p->file, path, json_object_size(e));
+        return mfail(p, path, "%s: an expression object has exactly one key (noise, f0, "
+                                 "ridge, band, sum, product, neg); this one has %zu", path, json_object_size(e));
     const char *key = json_object_iter_key(json_object_iter((json_t *)e));
     const json_t *v = json_object_iter_value(json_object_iter((json_t *)e));
     char sub[PATH_CAP];
@@ -401,16 +403,14 @@ static int parse_expr(parse_ctx *p, const json_t *e, const char *path, int depth
             p->c->nodes[i].uses |= IRID_MOD_USES_NOISE;
         return i;
     }
-    return irid_fail(p->err, "%s: %s: unknown key \"%s\" (expected noise, f0, ridge, band, sum, "
-                             "product, neg)",
-                     p->file, path, key);
+    return mfail(p, path, "%s: unknown key \"%s\" (expected noise, f0, ridge, band, sum, "
+                             "product, neg)", path, key);
 }
 
 static int parse_clamp(parse_ctx *p, const json_t *b, const char *path, mod_step *s)
 {
     if (!json_is_array(b) || json_array_size(b) != 2)
-        return irid_fail(p->err, "%s: %s must be [lo, hi] (null for an open side)", p->file,
-                         path);
+        return mfail(p, path, "%s must be [lo, hi] (null for an open side)", path);
     double lh[2] = {-INFINITY, INFINITY};
     for (int k = 0; k < 2; k++) {
         const json_t *v = json_array_get(b, (size_t)k);
@@ -422,9 +422,9 @@ static int parse_clamp(parse_ctx *p, const json_t *b, const char *path, mod_step
             return -1;
     }
     if (isinf(lh[0]) && isinf(lh[1]))
-        return irid_fail(p->err, "%s: %s: a clamp needs at least one bound", p->file, path);
+        return mfail(p, path, "%s: a clamp needs at least one bound", path);
     if (lh[0] > lh[1])
-        return irid_fail(p->err, "%s: %s: lo = %g is above hi = %g", p->file, path, lh[0],
+        return mfail(p, path, "%s: lo = %g is above hi = %g", path, lh[0],
                          lh[1]);
     s->kind = SK_CLAMP;
     s->expr = -1;
@@ -438,9 +438,8 @@ static int parse_step(parse_ctx *p, const json_t *o, const char *path, mod_step 
     static const char *const expect = "add, sub, scale, set, clamp, add_noise; plus an optional "
                                       "comment";
     if (!json_is_object(o))
-        return irid_fail(p->err, "%s: %s: a step must be an object such as {\"add\": ...} or "
-                                 "{\"clamp\": [0, null]}",
-                         p->file, path);
+        return mfail(p, path, "%s: a step must be an object such as {\"add\": ...} or "
+                                 "{\"clamp\": [0, null]}", path);
     const char *op = NULL, *key;
     const json_t *arg = NULL;
     json_t *v;
@@ -448,25 +447,20 @@ static int parse_step(parse_ctx *p, const json_t *o, const char *path, mod_step 
     {
         if (strcmp(key, "comment") == 0) {
             if (!json_is_string(v))
-                return irid_fail(p->err, "%s: %s.comment must be a string", p->file, path);
+                return mfail(p, path, "%s.comment must be a string", path);
             continue;
         }
         static const char *const ops[] = {"add", "sub", "scale", "set", "clamp", "add_noise",
-                                          NULL};
-        int known = 0;
-        for (int i = 0; ops[i]; i++)
-            known |= strcmp(key, ops[i]) == 0;
-        if (!known)
-            return irid_fail(p->err, "%s: %s: unknown key \"%s\" (expected %s)", p->file, path,
-                             key, expect);
+                                          "comment", NULL};
+        if (!irid_json_in_list(key, ops))
+            return unknown_key(p, path, key, ops, expect);
         if (op)
-            return irid_fail(p->err, "%s: %s: a step has one operation; found \"%s\" and \"%s\"",
-                             p->file, path, op, key);
+            return mfail(p, path, "%s: a step has one operation; found \"%s\" and \"%s\"", path, op, key);
         op = key;
         arg = v;
     }
     if (!op)
-        return irid_fail(p->err, "%s: %s: the step has no operation (expected %s)", p->file, path,
+        return mfail(p, path, "%s: the step has no operation (expected %s)", path,
                          expect);
     char sub[PATH_CAP];
     snprintf(sub, sizeof sub, "%s.%s", path, op);
@@ -485,33 +479,36 @@ static int parse_step(parse_ctx *p, const json_t *o, const char *path, mod_step 
     return 0;
 }
 
-int irid_mod_parse(const json_t *chain, const char *file, const char *json_path,
-                   irid_mod_chain **out, irid_err *err)
+int irid_mod_parse_in(const struct json_t *chain, const irid_json_doc *doc, const char *json_path,
+                      irid_mod_chain **out, irid_err *err)
 {
     *out = NULL;
-    if (!file || !file[0])
-        file = "(modulation chain)";
+    irid_json_doc nameless = {"(modulation chain)", NULL, 0};
+    if (!doc || !doc->name || !doc->name[0])
+        doc = &nameless;
     if (!json_path || !json_path[0])
         json_path = "chain";
+    parse_ctx p = {NULL, doc, err};
     if (!json_is_array(chain))
-        return irid_fail(err, "%s: %s: a modulation chain must be an array of steps, e.g. "
-                              "[{\"add_noise\": {\"of\": \"x\", \"frequency\": 0.02, "
-                              "\"amplitude\": 100}}, {\"clamp\": [0, null]}]",
-                         file, json_path);
+        return mfail(&p, json_path,
+                     "%s: a modulation chain must be an array of steps, e.g. "
+                     "[{\"add_noise\": {\"of\": \"x\", \"frequency\": 0.02, "
+                     "\"amplitude\": 100}}, {\"clamp\": [0, null]}]",
+                     json_path);
     size_t n = json_array_size(chain);
     if (n > IRID_MOD_MAX_STEPS)
-        return irid_fail(err, "%s: %s: %zu steps (at most %d)", file, json_path, n,
-                         IRID_MOD_MAX_STEPS);
+        return mfail(&p, json_path, "%s: %zu steps (at most %d)", json_path, n,
+                     IRID_MOD_MAX_STEPS);
     irid_mod_chain *c = calloc(1, sizeof *c);
     if (!c)
-        return irid_fail(err, "out of memory");
-    snprintf(c->where, sizeof c->where, "%s: %s", file, json_path);
+        return irid_fail_code(err, IRID_E_NOMEM, "out of memory");
+    snprintf(c->where, sizeof c->where, "%s: %s", doc->name, json_path);
     snprintf(c->path, sizeof c->path, "%s", json_path);
-    parse_ctx p = {c, file, err};
+    p.c = c;
     int dep_in = 1;
     for (size_t i = 0; i < n; i++) {
         char path[PATH_CAP];
-        snprintf(path, sizeof path, "%s[%zu]", json_path, i);
+        irid_json_path_index(path, sizeof path, json_path, i);
         mod_step *s = &c->steps[c->nsteps];
         if (parse_step(&p, json_array_get(chain, i), path, s) != 0) {
             free(c);
@@ -527,6 +524,13 @@ int irid_mod_parse(const json_t *chain, const char *file, const char *json_path,
         c->uses |= IRID_MOD_USES_IN;
     *out = c;
     return 0;
+}
+
+int irid_mod_parse(const struct json_t *chain, const char *file, const char *json_path,
+                   irid_mod_chain **out, irid_err *err)
+{
+    irid_json_doc doc = {file, NULL, 0};
+    return irid_mod_parse_in(chain, &doc, json_path, out, err);
 }
 
 void irid_mod_free(irid_mod_chain *c) { free(c); }

@@ -13,9 +13,8 @@
 #ifndef IRID_MODULATION_H
 #define IRID_MODULATION_H
 
-#include <jansson.h>
-
 #include "base/irid_error.h"
+#include "base/json.h"
 #include "base/strbuf.h"
 
 typedef struct irid_mod_chain irid_mod_chain;
@@ -38,12 +37,21 @@ typedef struct irid_mod_chain irid_mod_chain;
 #define IRID_MOD_MAX_NODES 512
 #define IRID_MOD_MAX_DEPTH 24
 
-/* Parse `chain` (a JSON array).  `file` and `json_path` (the chain's place
- * in its file, e.g. "objects[1].film.thickness") name it in errors, which
- * also give the offending element's path (objects[1].film.thickness[0].add)
- * and key.  On success *out is a new chain (free with irid_mod_free). */
-int irid_mod_parse(const json_t *chain, const char *file, const char *json_path,
+/* Parse `chain` (a JSON array of jansson's).  `file` and `json_path` (the
+ * chain's place in its file, e.g. "objects[1].film.thickness") name it in
+ * errors, which also give the offending element's path
+ * (objects[1].film.thickness[0].add) and key:
+ *     scene.json: objects[1].film.thickness[0].add: ...
+ * On success *out is a new chain (free with irid_mod_free). */
+int irid_mod_parse(const struct json_t *chain, const char *file, const char *json_path,
                    irid_mod_chain **out, irid_err *err);
+
+/* The same for a chain read in a document with its text (a scene): errors
+ * then give the line and column of the offending value, through the JSON
+ * layer (base/json.h):
+ *     scene.json:31:39: objects[1].film.thickness[0].add: ... */
+int irid_mod_parse_in(const struct json_t *chain, const irid_json_doc *doc, const char *json_path,
+                      irid_mod_chain **out, irid_err *err);
 
 /* The chain applied to `in` at position x (3 values) and patch parameters
  * (u, v), in double: the reference for the emitted device code.  A NULL

@@ -3,14 +3,19 @@
  *
  * The schema is scenes/README.md.  Every value is read through one of the
  * getters below, which check its type and range and, on failure, report the
- * value's line and column (host/json_locate.h) and its path.  Every object
- * is first checked for unknown keys, so a misspelt key is an error with a
- * suggestion, never a silent default. */
+ * value's line and column and its path through the JSON layer
+ * (base/json.h).  Every object is first checked for unknown keys, so a
+ * misspelt key is an error with a suggestion, never a silent default.  The
+ * parts other parsers read -- inline stacks, inline patch sets, modulation
+ * chains -- are read in the scene's document at their paths, so their
+ * messages point into the scene file too; all of it happens at load time,
+ * and the parsed scene keeps no JSON. */
 #define _POSIX_C_SOURCE 200809L
 #include "scene/scene.h"
 
 #include <ctype.h>
 #include <errno.h>
+#include <jansson.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -26,9 +31,7 @@
 
 /* What the parser works on; all of it borrowed. */
 typedef struct ctx {
-    const char *name; /* the file, for messages */
-    const char *text;
-    size_t len;
+    irid_json_doc doc; /* the scene file: name and text */
     const char *dir;
     irid_err *err;
 } ctx;
@@ -42,8 +45,7 @@ static int fail(const ctx *c, const char *path, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    return irid_json_fail_at(c->err, c->name, c->text, c->len, path, IRID_JSON_AT_VALUE, "%s",
-                             msg);
+    return irid_json_fail_at(&c->doc, c->err, path, IRID_JSON_AT_VALUE, "%s", msg);
 }
 
 static int fail_key(const ctx *c, const char *path, const char *fmt, ...)
@@ -55,7 +57,7 @@ static int fail_key(const ctx *c, const char *path, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    return irid_json_fail_at(c->err, c->name, c->text, c->len, path, IRID_JSON_AT_KEY, "%s", msg);
+    return irid_json_fail_at(&c->doc, c->err, path, IRID_JSON_AT_KEY, "%s", msg);
 }
 
 /* Paths are at most PATH_CAP; a cut path is only a worse message. */
@@ -69,129 +71,19 @@ static void sub_index(char *out, const char *base, size_t i)
     (void)irid_json_path_index(out, PATH_CAP, base, i);
 }
 
-/* "a string \"40\"", "2.5", "an object" ... for "expected X, got Y". */
-static const char *describe(const json_t *v, char *buf, size_t cap)
-{
-    switch (json_typeof(v)) {
-    case JSON_OBJECT: return "an object";
-    case JSON_ARRAY: return "an array";
-    case JSON_STRING: {
-        /* At most 40 bytes, cut at a character boundary. */
-        const char *t = json_string_value(v);
-        int n = (int)strlen(t);
-        if (n > 40) {
-            n = 40;
-            while (n > 0 && ((unsigned char)t[n] & 0xC0) == 0x80)
-                n--;
-        }
-        snprintf(buf, cap, "a string \"%.*s%s\"", n, t, t[n] ? "..." : "");
-        return buf;
-    }
-    case JSON_INTEGER: snprintf(buf, cap, "%lld", (long long)json_integer_value(v)); return buf;
-    case JSON_REAL: snprintf(buf, cap, "%.17g", json_real_value(v)); return buf;
-    case JSON_TRUE: return "true";
-    case JSON_FALSE: return "false";
-    case JSON_NULL: return "null";
-    }
-    return "?";
-}
-
 static int expected(const ctx *c, const char *path, const char *what, const json_t *v)
 {
     char buf[96];
-    return fail(c, path, "expected %s, got %s", what, describe(v, buf, sizeof buf));
+    return fail(c, path, "expected %s, got %s", what, irid_json_describe(v, buf, sizeof buf));
 }
 
 /* ---------------------------------------------------------------- keys */
 
-static size_t edit_distance(const char *a, const char *b)
-{
-    size_t la = strlen(a), lb = strlen(b);
-    if (la > 63 || lb > 63)
-        return 64;
-    size_t row[64];
-    for (size_t j = 0; j <= lb; j++)
-        row[j] = j;
-    for (size_t i = 1; i <= la; i++) {
-        size_t diag = row[0];
-        row[0] = i;
-        for (size_t j = 1; j <= lb; j++) {
-            size_t up = row[j];
-            int differ = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
-            size_t best = diag + (size_t)differ;
-            if (up + 1 < best)
-                best = up + 1;
-            if (row[j - 1] + 1 < best)
-                best = row[j - 1] + 1;
-            row[j] = best;
-            diag = up;
-        }
-    }
-    return row[lb];
-}
-
-/* The closest of names to key when it is close enough to be a typo: within
- * a third of its length in edits, or a prefix ("fov" for "fov_deg"). */
-static const char *suggest(const char *key, const char *const *names)
-{
-    const char *best = NULL;
-    size_t bestd = (size_t)-1;
-    size_t kl = strlen(key);
-    for (int i = 0; names[i]; i++) {
-        size_t d = edit_distance(key, names[i]);
-        size_t nl = strlen(names[i]);
-        int prefix = kl >= 2 && (strncmp(key, names[i], kl < nl ? kl : nl) == 0);
-        if ((d <= (kl + 2) / 3 || prefix) && d < bestd) {
-            best = names[i];
-            bestd = d;
-        }
-    }
-    return best;
-}
-
-static void join_names(const char *const *names, char *out, size_t cap)
-{
-    size_t w = 0;
-    out[0] = '\0';
-    for (int i = 0; names[i] && w < cap; i++)
-        if (strcmp(names[i], "comment") != 0)
-            w += (size_t)snprintf(out + w, cap - w, "%s%s", w ? ", " : "", names[i]);
-}
-
-static int in_list(const char *key, const char *const *names)
-{
-    for (int i = 0; names && names[i]; i++)
-        if (strcmp(key, names[i]) == 0)
-            return 1;
-    return 0;
-}
-
-/* Every key of obj must be in `allowed`.  A key of `others` (keys of the
- * same kind of object that do not apply to this variant, e.g. "radius" on a
- * point light) gets "does not apply to <what>"; any other key gets "unknown
- * key" with a suggestion. */
+/* Every key of obj must be in `allowed` (base/json.h has the messages). */
 static int check_keys(const ctx *c, json_t *obj, const char *path, const char *const *allowed,
                       const char *const *others, const char *what)
 {
-    const char *key;
-    json_t *v;
-    json_object_foreach(obj, key, v)
-    {
-        (void)v;
-        if (in_list(key, allowed))
-            continue;
-        char kp[PATH_CAP], list[512];
-        sub_key(kp, path, key);
-        join_names(allowed, list, sizeof list);
-        if (in_list(key, others))
-            return fail_key(c, kp, "\"%s\" does not apply to %s (it takes %s)", key, what, list);
-        const char *s = suggest(key, allowed);
-        if (s)
-            return fail_key(c, kp, "unknown key \"%s\" (did you mean \"%s\"? expected %s)", key, s,
-                            list);
-        return fail_key(c, kp, "unknown key \"%s\" (expected %s)", key, list);
-    }
-    return 0;
+    return irid_json_check_keys(&c->doc, c->err, obj, path, allowed, others, what);
 }
 
 static int need_object(const ctx *c, json_t *v, const char *path, const char *what)
@@ -245,7 +137,9 @@ static int check_number(const ctx *c, json_t *v, const char *path, range r, doub
     if (!in_range(x, r)) {
         char t[96];
         range_text(r, t, sizeof t);
-        return fail(c, path, "%.17g is out of range: must be %s", x, t);
+        fail(c, path, "%.17g is out of range: must be %s", x, t);
+        c->err->code = IRID_E_RANGE;
+        return -1;
     }
     *out = x;
     return 0;
@@ -276,8 +170,11 @@ static int check_int(const ctx *c, json_t *v, const char *path, long long lo, lo
     } else {
         return expected(c, path, "an integer", v);
     }
-    if (x < lo || x > hi)
-        return fail(c, path, "%lld is out of range: must be in %lld..%lld", x, lo, hi);
+    if (x < lo || x > hi) {
+        fail(c, path, "%lld is out of range: must be in %lld..%lld", x, lo, hi);
+        c->err->code = IRID_E_RANGE;
+        return -1;
+    }
     *out = x;
     return 0;
 }
@@ -363,17 +260,17 @@ static int get_enum(const ctx *c, json_t *obj, const char *path, const char *key
         return 0;
     char p[PATH_CAP], list[256];
     sub_key(p, path, key);
-    join_names(names, list, sizeof list);
+    irid_json_join_names(names, list, sizeof list);
     if (!json_is_string(v)) {
         char buf[96];
-        return fail(c, p, "expected a string (%s), got %s", list, describe(v, buf, sizeof buf));
+        return fail(c, p, "expected a string (%s), got %s", list, irid_json_describe(v, buf, sizeof buf));
     }
     for (int i = 0; names[i]; i++)
         if (strcmp(json_string_value(v), names[i]) == 0) {
             *out = i;
             return 1;
         }
-    const char *s = suggest(json_string_value(v), names);
+    const char *s = irid_json_suggest(json_string_value(v), names);
     if (s)
         return fail(c, p, "unknown %s \"%s\" (did you mean \"%s\"? expected %s)", what,
                     json_string_value(v), s, list);
@@ -388,17 +285,6 @@ static void resolve(const char *dir, const char *p, char *out, size_t cap)
         snprintf(out, cap, "%s", p);
     else
         snprintf(out, cap, "%s/%s", dir, p);
-}
-
-static int ends_with_ci(const char *s, const char *suffix)
-{
-    size_t a = strlen(s), b = strlen(suffix);
-    if (a < b)
-        return 0;
-    for (size_t i = 0; i < b; i++)
-        if (tolower((unsigned char)s[a - b + i]) != suffix[i])
-            return 0;
-    return 1;
 }
 
 /* A regular file we can open for reading; why not in *why. */
@@ -422,69 +308,10 @@ static int readable(const char *file, const char **why)
     return 1;
 }
 
-/* --------------------------------------- messages of the stack and patch
- * parsers, moved into the scene file */
-
-static int path_char(char ch)
-{
-    return isalnum((unsigned char)ch) || ch == '_' || ch == '.' || ch == '[' || ch == ']';
-}
-
-/* A parser that was given `what` as the document's name wrote err->msg as
- * "what: PATH...: message" or "what:L:C: PATH: message".  Rewrite it to point
- * into `text` (named `name`), where that document's root is at `base`:
- *   - the position of base + PATH when PATH is found there, else of base;
- *   - skip_own_pos: the parser's own L:C refer to a text it was given (a
- *     dump of an inline value), not to `text`, so drop them.
- * With keep_own_pos (a stack file with a syntax error: its own L:C are the
- * truth) the message is left alone.  Returns -1. */
-static int relocate(irid_err *err, const char *what, const char *name, const char *text,
-                    size_t len, const char *base, int skip_own_pos)
-{
-    size_t wl = strlen(what);
-    if (strncmp(err->msg, what, wl) != 0 || (err->msg[wl] != ':'))
-        return -1;
-    const char *rest = err->msg + wl + 1;
-    if (isdigit((unsigned char)rest[0])) {
-        if (!skip_own_pos)
-            return -1;
-        while (isdigit((unsigned char)*rest) || *rest == ':')
-            rest++;
-    }
-    while (*rest == ' ')
-        rest++;
-    size_t tl = 0;
-    while (path_char(rest[tl]))
-        tl++;
-    while (tl > 0 && rest[tl - 1] == '.')
-        tl--;
-    char tok[PATH_CAP], full[PATH_CAP];
-    snprintf(tok, sizeof tok, "%.*s", (int)tl, rest);
-    snprintf(full, sizeof full, "%s%s%s", base, (*base && tok[0] != '[') ? "." : "", tok);
-    irid_json_pos pos;
-    char out[IRID_ERR_CAP];
-    if (tl > 0 && irid_json_locate(text, len, full, IRID_JSON_AT_VALUE, &pos) == 1) {
-        /* "file:L:C: base.PATH rest-of-message" */
-        snprintf(out, sizeof out, "%s:%d:%d: %s%s", name, pos.line, pos.column, full, rest + tl);
-    } else if (irid_json_locate(text, len, base, IRID_JSON_AT_VALUE, &pos) >= 0) {
-        if (*base)
-            snprintf(out, sizeof out, "%s:%d:%d: %s: %s", name, pos.line, pos.column, base, rest);
-        else
-            snprintf(out, sizeof out, "%s:%d:%d: %s", name, pos.line, pos.column, rest);
-    } else {
-        snprintf(out, sizeof out, "%s: %s: %s", name, base, rest);
-    }
-    memcpy(err->msg, out, sizeof err->msg);
-    return -1;
-}
-
 /* "file:L:C: path: " in front of err->msg.  Returns -1. */
 static int context_at(const ctx *c, const char *path)
 {
-    char old[IRID_ERR_CAP];
-    memcpy(old, c->err->msg, sizeof old);
-    return irid_json_fail_at(c->err, c->name, c->text, c->len, path, IRID_JSON_AT_VALUE, "%s",
-                             old);
+    return irid_json_context_at(&c->doc, c->err, path);
 }
 
 /* ------------------------------------------------------------- spectra */
@@ -641,7 +468,7 @@ static int parse_lights(const ctx *c, json_t *v, irid_scene *s)
         return 0;
     s->lights = calloc(n, sizeof *s->lights);
     if (!s->lights)
-        return irid_fail(c->err, "%s: out of memory", c->name);
+        return irid_fail_code(c->err, IRID_E_NOMEM, "%s: out of memory", c->doc.name);
     for (size_t i = 0; i < n; i++) {
         irid_scene_light *l = &s->lights[i];
         memset(l, 0, sizeof *l);
@@ -695,7 +522,7 @@ static int parse_environment(const ctx *c, json_t *v, irid_scene_environment *e)
             return expected(c, "environment.map", "a lat-long EXR file name", map);
         const char *why;
         resolve(c->dir, json_string_value(map), e->map, sizeof e->map);
-        if (!ends_with_ci(e->map, ".exr"))
+        if (!irid_path_has_suffix(e->map, ".exr"))
             return fail(c, "environment.map", "\"%s\": an environment map is an OpenEXR file "
                                               "(.exr)",
                         json_string_value(map));
@@ -864,44 +691,7 @@ void irid_scene_transform_dir(const double m[16], const double d[3], double out[
 
 /* ------------------------------------------------------------- material */
 
-/* Resolve every relative "table" file of an inline stack against the
- * scene's folder (stack.c resolves them against the stack file's folder,
- * and an inline stack has none). */
-static int resolve_tables(json_t *v, const char *dir, int depth)
-{
-    if (depth > 32)
-        return 0; /* the stack parser rejects deeper nesting itself */
-    if (json_is_array(v)) {
-        size_t i;
-        json_t *e;
-        json_array_foreach(v, i, e)
-        {
-            if (resolve_tables(e, dir, depth + 1) != 0)
-                return -1;
-        }
-        return 0;
-    }
-    if (!json_is_object(v))
-        return 0;
-    const char *key;
-    json_t *e;
-    json_object_foreach(v, key, e)
-    {
-        if (strcmp(key, "table") == 0 && json_is_string(e) && json_string_value(e)[0] != '/' &&
-            dir && dir[0]) {
-            char full[IRID_SCENE_PATH_CAP];
-            resolve(dir, json_string_value(e), full, sizeof full);
-            if (json_object_set_new(v, key, json_string_nocheck(full)) != 0)
-                return -1;
-        } else if (resolve_tables(e, dir, depth + 1) != 0) {
-            return -1;
-        }
-    }
-    return 0;
-}
-
 #define INLINE_STACK "inline stack"
-#define INLINE_PATCHES "inline patches"
 
 static int load_stack(const ctx *c, json_t *v, const char *path, irid_scene_material *mat)
 {
@@ -926,38 +716,19 @@ static int load_stack(const ctx *c, json_t *v, const char *path, irid_scene_mate
                         irid_stack_preset_json(sv) ? sv : "",
                         irid_stack_preset_json(sv) ? "\")" : "");
         snprintf(mat->stack_source, sizeof mat->stack_source, "%s", file);
-        if (irid_stack_load(file, st, c->err) != 0) {
-            /* Point into the stack file where the stack parser named a path,
-             * then say which object's stack it was. */
-            char *stext = NULL;
-            size_t slen = 0;
-            irid_err tmp;
-            if (irid_read_file(file, &stext, &slen, &tmp) == 0) {
-                relocate(c->err, file, file, stext, slen, "", 0);
-                free(stext);
-            }
+        /* The stack file's own positions, then which object's stack it was. */
+        if (irid_stack_load_located(file, st, c->err) != 0)
             return context_at(c, path);
-        }
         return 0;
     }
     if (!json_is_object(v))
         return expected(c, path,
                         "a stack: \"preset:NAME\", a stack file name or an inline stack object",
                         v);
-    json_t *copy = json_deep_copy(v);
-    char *text = NULL;
-    if (!copy || resolve_tables(copy, c->dir, 0) != 0 ||
-        !(text = json_dumps(copy, JSON_COMPACT | JSON_ENCODE_ANY))) {
-        json_decref(copy);
-        return irid_fail(c->err, "%s: out of memory", c->name);
-    }
-    json_decref(copy);
     snprintf(mat->stack_source, sizeof mat->stack_source, "inline");
-    int rc = irid_stack_parse(text, INLINE_STACK, st, c->err);
-    free(text);
-    if (rc != 0)
-        return relocate(c->err, INLINE_STACK, c->name, c->text, c->len, path, 1);
-    return 0;
+    /* Read in the scene's document; relative "table" files resolve against
+     * the scene's folder (an inline stack has no folder of its own). */
+    return irid_stack_from_json(v, &c->doc, path, c->dir, INLINE_STACK, st, c->err);
 }
 
 static int parse_base(const ctx *c, json_t *v, const char *path, irid_scene_material *mat)
@@ -1045,8 +816,41 @@ static int get_chain(const ctx *c, json_t *obj, const char *path, const char *ke
     if (json_is_null(v))
         return fail(c, out->path, "a modulation chain cannot be null (leave the key out for "
                                   "none; see docs/modulation.md)");
-    out->json = json_incref(v);
-    return 1;
+    return 1; /* parsed by parse_chains once the rest of the scene has */
+}
+
+/* Parse the chain v that get_chain found (at out->path). */
+static int parse_chain(const ctx *c, json_t *v, irid_scene_chain *out)
+{
+    if (!v || !out->path[0])
+        return 0;
+    return irid_mod_parse_in(v, &c->doc, out->path, &out->chain, c->err);
+}
+
+/* Every object's modulation chains, parsed in the scene's document: their
+ * errors come at load time with the scene file's positions, after every
+ * other error of the scene (as when the renderer parsed them), in the
+ * renderer's order: thickness, index, shape. */
+static int parse_chains(const ctx *c, json_t *root, irid_scene *s)
+{
+    json_t *objects = json_object_get(root, "objects");
+    for (int i = 0; i < s->nobjects; i++) {
+        irid_scene_object *o = &s->objects[i];
+        json_t *jo = json_array_get(objects, (size_t)i);
+        json_t *jf = json_object_get(jo, "film"), *jh = json_object_get(jo, "hypertexture");
+        json_t *jt = json_object_get(jf, "thickness"), *jn = json_object_get(jf, "index");
+        for (int k = 0; k < o->film.nthickness; k++)
+            if (parse_chain(c, json_object_get(json_array_get(jt, (size_t)k), "chain"),
+                            &o->film.thickness[k].chain) != 0)
+                return -1;
+        for (int k = 0; k < o->film.nindex; k++)
+            if (parse_chain(c, json_object_get(json_array_get(jn, (size_t)k), "chain"),
+                            &o->film.index[k].chain) != 0)
+                return -1;
+        if (parse_chain(c, json_object_get(jh, "shape"), &o->hypertexture.shape) != 0)
+            return -1;
+    }
+    return 0;
 }
 
 static int parse_hypertexture(const ctx *c, json_t *v, const char *path,
@@ -1091,7 +895,7 @@ static int parse_selector(const ctx *c, json_t *v, const char *path, const irid_
         return fail(c, path, "the stack has no films to modulate (a bare interface)");
     mod->media = malloc(sizeof(int) * (size_t)nfilms);
     if (!mod->media)
-        return irid_fail(c->err, "%s: out of memory", c->name);
+        return irid_fail_code(c->err, IRID_E_NOMEM, "%s: out of memory", c->doc.name);
     mod->nmedia = 0;
     if (!v || (json_is_string(v) && strcmp(json_string_value(v), "all") == 0)) {
         for (int j = 1; j <= nfilms; j++)
@@ -1161,7 +965,7 @@ static int parse_film_list(const ctx *c, json_t *v, const char *path, const irid
         return 0;
     *out = calloc(n, sizeof **out);
     if (!*out)
-        return irid_fail(c->err, "%s: out of memory", c->name);
+        return irid_fail_code(c->err, IRID_E_NOMEM, "%s: out of memory", c->doc.name);
     for (size_t i = 0; i < n; i++) {
         irid_scene_film_mod *mod = &(*out)[i];
         *nout = (int)i + 1;
@@ -1232,7 +1036,7 @@ static int parse_patches(const ctx *c, json_t *v, const char *path, irid_scene_o
             return 0;
         }
         resolve(c->dir, sv, o->patches_file, sizeof o->patches_file);
-        if (!ends_with_ci(sv, ".bpt") && !ends_with_ci(sv, ".json"))
+        if (!irid_path_has_suffix(sv, ".bpt") && !irid_path_has_suffix(sv, ".json"))
             return fail(c, path, "\"%s\": unknown patch file type (expected .bpt, .json or "
                                  "synth:NAME)",
                         sv);
@@ -1243,20 +1047,13 @@ static int parse_patches(const ctx *c, json_t *v, const char *path, irid_scene_o
     }
     if (!json_is_object(v))
         return expected(c, path, "a patch file name or an inline {\"patches\": [...]}", v);
-    /* Parse the inline set now, so that its errors come with the scene's
-     * positions; the renderer parses it again (irid_scene_object_patches). */
-    char *text = json_dumps(v, JSON_COMPACT);
-    if (!text)
-        return irid_fail(c->err, "%s: out of memory", c->name);
-    irid_patch_model m;
-    irid_patches_init(&m);
-    int rc = irid_patches_parse_json(text, INLINE_PATCHES, &m, c->err);
-    irid_patches_free(&m);
-    free(text);
-    if (rc != 0)
-        return relocate(c->err, INLINE_PATCHES, c->name, c->text, c->len, path, 1);
-    o->patches_inline = json_incref(v);
-    return 0;
+    /* The inline set is read now, in the scene's document (its errors come
+     * with the scene's positions), and kept as a model. */
+    o->patches_inline = malloc(sizeof *o->patches_inline);
+    if (!o->patches_inline)
+        return irid_fail_code(c->err, IRID_E_NOMEM, "%s: out of memory", c->doc.name);
+    irid_patches_init(o->patches_inline);
+    return irid_patches_from_json(v, &c->doc, path, o->patches_inline, c->err);
 }
 
 static int parse_object(const ctx *c, json_t *v, const char *path, irid_scene_object *o)
@@ -1331,7 +1128,7 @@ static int parse_objects(const ctx *c, json_t *v, irid_scene *s)
         return fail(c, "objects", "%zu objects: at most %d", n, IRID_SCENE_MAX_OBJECTS);
     s->objects = calloc(n, sizeof *s->objects);
     if (!s->objects)
-        return irid_fail(c->err, "%s: out of memory", c->name);
+        return irid_fail_code(c->err, IRID_E_NOMEM, "%s: out of memory", c->doc.name);
     for (size_t i = 0; i < n; i++) {
         object_defaults(&s->objects[i], i);
         s->nobjects = (int)i + 1;
@@ -1454,18 +1251,20 @@ int irid_scene_parse(const char *text, const char *name, const char *dir, irid_s
     size_t len = strlen(text);
     out->text = malloc(len + 1);
     if (!out->text)
-        return irid_fail(err, "%s: out of memory", name);
+        return irid_fail_code(err, IRID_E_NOMEM, "%s: out of memory", name);
     memcpy(out->text, text, len + 1);
     out->text_len = len;
-    json_error_t je;
-    out->root = json_loadb(out->text, len, JSON_REJECT_DUPLICATES, &je);
-    if (!out->root) {
-        irid_fail(err, "%s:%d:%d: JSON syntax error: %s", name, je.line, je.column, je.text);
+    ctx c = {{out->file, out->text, out->text_len}, out->dir, err};
+    json_t *root;
+    if (irid_json_parse(&c.doc, "JSON syntax error: ", &root, err) != 0) {
         irid_scene_free(out);
         return -1;
     }
-    ctx c = {out->file, out->text, out->text_len, out->dir, err};
-    if (parse_root(&c, out->root, out) != 0 || irid_scene_validate(out, err) != 0) {
+    int rc = parse_root(&c, root, out);
+    if (rc == 0)
+        rc = parse_chains(&c, root, out);
+    json_decref(root); /* everything needed is parsed out of it */
+    if (rc != 0 || irid_scene_validate(out, err) != 0) {
         irid_scene_free(out);
         return -1;
     }
@@ -1497,8 +1296,8 @@ int irid_scene_load(const char *path, irid_scene *out, irid_err *err)
 
 static void chain_free(irid_scene_chain *ch)
 {
-    json_decref(ch->json);
-    ch->json = NULL;
+    irid_mod_free(ch->chain);
+    ch->chain = NULL;
 }
 
 static void film_list_free(irid_scene_film_mod *mods, int n)
@@ -1515,7 +1314,9 @@ void irid_scene_free(irid_scene *s)
     for (int i = 0; i < s->nobjects; i++) {
         irid_scene_object *o = &s->objects[i];
         irid_stack_free(&o->material.stack);
-        json_decref(o->patches_inline);
+        if (o->patches_inline)
+            irid_patches_free(o->patches_inline);
+        free(o->patches_inline);
         chain_free(&o->hypertexture.shape);
         film_list_free(o->film.thickness, o->film.nthickness);
         film_list_free(o->film.index, o->film.nindex);
@@ -1523,7 +1324,6 @@ void irid_scene_free(irid_scene *s)
     free(s->objects);
     free(s->lights);
     free(s->text);
-    json_decref(s->root);
     irid_scene_defaults(s);
 }
 
@@ -1587,8 +1387,8 @@ int irid_scene_fail_at(const irid_scene *s, irid_err *err, const char *json_path
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    return irid_json_fail_at(err, s->file, s->text, s->text_len, json_path, IRID_JSON_AT_VALUE,
-                             "%s", msg);
+    irid_json_doc doc = {s->file, s->text, s->text_len};
+    return irid_json_fail_at(&doc, err, json_path, IRID_JSON_AT_VALUE, "%s", msg);
 }
 
 int irid_scene_object_patches(const irid_scene *s, int i, irid_patch_model *m, irid_err *err)
@@ -1601,20 +1401,12 @@ int irid_scene_object_patches(const irid_scene *s, int i, irid_patch_model *m, i
     sub_key(path, o->path, "patches");
     int rc;
     if (o->patches_inline) {
-        char *text = json_dumps(o->patches_inline, JSON_COMPACT);
-        if (!text)
-            return irid_fail(err, "%s: out of memory", s->file);
-        rc = irid_patches_parse_json(text, INLINE_PATCHES, m, err);
-        free(text);
-        if (rc != 0)
-            relocate(err, INLINE_PATCHES, s->file, s->text, s->text_len, path, 1);
+        rc = irid_patches_copy(o->patches_inline, m, err); /* read at load time */
     } else {
         rc = irid_patches_load(o->patches_file, m, err);
         if (rc != 0) {
-            char old[IRID_ERR_CAP];
-            memcpy(old, err->msg, sizeof old);
-            irid_json_fail_at(err, s->file, s->text, s->text_len, path, IRID_JSON_AT_VALUE, "%s",
-                              old);
+            irid_json_doc doc = {s->file, s->text, s->text_len};
+            irid_json_context_at(&doc, err, path);
         }
     }
     if (rc != 0)

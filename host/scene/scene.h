@@ -11,19 +11,20 @@
  *     scene.json:14:22: objects[2].material.base.type: unknown base type
  *     "metal" (expected diffuse, black, dielectric)
  * Unknown keys are errors, every number is range checked, stacks are loaded
- * and validated over 380-780 nm.  Patch files are only checked to exist and
- * be readable; irid_scene_object_patches loads them.  Modulation chains are
- * kept as JSON (with their path, for the modulation parser's messages). */
+ * and validated over 380-780 nm, inline patch sets and modulation chains are
+ * parsed (their errors too come at load time, with the scene file's
+ * positions).  Patch files are only checked to exist and be readable;
+ * irid_scene_object_patches loads them.  A loaded scene keeps no JSON. */
 #ifndef IRID_SCENE_H
 #define IRID_SCENE_H
 
-#include <jansson.h>
 #include <stdint.h>
 
 #include "base/irid_error.h"
-#include "base/json_locate.h"
-#include "geom/patches.h"
+#include "base/json.h"
 #include "film/stack.h"
+#include "geom/patches.h"
+#include "scene/modulation.h"
 
 #define IRID_SCENE_PATH_CAP 4096 /* file names */
 #define IRID_SCENE_MAX_LIGHTS 256
@@ -103,11 +104,10 @@ typedef struct irid_scene_environment {
 
 /* ------------------------------------------------------------ objects */
 
-/* A modulation chain, parsed later by the modulation module: the JSON value
- * (a reference is held; irid_scene_free drops it) and its path in the scene
- * file, for irid_scene_fail_at. */
+/* A modulation chain, parsed at load time (scene/modulation.h), and its path
+ * in the scene file, for irid_scene_fail_at. */
 typedef struct irid_scene_chain {
-    json_t *json; /* NULL: none */
+    irid_mod_chain *chain; /* NULL: none; irid_scene_free frees it */
     char path[IRID_JSON_PATH_CAP];
 } irid_scene_chain;
 
@@ -173,7 +173,7 @@ typedef struct irid_scene_object {
     /* Patches: exactly one of a file (resolved against the scene's folder,
      * or "synth:NAME") and an inline {"patches": [...]} value. */
     char patches_file[IRID_SCENE_PATH_CAP];
-    json_t *patches_inline;         /* reference held, or NULL */
+    irid_patch_model *patches_inline; /* the inline set, parsed at load time, or NULL */
     double transform[16];           /* row-major 4x4, p' = M p, M = T R S */
     irid_scene_material material;
     irid_scene_hypertexture hypertexture;
@@ -219,7 +219,6 @@ typedef struct irid_scene {
     char dir[IRID_SCENE_PATH_CAP];  /* its folder ("" for the current one) */
     char *text;                     /* the file's text, for irid_scene_fail_at */
     size_t text_len;
-    json_t *root;
     irid_scene_camera camera;
     irid_scene_light *lights;
     int nlights;

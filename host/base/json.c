@@ -1,13 +1,17 @@
-/* irid: json_locate.c -- a small JSON tokenizer that walks a path through the
- * original text of a document to find where a value (or its key) starts.
+/* irid: json.c -- the JSON layer: documents, positioned messages, key
+ * checks with suggestions, and a small JSON tokenizer that walks a path
+ * through the original text of a document to find where a value (or its
+ * key) starts.
  *
  * It is only ever asked about text that jansson has already accepted, but it
  * is written not to trust that: every read is bounded by the length, and text
  * that is not JSON where the path leads makes it give up (-1) rather than
  * guess.  Object keys are compared after decoding their escapes, so a key
  * written "\u0074ype" in the file is found by the path step "type". */
-#include "base/json_locate.h"
+#include "base/json.h"
 
+#include <ctype.h>
+#include <jansson.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -446,22 +450,217 @@ int irid_json_path_index(char *out, size_t cap, const char *base, size_t index)
     return w < cap ? 0 : -1;
 }
 
-/* ------------------------------------------------------------- errors */
+/* ---------------------------------------------------------- documents */
 
-int irid_json_fail_at(irid_err *err, const char *name, const char *text, size_t len,
-                      const char *path, irid_json_target target, const char *fmt, ...)
+int irid_json_parse(const irid_json_doc *doc, const char *prefix, json_t **root, irid_err *err)
+{
+    json_error_t je;
+    *root = json_loadb(doc->text, doc->len, JSON_REJECT_DUPLICATES, &je);
+    if (*root)
+        return 0;
+    return irid_fail_at(err, IRID_E_PARSE, doc->name, je.line, je.column, "%s:%d:%d: %s%s",
+                        doc->name, je.line, je.column, prefix ? prefix : "", je.text);
+}
+
+/* The position of path, or 0 (none known). */
+static int where(const irid_json_doc *doc, const char *path, irid_json_target target,
+                 irid_json_pos *pos)
+{
+    if (!doc->text)
+        return 0;
+    return irid_json_locate(doc->text, doc->len, path, target, pos) >= 0;
+}
+
+static int fail_with(const irid_json_doc *doc, irid_err *err, const char *path,
+                     irid_json_target target, int name_path, const char *msg)
+{
+    irid_json_pos pos;
+    int found = where(doc, path, target, &pos);
+    const char *p = name_path && *path ? path : "";
+    const char *sep = *p ? ": " : "";
+    if (!found)
+        return irid_fail_at(err, IRID_E_PARSE, doc->name, 0, 0, "%s: %s%s%s", doc->name, p, sep,
+                            msg);
+    return irid_fail_at(err, IRID_E_PARSE, doc->name, pos.line, pos.column, "%s:%d:%d: %s%s%s",
+                        doc->name, pos.line, pos.column, p, sep, msg);
+}
+
+int irid_json_fail_where(const irid_json_doc *doc, irid_err *err, const char *path,
+                         irid_json_target target, const char *fmt, ...)
 {
     char msg[IRID_ERR_CAP / 2];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    irid_json_pos pos;
-    int r = text ? irid_json_locate(text, len, path, target, &pos) : -1;
-    if (r < 0)
-        return *path ? irid_fail(err, "%s: %s: %s", name, path, msg)
-                     : irid_fail(err, "%s: %s", name, msg);
-    if (!*path)
-        return irid_fail(err, "%s:%d:%d: %s", name, pos.line, pos.column, msg);
-    return irid_fail(err, "%s:%d:%d: %s: %s", name, pos.line, pos.column, path, msg);
+    return fail_with(doc, err, path, target, 0, msg);
+}
+
+int irid_json_fail_at(const irid_json_doc *doc, irid_err *err, const char *path,
+                      irid_json_target target, const char *fmt, ...)
+{
+    char msg[IRID_ERR_CAP / 2];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return fail_with(doc, err, path, target, 1, msg);
+}
+
+int irid_json_context_at(const irid_json_doc *doc, irid_err *err, const char *path)
+{
+    if (!err)
+        return -1;
+    irid_err_code code = err->code;
+    char file[IRID_ERR_FILE_CAP];
+    int line = err->line, column = err->column;
+    memcpy(file, err->file, sizeof file);
+    char old[IRID_ERR_CAP / 2];
+    snprintf(old, sizeof old, "%s", err->msg);
+    fail_with(doc, err, path, IRID_JSON_AT_VALUE, 1, old);
+    if (line > 0) {
+        err->code = code;
+        memcpy(err->file, file, sizeof file);
+        err->line = line;
+        err->column = column;
+    } else if (code != IRID_E_FAIL) {
+        err->code = code;
+    }
+    return -1;
+}
+
+/* --------------------------------------------------------------- keys */
+
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63)
+        return 64;
+    size_t row[64];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = j;
+    for (size_t i = 1; i <= la; i++) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= lb; j++) {
+            size_t up = row[j];
+            int differ = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
+            size_t best = diag + (size_t)differ;
+            if (up + 1 < best)
+                best = up + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+const char *irid_json_suggest(const char *key, const char *const *names)
+{
+    const char *best = NULL;
+    size_t bestd = (size_t)-1;
+    size_t kl = strlen(key);
+    for (int i = 0; names && names[i]; i++) {
+        size_t d = edit_distance(key, names[i]);
+        size_t nl = strlen(names[i]);
+        int prefix = kl >= 2 && (strncmp(key, names[i], kl < nl ? kl : nl) == 0);
+        if ((d <= (kl + 2) / 3 || prefix) && d < bestd) {
+            best = names[i];
+            bestd = d;
+        }
+    }
+    return best;
+}
+
+void irid_json_join_names(const char *const *names, char *out, size_t cap)
+{
+    size_t w = 0;
+    out[0] = '\0';
+    for (int i = 0; names[i] && w < cap; i++)
+        if (strcmp(names[i], "comment") != 0)
+            w += (size_t)snprintf(out + w, cap - w, "%s%s", w ? ", " : "", names[i]);
+}
+
+int irid_json_in_list(const char *key, const char *const *names)
+{
+    for (int i = 0; names && names[i]; i++)
+        if (strcmp(key, names[i]) == 0)
+            return 1;
+    return 0;
+}
+
+const char *irid_json_unknown_key(const json_t *obj, const char *const *allowed)
+{
+    const char *key;
+    json_t *v;
+    json_object_foreach((json_t *)obj, key, v)
+    {
+        (void)v;
+        if (!irid_json_in_list(key, allowed))
+            return key;
+    }
+    return NULL;
+}
+
+void irid_json_unknown_key_text(char *out, size_t cap, const char *key,
+                                const char *const *allowed, const char *expect)
+{
+    char list[512];
+    if (!expect) {
+        irid_json_join_names(allowed, list, sizeof list);
+        expect = list;
+    }
+    const char *s = irid_json_suggest(key, allowed);
+    if (s)
+        snprintf(out, cap, "unknown key \"%s\" (did you mean \"%s\"? expected %s)", key, s,
+                 expect);
+    else
+        snprintf(out, cap, "unknown key \"%s\" (expected %s)", key, expect);
+}
+
+int irid_json_check_keys(const irid_json_doc *doc, irid_err *err, const json_t *obj,
+                         const char *path, const char *const *allowed,
+                         const char *const *others, const char *what)
+{
+    const char *key = irid_json_unknown_key(obj, allowed);
+    if (!key)
+        return 0;
+    char kp[IRID_JSON_PATH_CAP], text[1024];
+    (void)irid_json_path_key(kp, sizeof kp, path, key);
+    if (irid_json_in_list(key, others)) {
+        char list[512];
+        irid_json_join_names(allowed, list, sizeof list);
+        return irid_json_fail_at(doc, err, kp, IRID_JSON_AT_KEY,
+                                 "\"%s\" does not apply to %s (it takes %s)", key, what, list);
+    }
+    irid_json_unknown_key_text(text, sizeof text, key, allowed, NULL);
+    return irid_json_fail_at(doc, err, kp, IRID_JSON_AT_KEY, "%s", text);
+}
+
+const char *irid_json_describe(const json_t *v, char *buf, size_t cap)
+{
+    switch (json_typeof(v)) {
+    case JSON_OBJECT: return "an object";
+    case JSON_ARRAY: return "an array";
+    case JSON_STRING: {
+        /* At most 40 bytes, cut at a character boundary. */
+        const char *t = json_string_value(v);
+        int n = (int)strlen(t);
+        if (n > 40) {
+            n = 40;
+            while (n > 0 && ((unsigned char)t[n] & 0xC0) == 0x80)
+                n--;
+        }
+        snprintf(buf, cap, "a string \"%.*s%s\"", n, t, t[n] ? "..." : "");
+        return buf;
+    }
+    case JSON_INTEGER: snprintf(buf, cap, "%lld", (long long)json_integer_value(v)); return buf;
+    case JSON_REAL: snprintf(buf, cap, "%.17g", json_real_value(v)); return buf;
+    case JSON_TRUE: return "true";
+    case JSON_FALSE: return "false";
+    case JSON_NULL: return "null";
+    }
+    return "?";
 }
