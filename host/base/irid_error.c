@@ -25,31 +25,6 @@ int irid_fail(irid_err *err, const char *fmt, ...)
     return -1;
 }
 
-int irid_fail_code(irid_err *err, irid_err_code code, const char *fmt, ...)
-{
-    if (!err)
-        return -1;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
-    va_end(ap);
-    set_fields(err, code, NULL, 0, 0);
-    return -1;
-}
-
-int irid_fail_at(irid_err *err, irid_err_code code, const char *file, int line, int column,
-                 const char *fmt, ...)
-{
-    if (!err)
-        return -1;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
-    va_end(ap);
-    set_fields(err, code, file, line, column);
-    return -1;
-}
-
 int irid_fail_context(irid_err *err, const char *fmt, ...)
 {
     if (!err)
@@ -65,15 +40,16 @@ int irid_fail_context(irid_err *err, const char *fmt, ...)
     return -1;
 }
 
-void irid_err_locate(irid_err *err, irid_err_code code, const char *file, int line, int column)
+int irid_err_locate(irid_err *err, irid_err_code code, const char *file, int line, int column)
 {
     if (!err)
-        return;
+        return -1;
     err->code = code;
     if (file)
         snprintf(err->file, sizeof err->file, "%s", file);
     err->line = line > 0 ? line : 0;
     err->column = column > 0 ? column : 0;
+    return -1;
 }
 
 const char *irid_err_code_name(irid_err_code code)

@@ -40,15 +40,12 @@ typedef struct irid_err {
 int irid_fail(irid_err *err, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 
-/* The same with a code. */
-int irid_fail_code(irid_err *err, irid_err_code code, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
 /* The same with a code, a file and a position (line, column 0: unknown);
  * the message is written exactly as formatted (it should name the file and
- * position itself). */
-int irid_fail_at(irid_err *err, irid_err_code code, const char *file, int line, int column,
-                 const char *fmt, ...) __attribute__((format(printf, 6, 7)));
+ * position itself).  Both evaluate to -1. */
+#define irid_fail_at(err, code, file, line, column, ...) \
+    (irid_fail(err, __VA_ARGS__), irid_err_locate(err, code, file, line, column))
+#define irid_fail_code(err, code, ...) irid_fail_at(err, code, NULL, 0, 0, __VA_ARGS__)
 
 /* Prefix the existing message with a formatted context; the code, file and
  * position are kept.  Returns -1. */
@@ -56,8 +53,8 @@ int irid_fail_context(irid_err *err, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 
 /* Set the code, file and position of an existing error without touching its
- * message (file NULL: leave it). */
-void irid_err_locate(irid_err *err, irid_err_code code, const char *file, int line, int column);
+ * message (file NULL: leave it).  Returns -1. */
+int irid_err_locate(irid_err *err, irid_err_code code, const char *file, int line, int column);
 
 /* The code's name ("parse", "io", ...). */
 const char *irid_err_code_name(irid_err_code code);

@@ -289,16 +289,39 @@ static int skip_value(scanner *s)
     return s->i > start ? 0 : -1;
 }
 
+/* At an opening bracket `open`: move into the container.  Returns 1 (at
+ * its first member), 0 (it is empty) or -1 (no such container here). */
+static int enter(scanner *s, char open, char close)
+{
+    if (!at(s, open))
+        return -1;
+    s->i++;
+    skip_ws(s);
+    return at(s, close) ? 0 : 1;
+}
+
+/* At a member's value (or an element): skip it and the comma after it.
+ * Returns 1 (at the next member), 0 (at the closing bracket) or -1. */
+static int next(scanner *s, char close)
+{
+    if (skip_value(s) != 0)
+        return -1;
+    skip_ws(s);
+    if (at(s, close))
+        return 0;
+    if (!at(s, ','))
+        return -1;
+    s->i++;
+    return 1;
+}
+
 /* Find key in the object at s->i.  Returns 1 (s->i at the value, *keypos at
  * the key's quote), 0 (absent) or -1. */
 static int find_key(scanner *s, const step *st, size_t *keypos)
 {
-    if (!at(s, '{'))
-        return -1;
-    s->i++;
-    skip_ws(s);
-    if (at(s, '}'))
-        return 0;
+    int r = enter(s, '{', '}');
+    if (r <= 0)
+        return r;
     for (;;) {
         skip_ws(s);
         if (!at(s, '"'))
@@ -314,38 +337,23 @@ static int find_key(scanner *s, const step *st, size_t *keypos)
         skip_ws(s);
         if (m)
             return 1;
-        if (skip_value(s) != 0)
-            return -1;
-        skip_ws(s);
-        if (at(s, '}'))
-            return 0;
-        if (!at(s, ','))
-            return -1;
-        s->i++;
+        if ((r = next(s, '}')) <= 0)
+            return r;
     }
 }
 
 /* Find element st->index of the array at s->i.  Returns 1, 0 or -1. */
 static int find_index(scanner *s, const step *st)
 {
-    if (!at(s, '['))
-        return -1;
-    s->i++;
-    skip_ws(s);
-    if (at(s, ']'))
-        return 0;
+    int r = enter(s, '[', ']');
+    if (r <= 0)
+        return r;
     for (size_t k = 0;; k++) {
         skip_ws(s);
         if (k == st->index)
             return s->i < s->n ? 1 : -1;
-        if (skip_value(s) != 0)
-            return -1;
-        skip_ws(s);
-        if (at(s, ']'))
-            return 0;
-        if (!at(s, ','))
-            return -1;
-        s->i++;
+        if ((r = next(s, ']')) <= 0)
+            return r;
     }
 }
 
@@ -485,26 +493,15 @@ static int fail_with(const irid_json_doc *doc, irid_err *err, const char *path,
                         doc->name, pos.line, pos.column, p, sep, msg);
 }
 
-int irid_json_fail_where(const irid_json_doc *doc, irid_err *err, const char *path,
-                         irid_json_target target, const char *fmt, ...)
+int irid_json_fail_ex(const irid_json_doc *doc, irid_err *err, const char *path,
+                      irid_json_target target, int name_path, const char *fmt, ...)
 {
     char msg[IRID_ERR_CAP / 2];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    return fail_with(doc, err, path, target, 0, msg);
-}
-
-int irid_json_fail_at(const irid_json_doc *doc, irid_err *err, const char *path,
-                      irid_json_target target, const char *fmt, ...)
-{
-    char msg[IRID_ERR_CAP / 2];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    return fail_with(doc, err, path, target, 1, msg);
+    return fail_with(doc, err, path, target, name_path, msg);
 }
 
 int irid_json_context_at(const irid_json_doc *doc, irid_err *err, const char *path)

@@ -84,22 +84,21 @@ typedef struct irid_json_doc {
 int irid_json_parse(const irid_json_doc *doc, const char *prefix, struct json_t **root,
                     irid_err *err);
 
-/* Fail with "name:LINE:COL: message" where LINE:COL is the position of
- * `path` in the document (irid_json_locate; a found prefix counts, so a
- * missing key is reported at its object).  Without a text, or when the path
- * is not found at all, the message is "name: message".  The message itself
- * names the path as the parser likes ("layers[1].k must be a number").
- * Sets code IRID_E_PARSE, file and position.  Returns -1. */
-int irid_json_fail_where(const irid_json_doc *doc, irid_err *err, const char *path,
-                         irid_json_target target, const char *fmt, ...)
-    __attribute__((format(printf, 5, 6)));
-
-/* The usual form, "name:LINE:COL: path: message" ("name:LINE:COL: message"
- * for the root path ""; "name: path: message" without a position).
- * Returns -1. */
-int irid_json_fail_at(const irid_json_doc *doc, irid_err *err, const char *path,
-                      irid_json_target target, const char *fmt, ...)
-    __attribute__((format(printf, 5, 6)));
+/* Fail with "name:LINE:COL: path: message", where LINE:COL is the position
+ * of `path` in the document (irid_json_locate; a found prefix counts, so a
+ * missing key is reported at its object): "name:LINE:COL: message" for the
+ * root path "", and "name: path: message" without a text or when the path
+ * is not found at all.  With name_path 0 the path is not written (the
+ * message names it as the parser likes: "layers[1].k must be a number"):
+ * "name:LINE:COL: message".  Sets code IRID_E_PARSE, file and position.
+ * Returns -1.  irid_json_fail_at and irid_json_fail_where are the two. */
+int irid_json_fail_ex(const irid_json_doc *doc, irid_err *err, const char *path,
+                      irid_json_target target, int name_path, const char *fmt, ...)
+    __attribute__((format(printf, 6, 7)));
+#define irid_json_fail_at(doc, err, path, target, ...) \
+    irid_json_fail_ex(doc, err, path, target, 1, __VA_ARGS__)
+#define irid_json_fail_where(doc, err, path, target, ...) \
+    irid_json_fail_ex(doc, err, path, target, 0, __VA_ARGS__)
 
 /* Prefix the existing message with "name:LINE:COL: path: " (the same forms
  * as irid_json_fail_at).  The code and position stay those of the inner

@@ -36,21 +36,39 @@ static int pfail(const irid_json_doc *doc, irid_err *err, const char *path, cons
                                 *path ? path : "document", msg);
 }
 
+/* obj at path must be an object (else "expected <shape>") whose keys are
+ * all in keys (else "unknown key (<which>)" at the key). */
+static int object_of(const json_t *obj, const char *const *keys, const irid_json_doc *doc,
+                     irid_err *err, const char *path, const char *shape, const char *which)
+{
+    if (!json_is_object(obj))
+        return pfail(doc, err, path, "expected %s", shape);
+    const char *bad = irid_json_unknown_key(obj, keys);
+    if (!bad)
+        return 0;
+    char kp[IRID_JSON_PATH_CAP];
+    irid_json_path_key(kp, sizeof kp, path, bad);
+    return pfail(doc, err, kp, "unknown key (%s)", which);
+}
+
+/* obj's member key (NULL when absent), its path in sub. */
+static json_t *member(const json_t *obj, const char *path, const char *key,
+                      char sub[IRID_JSON_PATH_CAP])
+{
+    irid_json_path_key(sub, IRID_JSON_PATH_CAP, path, key);
+    return json_object_get(obj, key);
+}
+
 /* One patch {"degree": [du, dv], "points": [...]} at path. */
 static int read_patch(const json_t *pj, const irid_json_doc *doc, const char *path,
                       irid_patch_model *m, irid_err *err)
 {
     static const char *const patch_keys[] = {"degree", "points", NULL};
     char sub[IRID_JSON_PATH_CAP], pt[IRID_JSON_PATH_CAP];
-    if (!json_is_object(pj))
-        return pfail(doc, err, path, "expected {\"degree\": [du, dv], \"points\": [...]}");
-    const char *bad = irid_json_unknown_key(pj, patch_keys);
-    if (bad) {
-        irid_json_path_key(sub, sizeof sub, path, bad);
-        return pfail(doc, err, sub, "unknown key (expected \"degree\" and \"points\")");
-    }
-    json_t *dj = json_object_get(pj, "degree");
-    irid_json_path_key(sub, sizeof sub, path, "degree");
+    if (object_of(pj, patch_keys, doc, err, path, "{\"degree\": [du, dv], \"points\": [...]}",
+                  "expected \"degree\" and \"points\"") != 0)
+        return -1;
+    json_t *dj = member(pj, path, "degree", sub);
     if (!json_is_array(dj) || json_array_size(dj) != 2 || !json_is_integer(json_array_get(dj, 0)) ||
         !json_is_integer(json_array_get(dj, 1)))
         return pfail(doc, err, dj ? sub : path, "expected \"degree\": [du, dv], two integers");
@@ -59,8 +77,7 @@ static int read_patch(const json_t *pj, const irid_json_doc *doc, const char *pa
     if (du < 1 || du > IRID_PATCH_MAX_DEGREE || dv < 1 || dv > IRID_PATCH_MAX_DEGREE)
         return pfail(doc, err, sub, "degree [%lld, %lld] is outside 1..%d", (long long)du,
                      (long long)dv, IRID_PATCH_MAX_DEGREE);
-    json_t *qj = json_object_get(pj, "points");
-    irid_json_path_key(sub, sizeof sub, path, "points");
+    json_t *qj = member(pj, path, "points", sub);
     size_t n = (size_t)((du + 1) * (dv + 1));
     if (!json_is_array(qj) || json_array_size(qj) != n)
         return pfail(doc, err, qj ? sub : path,
@@ -92,15 +109,10 @@ int irid_patches_from_json(const json_t *root, const irid_json_doc *doc, const c
 {
     static const char *const top_keys[] = {"patches", NULL};
     char sub[IRID_JSON_PATH_CAP], pp[IRID_JSON_PATH_CAP];
-    if (!json_is_object(root))
-        return pfail(doc, err, path, "expected an object {\"patches\": [...]}");
-    const char *bad = irid_json_unknown_key(root, top_keys);
-    if (bad) {
-        irid_json_path_key(sub, sizeof sub, path, bad);
-        return pfail(doc, err, sub, "unknown key (the only key is \"patches\")");
-    }
-    json_t *arr = json_object_get(root, "patches");
-    irid_json_path_key(sub, sizeof sub, path, "patches");
+    if (object_of(root, top_keys, doc, err, path, "an object {\"patches\": [...]}",
+                  "the only key is \"patches\"") != 0)
+        return -1;
+    json_t *arr = member(root, path, "patches", sub);
     if (!json_is_array(arr) || json_array_size(arr) == 0)
         return pfail(doc, err, arr ? sub : path, "expected \"patches\": a non-empty array");
     for (size_t p = 0; p < json_array_size(arr); p++) {

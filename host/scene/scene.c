@@ -36,29 +36,9 @@ typedef struct ctx {
     irid_err *err;
 } ctx;
 
-static int fail(const ctx *c, const char *path, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int fail(const ctx *c, const char *path, const char *fmt, ...)
-{
-    char msg[IRID_ERR_CAP / 4];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    return irid_json_fail_at(&c->doc, c->err, path, IRID_JSON_AT_VALUE, "%s", msg);
-}
-
-static int fail_key(const ctx *c, const char *path, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int fail_key(const ctx *c, const char *path, const char *fmt, ...)
-{
-    char msg[IRID_ERR_CAP / 4];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    return irid_json_fail_at(&c->doc, c->err, path, IRID_JSON_AT_KEY, "%s", msg);
-}
+/* "file:L:C: path: message" at the value of path, or at its key. */
+#define fail(c, path, ...) irid_json_fail_at(&(c)->doc, (c)->err, path, IRID_JSON_AT_VALUE, __VA_ARGS__)
+#define fail_key(c, path, ...) irid_json_fail_at(&(c)->doc, (c)->err, path, IRID_JSON_AT_KEY, __VA_ARGS__)
 
 /* Paths are at most PATH_CAP; a cut path is only a worse message. */
 static void sub_key(char *out, const char *base, const char *key)
@@ -145,16 +125,20 @@ static int check_number(const ctx *c, json_t *v, const char *path, range r, doub
     return 0;
 }
 
+/* obj's member key (NULL when absent), its path in p. */
+static json_t *member(json_t *obj, const char *path, const char *key, char p[PATH_CAP])
+{
+    sub_key(p, path, key);
+    return json_object_get(obj, key);
+}
+
 /* Optional number: 0 (absent, *out keeps its default), 1 (read) or -1. */
 static int get_number(const ctx *c, json_t *obj, const char *path, const char *key, range r,
                       double *out)
 {
-    json_t *v = json_object_get(obj, key);
-    if (!v)
-        return 0;
     char p[PATH_CAP];
-    sub_key(p, path, key);
-    return check_number(c, v, p, r, out) == 0 ? 1 : -1;
+    json_t *v = member(obj, path, key, p);
+    return !v ? 0 : check_number(c, v, p, r, out) == 0 ? 1 : -1;
 }
 
 /* An integer: a JSON integer, or a number with an integral value (1e3). */
@@ -222,12 +206,9 @@ static int check_vec3(const ctx *c, json_t *v, const char *path, double out[3])
 
 static int get_vec3(const ctx *c, json_t *obj, const char *path, const char *key, double out[3])
 {
-    json_t *v = json_object_get(obj, key);
-    if (!v)
-        return 0;
     char p[PATH_CAP];
-    sub_key(p, path, key);
-    return check_vec3(c, v, p, out) == 0 ? 1 : -1;
+    json_t *v = member(obj, path, key, p);
+    return !v ? 0 : check_vec3(c, v, p, out) == 0 ? 1 : -1;
 }
 
 static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
@@ -369,12 +350,9 @@ static int parse_spectrum(const ctx *c, json_t *v, const char *path, spectrum_us
 static int get_spectrum(const ctx *c, json_t *obj, const char *path, const char *key,
                         spectrum_use use, irid_scene_spectrum *out)
 {
-    json_t *v = json_object_get(obj, key);
-    if (!v)
-        return 0;
     char p[PATH_CAP];
-    sub_key(p, path, key);
-    return parse_spectrum(c, v, p, use, out) == 0 ? 1 : -1;
+    json_t *v = member(obj, path, key, p);
+    return !v ? 0 : parse_spectrum(c, v, p, use, out) == 0 ? 1 : -1;
 }
 
 /* --------------------------------------------------------------- camera */
