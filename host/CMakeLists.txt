@@ -12,7 +12,8 @@ set(IRID_KERNEL_ENTRIES
   modulate_selftest.cl render.cl)
 set(IRID_KERNEL_HEADERS
   bezier.h bezier_clip.h bezier_distance.h bezier_intersect.h bvh.h compat.h cplx.h
-  env_uplift.h film.h modulate.h noise.h patch_layout.h render_layout.h rng.h)
+  env_uplift.h film.h modulate.h noise.h patch_layout.h render_buffers.h render_layout.h rng.h
+  spectrum_kinds.h)
 list(TRANSFORM IRID_KERNEL_ENTRIES PREPEND ${IRID_KERNEL_DIR}/)
 list(TRANSFORM IRID_KERNEL_HEADERS PREPEND ${IRID_KERNEL_DIR}/)
 set(IRID_KERNEL_HEADERS ${IRID_KERNEL_HEADERS} PARENT_SCOPE)

@@ -35,6 +35,7 @@
 #include "bezier_distance.h"
 #endif
 #include "env_uplift.h"
+#include "render_buffers.h"
 #include "render_layout.h"
 #include "rng.h"
 
@@ -145,14 +146,10 @@ IRID_FN rvec table_at(__global const float *tab, int stride, int off, rvec lam)
 /* A spectrum (kind, value) at the lanes' wavelengths. */
 IRID_FN rvec spectrum_at(const rscene *s, float kind, float value, rvec lam)
 {
-    if (kind == 1.0f)
+    if (kind == (float)IRID_RSPEC_D65)
         return RV(value) * table_at(s->spec, 4, 3, lam);
-    if (kind == 2.0f) {
-        /* Planck, relative to 560 nm: (560/l)^5 (e^(c2/560T) - 1)/(e^(c2/lT) - 1) */
-        float c2t = 1.438777e7f / value; /* c2 = hc/k in nm K */
-        rvec r = RV(560.0f) / lam;
-        return r * r * r * r * r * RV(exp(c2t / 560.0f) - 1.0f) / (exp(RV(c2t) / lam) - RV(1));
-    }
+    if (kind == (float)IRID_RSPEC_BLACKBODY)
+        return irid_planck_rel560(lam, value);
     return RV(value);
 }
 
@@ -320,7 +317,7 @@ IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid
     *obj = dq->patch >= 0 ? s->mpatch_object[dq->patch] : 0;
     __global const float *ob = s->objects + IRID_OBJ_FLOATS * *obj;
     float x = dq->dist / ob[IRID_OBJ_SOFT];
-    float D = ob[IRID_OBJ_DENSITY] == 1.0f ? fmax(1.0f - x, 0.0f) : fmax(1.0f - x * x, 0.0f);
+    float D = ob[IRID_OBJ_DENSITY] == (float)IRID_RDENSITY_LINEAR ? fmax(1.0f - x, 0.0f) : fmax(1.0f - x * x, 0.0f);
     return irid_mod_shape(*obj, D, p, dq->u, dq->v);
 }
 
@@ -462,7 +459,7 @@ IRID_FN rvec environment(const rscene *s, irid_v3 d, rvec lam)
     if (e[IRID_ENV_MAP_W] > 0.0f)
         return environment_map(s, d, lam);
     rvec z = spectrum_at(s, e[IRID_ENV_ZENITH_K], e[IRID_ENV_ZENITH_V], lam);
-    if (e[IRID_ENV_TYPE] == 1.0f) {
+    if (e[IRID_ENV_TYPE] == (float)IRID_RENV_GRADIENT) {
         rvec hz = spectrum_at(s, e[IRID_ENV_HORIZON_K], e[IRID_ENV_HORIZON_V], lam);
         float t = fmax(d.x * e[IRID_ENV_UP] + d.y * e[IRID_ENV_UP + 1] + d.z * e[IRID_ENV_UP + 2],
                        0.0f);
@@ -482,55 +479,46 @@ IRID_FN float ggx_g1(float nv, float a2)
     return 2.0f * nv / (nv + sqrt(a2 + (1.0f - a2) * nv * nv));
 }
 
-/* The scene's buffers, in the same order for every kernel of this file. */
-#define RSCENE_PARAMS                                                                              \
-    __global const float *ctrl, __global const int *table, __global const float *pbox,             \
-        int npatches, __global const float *bvh_box, __global const int *bvh_link,                 \
-        __global const int *bvh_prim, int nodes, __global const int *patch_object,                 \
-        __global const float *mctrl, __global const int *mtable, __global const float *mpbox,      \
-        int mnpatches, __global const float *mbvh_box, __global const int *mbvh_link,              \
-        __global const int *mbvh_prim, int mnodes, __global const int *mpatch_object,              \
-        __global const float *objects, __global const int *stacks, __global const float4 *media,   \
-        __global const float2 *mat_nk, __global const float *mat_n550,                             \
-        __global const float *stack_n0, __global const float *lights, int nlights,                 \
-        __global const float *env, __global const float *spec, __global const float4 *envmap
+/* The scene's arguments (kernels/render_buffers.h), in the same order for
+ * every kernel of this file; each expansion starts with its comma, so they
+ * follow another parameter or argument. */
+#define RSCENE_PARAM_BUF(T, name) , __global const T *name
+#define RSCENE_PARAM_VAL(T, name) , T name
+#define RSCENE_ARG(T, name) , name
+#define RSCENE_PARAMS IRID_RENDER_SCENE_ARGS(RSCENE_PARAM_BUF, RSCENE_PARAM_VAL)
+#define RSCENE_ARGS IRID_RENDER_SCENE_ARGS(RSCENE_ARG, RSCENE_ARG)
 
-IRID_FN rscene rscene_make(RSCENE_PARAMS)
+IRID_FN void rscene_init(rscene *S RSCENE_PARAMS)
 {
-    rscene S;
-    S.ps = irid_patchset_make(ctrl, table, pbox, npatches);
-    S.bvh = irid_bvh_make(bvh_box, bvh_link, bvh_prim, nodes);
-    S.patch_object = patch_object;
-    S.mps = irid_patchset_make(mctrl, mtable, mpbox, mnpatches);
-    S.mbvh = irid_bvh_make(mbvh_box, mbvh_link, mbvh_prim, mnodes);
-    S.mpatch_object = mpatch_object;
-    S.objects = objects;
-    S.stacks = stacks;
-    S.media = media;
-    S.mat_nk = mat_nk;
-    S.mat_n550 = mat_n550;
-    S.stack_n0 = stack_n0;
-    S.lights = lights;
-    S.nlights = nlights;
-    S.env = env;
-    S.spec = spec;
-    S.envmap = envmap;
-    return S;
+    S->ps = irid_patchset_make(ctrl, table, pbox, npatches);
+    S->bvh = irid_bvh_make(bvh_box, bvh_link, bvh_prim, nodes);
+    S->patch_object = patch_object;
+    S->mps = irid_patchset_make(mctrl, mtable, mpbox, mnpatches);
+    S->mbvh = irid_bvh_make(mbvh_box, mbvh_link, mbvh_prim, mnodes);
+    S->mpatch_object = mpatch_object;
+    S->objects = objects;
+    S->stacks = stacks;
+    S->media = media;
+    S->mat_nk = mat_nk;
+    S->mat_n550 = mat_n550;
+    S->stack_n0 = stack_n0;
+    S->lights = lights;
+    S->nlights = nlights;
+    S->env = env;
+    S->spec = spec;
+    S->envmap = envmap;
 }
-#define RSCENE_ARGS                                                                                \
-    ctrl, table, pbox, npatches, bvh_box, bvh_link, bvh_prim, nodes, patch_object, mctrl, mtable,  \
-        mpbox, mnpatches, mbvh_box, mbvh_link, mbvh_prim, mnodes, mpatch_object, objects, stacks,  \
-        media, mat_nk, mat_n550, stack_n0, lights, nlights, env, spec, envmap
 
 /* Scene hits for a list of rays (origin xyz, direction xyz): t (-1 on a
  * miss), the normal, the object.  For tests and tools. */
-__kernel void render_probe(RSCENE_PARAMS, float eps, __global const float *rays, int nrays,
+__kernel void render_probe(float eps RSCENE_PARAMS, __global const float *rays, int nrays,
                            __global float *out)
 {
     int i = (int)get_global_id(0);
     if (i >= nrays)
         return;
-    rscene S = rscene_make(RSCENE_ARGS);
+    rscene S;
+    rscene_init(&S RSCENE_ARGS);
     __global const float *r = rays + 6 * i;
     rhit h;
     int hit = scene_hit(&S, irid_v3_make(r[0], r[1], r[2]), v3_norm(irid_v3_make(r[3], r[4], r[5])),
@@ -605,14 +593,15 @@ __kernel void render_camera_rays(__global const float *cam, int img_w, int img_h
 
 __kernel void render_tile(__global const float *cam, int img_w, int img_h, int tx0, int ty0, int tw,
                           int th, int sample0, int nsamples, int spp, uint seed, int max_depth, float eps,
-                          float inv_ynorm, RSCENE_PARAMS, __global float4 *accum,
+                          float inv_ynorm RSCENE_PARAMS, __global float4 *accum,
                           __global float *spec_acc)
 {
     int gid = (int)get_global_id(0);
     if (gid >= tw * th)
         return;
     int px = tx0 + gid % tw, py = ty0 + gid / tw;
-    rscene S = rscene_make(RSCENE_ARGS);
+    rscene S;
+    rscene_init(&S RSCENE_ARGS);
     irid_v3 origin = irid_v3_make(cam[0], cam[1], cam[2]);
     float4 acc = accum[gid];
     const float dl = 400.0f / (float)IRID_RENDER_K;
@@ -667,10 +656,10 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                                           lt[IRID_LIGHT_POS + 2]);
                 irid_v3 wi;
                 float dist = 3.0e38f, fall = 1.0f;
-                if (lt[IRID_LIGHT_TYPE] == 1.0f) {
+                if (lt[IRID_LIGHT_TYPE] == (float)IRID_RLIGHT_DIRECTIONAL) {
                     wi = v3_norm(lp);
                 } else {
-                    if (lt[IRID_LIGHT_TYPE] == 2.0f) { /* a point on the sphere */
+                    if (lt[IRID_LIGHT_TYPE] == (float)IRID_RLIGHT_SPHERE) { /* a point on the sphere */
                         float z = 1.0f - 2.0f * irid_rand(&rng), ph = 2.0f * PI_F * irid_rand(&rng);
                         float r = sqrt(fmax(0.0f, 1.0f - z * z)), rad = lt[IRID_LIGHT_RADIUS];
                         lp = irid_v3_add(lp, irid_v3_make(rad * r * cos(ph), rad * r * sin(ph), rad * z));
@@ -688,7 +677,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     continue;
                 float scale = lt[IRID_LIGHT_INTENSITY] * fall * cos_l;
                 rvec Rl[IRID_RENDER_GROUPS], Tl[IRID_RENDER_GROUPS], Rx[IRID_RENDER_GROUPS];
-                int need_t = base == 1;
+                int need_t = base == IRID_RBASE_DIFFUSE;
                 int need_r = film && alpha > 0.0f;
                 float spec_w = 0.0f;
                 if (need_r) { /* the film's R at the half-vector angle */
@@ -719,7 +708,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
             float rm = 0.0f, tm = 0.0f;
             for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
                 rm += lanes_mean(R[g] * thr[g]);
-                tm += base != 0 ? lanes_mean(T[g] * thr[g]) : 0.0f;
+                tm += base != IRID_RBASE_BLACK ? lanes_mean(T[g] * thr[g]) : 0.0f;
             }
             if (!(rm + tm > 1e-12f))
                 break;
@@ -749,7 +738,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     d = irid_v3_add(d, irid_v3_scale(n, 2.0f * cos_i));
                 }
                 o = xo;
-            } else if (base == 1) { /* into the diffuse base and back out */
+            } else if (base == IRID_RBASE_DIFFUSE) { /* into the diffuse base and back out */
                 float e1 = irid_rand(&rng), e2 = irid_rand(&rng);
                 float r = sqrt(e1), ph = 2.0f * PI_F * e2;
                 irid_v3 nd = v3_local(n, r * cos(ph), r * sin(ph), sqrt(fmax(0.0f, 1.0f - e1)));

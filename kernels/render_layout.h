@@ -26,12 +26,45 @@
  * spec     float[4 * IRID_SPEC_COUNT]: CIE 1931 x, y, z and D65 / 100 per nm.
  * accum    float[4] per tile pixel: X, Y, Z, samples.
  *
- * Spectra (lights, environment, base albedo) are (kind, value) pairs:
- * kind 0 constant value, 1 D65 (relative, 1 at 560 nm) times value, 2 a
- * blackbody of temperature value, normalised to 1 at 560 nm.
+ * Spectra (lights, environment, base albedo) are (kind, value) pairs, the
+ * kind an irid_rspec_kind (kernels/spectrum_kinds.h): IRID_RSPEC_CONSTANT
+ * value, IRID_RSPEC_D65 (relative, 1 at 560 nm) times value,
+ * IRID_RSPEC_BLACKBODY of temperature value, normalised to 1 at 560 nm.
+ *
+ * The kinds and types below are stored as floats in the float buffers;
+ * compare them with (float)IRID_...  The kernel arguments that carry these
+ * buffers are listed once, in kernels/render_buffers.h.
  */
 #ifndef IRID_RENDER_LAYOUT_H
 #define IRID_RENDER_LAYOUT_H
+
+#include "spectrum_kinds.h"
+
+/* IRID_OBJ_BASE: what lies under the film */
+typedef enum irid_rbase {
+    IRID_RBASE_BLACK = 0,     /* absorbs what the film transmits */
+    IRID_RBASE_DIFFUSE = 1,   /* Lambertian, albedo IRID_OBJ_ALBEDO_K/V */
+    IRID_RBASE_DIELECTRIC = 2 /* thin, index IRID_OBJ_BASE_N: light goes straight through */
+} irid_rbase;
+
+/* IRID_OBJ_DENSITY: the hypertexture's density D of the distance d */
+typedef enum irid_rdensity {
+    IRID_RDENSITY_QUADRATIC = 0, /* 1 - (d/s)^2 */
+    IRID_RDENSITY_LINEAR = 1     /* 1 - d/s */
+} irid_rdensity;
+
+/* IRID_LIGHT_TYPE */
+typedef enum irid_rlight {
+    IRID_RLIGHT_POINT = 0,
+    IRID_RLIGHT_DIRECTIONAL = 1, /* IRID_LIGHT_POS is the direction towards the light */
+    IRID_RLIGHT_SPHERE = 2       /* sampled over its surface, IRID_LIGHT_RADIUS */
+} irid_rlight;
+
+/* IRID_ENV_TYPE */
+typedef enum irid_renv {
+    IRID_RENV_UNIFORM = 0,
+    IRID_RENV_GRADIENT = 1 /* horizon to zenith along IRID_ENV_UP */
+} irid_renv;
 
 #define IRID_SPEC_FIRST 380
 #define IRID_SPEC_LAST 780
@@ -41,8 +74,8 @@
 #define IRID_STACK_INTS 8
 
 #define IRID_OBJ_STACK 0     /* stack index */
-#define IRID_OBJ_BASE 1      /* 0 black, 1 diffuse, 2 dielectric */
-#define IRID_OBJ_ALBEDO_K 2  /* base albedo spectrum kind */
+#define IRID_OBJ_BASE 1      /* an irid_rbase */
+#define IRID_OBJ_ALBEDO_K 2  /* base albedo spectrum kind (irid_rspec_kind) */
 #define IRID_OBJ_ALBEDO_V 3  /* ... and value */
 #define IRID_OBJ_BASE_N 4    /* dielectric base index */
 #define IRID_OBJ_ROUGH 5     /* GGX alpha of the film's specular lobe */
@@ -50,7 +83,7 @@
 #define IRID_OBJ_MARCH 7     /* 1: shape-modulated hypertexture, ray marched */
 #define IRID_OBJ_SOFT 8      /* hypertexture softness s */
 #define IRID_OBJ_LIPSCHITZ 9 /* Lipschitz bound of H in space (<= 0: fixed steps) */
-#define IRID_OBJ_DENSITY 10  /* 0 quadratic 1 - (d/s)^2, 1 linear 1 - d/s */
+#define IRID_OBJ_DENSITY 10  /* an irid_rdensity */
 #define IRID_OBJ_THRESHOLD 11 /* the surface is H = threshold */
 #define IRID_OBJ_STEP 12     /* fixed march step, scene units */
 #define IRID_OBJ_TOL 13      /* march tolerance (bisection, least step) */
@@ -58,7 +91,7 @@
 #define IRID_OBJ_STACK_BACK 15 /* the reversed stack seen from the back; -1: none (opaque substrate) */
 #define IRID_OBJ_FLOATS 20
 
-#define IRID_LIGHT_TYPE 0 /* 0 point, 1 directional, 2 sphere */
+#define IRID_LIGHT_TYPE 0 /* an irid_rlight */
 #define IRID_LIGHT_POS 1  /* position, or direction towards the light */
 #define IRID_LIGHT_RADIUS 4
 #define IRID_LIGHT_INTENSITY 5
@@ -66,7 +99,7 @@
 #define IRID_LIGHT_SPEC_V 7
 #define IRID_LIGHT_FLOATS 8
 
-#define IRID_ENV_TYPE 0 /* 0 uniform, 1 gradient (horizon to zenith along "up") */
+#define IRID_ENV_TYPE 0 /* an irid_renv */
 #define IRID_ENV_INTENSITY 1
 #define IRID_ENV_ZENITH_K 2
 #define IRID_ENV_ZENITH_V 3

@@ -1,4 +1,5 @@
 /* irid: tests/harness.c */
+#define _POSIX_C_SOURCE 200809L
 #include "harness.h"
 
 #include <stdarg.h>
@@ -6,9 +7,18 @@
 
 th_state th;
 
+void th_pocl_cache_env(void)
+{
+    char dir[1200];
+    irid_cl_pocl_cache_dir(dir, sizeof dir);
+    if (dir[0] && !getenv("POCL_CACHE_DIR"))
+        setenv("POCL_CACHE_DIR", dir, 0);
+}
+
 void th_open(irid_cl *cl)
 {
     irid_err err;
+    th_pocl_cache_env();
     if (irid_cl_open(cl, -1, &err) != 0) {
         fprintf(stderr, "FAIL: no usable OpenCL device: %s\n", err.msg);
         exit(1);

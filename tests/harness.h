@@ -16,6 +16,11 @@ typedef struct th_state {
 
 extern th_state th;
 
+/* POCL_CACHE_DIR below irid's cache (as the CLI does) unless already set,
+ * so PoCL reuses the build tree's seeded cache; before any OpenCL call
+ * (th_open calls it). */
+void th_pocl_cache_env(void);
+
 /* Open the selected device (IRID_DEVICE or 0); exits 1 if there is none. */
 void th_open(irid_cl *cl);
 

@@ -44,7 +44,7 @@ static void job_init(irid_render_job *job, irid_render_object *ob, irid_stack *s
     memset(ob, 0, sizeof *ob);
     plate(&ob->patches);
     ob->stack = 0;
-    ob->base = 0;
+    ob->base = IRID_RBASE_BLACK;
     job->objects = ob;
     job->nobjects = 1;
     job->stacks[0] = st;
@@ -57,18 +57,18 @@ static void job_init(irid_render_job *job, irid_render_object *ob, irid_stack *s
     job->fov_deg = 1.0;
     job->width = 8;
     job->height = 8;
-    job->env_type = 0;
+    job->env_type = IRID_RENV_UNIFORM;
     job->env_up[1] = 1.0;
     job->env_intensity = 1.0;
-    job->env_zenith.kind = 1;
+    job->env_zenith.kind = IRID_RSPEC_D65;
     job->env_zenith.value = 1.0;
     job->env_horizon = job->env_zenith;
     job->nlights = 1; /* a directional light: a mirror-like film shows none of it */
-    job->lights[0].type = 1;
+    job->lights[0].type = IRID_RLIGHT_DIRECTIONAL;
     job->lights[0].pos[0] = 0.3;
     job->lights[0].pos[2] = 1.0;
     job->lights[0].intensity = 2.0;
-    job->lights[0].spectrum.kind = 1;
+    job->lights[0].spectrum.kind = IRID_RSPEC_D65;
     job->lights[0].spectrum.value = 1.0;
     job->spp = 64;
     job->wavelengths = 32;

@@ -31,6 +31,7 @@ static int cache_child(const char *cache, const char *probe)
 {
     setenv("IRID_CACHE_DIR", cache, 1);
     unsetenv("POCL_CACHE_DIR");
+    th_pocl_cache_env(); /* PoCL's cache below the fresh one, as the CLI would */
     irid_cl cl;
     irid_err err;
     if (irid_cl_open(&cl, -1, &err) != 0) {

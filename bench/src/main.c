@@ -2,11 +2,14 @@
  * built apart from the irid CLI (it is the only target compiled with
  * -march=native and OpenMP).  Each family prints one line of key=value
  * pairs (bench/README.md). */
+#define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/log.h"
 #include "bench.h"
+#include "cl/cl_runtime.h"
 
 #ifndef IRID_VERSION
 #define IRID_VERSION "0.1.0"
@@ -26,6 +29,15 @@ static const family families[] = {
     {"stability", irid_bench_stability, "stability [--quick]"},
 };
 #define NFAMILIES ((int)(sizeof families / sizeof families[0]))
+
+/* the library's warnings, and its notes with --verbose, as "irid: MESSAGE" */
+static void log_to_stderr(void *user, irid_log_level level, const char *msg)
+{
+    const irid_bench_opts *o = user;
+    if (level == IRID_LOG_VERBOSE && !o->verbose)
+        return;
+    fprintf(stderr, "irid: %s\n", msg);
+}
 
 static void usage(FILE *f)
 {
@@ -60,6 +72,13 @@ int main(int argc, char **argv)
         }
     }
     argc = n;
+    irid_log_set_sink(log_to_stderr, &o);
+    { /* PoCL's cache below irid's, before any OpenCL call */
+        char dir[1200];
+        irid_cl_pocl_cache_dir(dir, sizeof dir);
+        if (dir[0] && !getenv("POCL_CACHE_DIR"))
+            setenv("POCL_CACHE_DIR", dir, 0);
+    }
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         usage(argc < 2 ? stderr : stdout);
         return argc < 2 ? 2 : 0;

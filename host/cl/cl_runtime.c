@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "base/log.h"
 #include "cl/cl_errors.h"
 #include "cl/kernel_cache.h"
 #include "cl/kernel_source.h"
@@ -27,9 +28,7 @@ static double now_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-/* The cache directory, and POCL_CACHE_DIR below it.  Must run before the ICD
- * loader initialises PoCL, i.e. before the first clGetPlatformIDs. */
-static void prepare_cache_env(char *dir, size_t cap)
+void irid_cl_cache_dir(char *dir, size_t cap)
 {
     const char *env = getenv("IRID_CACHE_DIR");
     dir[0] = '\0';
@@ -41,11 +40,15 @@ static void prepare_cache_env(char *dir, size_t cap)
         snprintf(dir, cap, "%s/irid", getenv("XDG_CACHE_HOME"));
     else if (getenv("HOME") && getenv("HOME")[0])
         snprintf(dir, cap, "%s/.cache/irid", getenv("HOME"));
-    if (dir[0] && !getenv("POCL_CACHE_DIR")) {
-        char pocl[1200];
-        snprintf(pocl, sizeof pocl, "%s/pocl", dir);
-        setenv("POCL_CACHE_DIR", pocl, 0);
-    }
+}
+
+void irid_cl_pocl_cache_dir(char *dir, size_t cap)
+{
+    char base[1024];
+    irid_cl_cache_dir(base, sizeof base);
+    dir[0] = '\0';
+    if (base[0] && cap > 0)
+        snprintf(dir, cap, "%s/pocl", base);
 }
 
 static int enumerate(device_list *dl, irid_err *err)
@@ -79,8 +82,6 @@ static int enumerate(device_list *dl, irid_err *err)
 
 int irid_cl_device_count(int *count, irid_err *err)
 {
-    char dir[1024];
-    prepare_cache_env(dir, sizeof dir);
     device_list dl;
     if (enumerate(&dl, err) != 0)
         return -1;
@@ -124,8 +125,6 @@ static int query_device(irid_cl *cl, irid_err *err)
 
 int irid_cl_list_devices(FILE *out, irid_err *err)
 {
-    char dir[1024];
-    prepare_cache_env(dir, sizeof dir);
     device_list dl;
     if (enumerate(&dl, err) != 0)
         return -1;
@@ -162,7 +161,7 @@ static int parse_index(const char *s, int *out)
 int irid_cl_open(irid_cl *cl, int index, irid_err *err)
 {
     memset(cl, 0, sizeof *cl);
-    prepare_cache_env(cl->cache_dir, sizeof cl->cache_dir);
+    irid_cl_cache_dir(cl->cache_dir, sizeof cl->cache_dir);
     const char *kd = getenv("IRID_KERNEL_DIR");
     if (kd && kd[0])
         snprintf(cl->kernel_dir, sizeof cl->kernel_dir, "%s", kd);
@@ -266,8 +265,8 @@ static void store_binary(const irid_cl *cl, cl_program prog, uint64_t key)
     unsigned char *bins[1] = {bin};
     irid_err err;
     if (clGetProgramInfo(prog, CL_PROGRAM_BINARIES, sizeof bins, bins, NULL) == CL_SUCCESS &&
-        irid_cache_store(cl->cache_dir, key, bin, size, &err) != 0 && cl->verbose)
-        fprintf(stderr, "irid: warning: kernel cache not written: %s\n", err.msg);
+        irid_cache_store(cl->cache_dir, key, bin, size, &err) != 0)
+        irid_logf(IRID_LOG_VERBOSE, "warning: kernel cache not written: %s", err.msg);
     free(bin);
 }
 
@@ -320,9 +319,7 @@ int irid_program_build_ex(irid_cl *cl, const char *entry, const char *generated,
             out->from_cache = 1;
             out->build_ms = now_ms() - t0;
             free(src);
-            if (cl->verbose)
-                fprintf(stderr, "irid: %s loaded from kernel cache in %.1f ms\n", entry,
-                        out->build_ms);
+            irid_logf(IRID_LOG_VERBOSE, "%s loaded from kernel cache in %.1f ms", entry, out->build_ms);
             return 0;
         }
         if (rc == CL_SUCCESS)
@@ -352,8 +349,7 @@ int irid_program_build_ex(irid_cl *cl, const char *entry, const char *generated,
         store_binary(cl, p, key);
     out->program = p;
     out->build_ms = now_ms() - t0;
-    if (cl->verbose)
-        fprintf(stderr, "irid: %s compiled in %.1f ms (options: %s)\n", entry, out->build_ms, opts);
+    irid_logf(IRID_LOG_VERBOSE, "%s compiled in %.1f ms (options: %s)", entry, out->build_ms, opts);
     return 0;
 }
 

@@ -26,7 +26,8 @@ typedef struct irid_cl {
     int has_fp64;
     char kernel_dir[1024]; /* non-empty: load kernels from here (IRID_KERNEL_DIR) */
     char cache_dir[1024];  /* non-empty: compiled-program cache */
-    int verbose;
+    int verbose; /* unused: the library's notes go to the log sink (base/log.h), which
+                    decides what to show; kept for the callers that still set it */
 } irid_cl;
 
 typedef struct irid_program {
@@ -41,10 +42,19 @@ int irid_cl_device_count(int *count, irid_err *err);
 /* Print one line per device: index, name, type, compute units, memory, fp64. */
 int irid_cl_list_devices(FILE *out, irid_err *err);
 
+/* The compiled-program cache directory: $IRID_CACHE_DIR ("off" or "none":
+ * no cache, dir = ""), else $XDG_CACHE_HOME/irid, else ~/.cache/irid. */
+void irid_cl_cache_dir(char *dir, size_t cap);
+
+/* Where PoCL's own cache belongs, below irid's ("" with no cache).  The
+ * library never changes the environment: an application that wants PoCL to
+ * use it sets POCL_CACHE_DIR to it (unless already set) before its first
+ * OpenCL call, as the irid CLI does. */
+void irid_cl_pocl_cache_dir(char *dir, size_t cap);
+
 /* Pick the device: `index` >= 0 chooses it; -1 means $IRID_DEVICE, else 0.
- * Sets up the cache (IRID_CACHE_DIR, else $XDG_CACHE_HOME/irid, else
- * ~/.cache/irid; POCL_CACHE_DIR below it unless already set) and the kernel
- * source directory ($IRID_KERNEL_DIR, else the embedded sources). */
+ * Sets up the cache (irid_cl_cache_dir) and the kernel source directory
+ * ($IRID_KERNEL_DIR, else the embedded sources). */
 int irid_cl_open(irid_cl *cl, int index, irid_err *err);
 void irid_cl_close(irid_cl *cl);
 

@@ -6,11 +6,29 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "render/render.h"
 #include "render/render_scene.h"
 #include "scene/scene.h"
+
+/* The progress bar on stderr (a terminal only), redrawn after each tile and
+ * ended with a newline after the last. */
+static void progress_bar(void *user, int done, int total, double el, long long samples)
+{
+    (void)user;
+    double eta = done > 0 ? el * (total - done) / done : 0;
+    int bar = 30, fill = total ? done * bar / total : bar;
+    fprintf(stderr, "\r[");
+    for (int i = 0; i < bar; i++)
+        fputc(i < fill ? '#' : '.', stderr);
+    fprintf(stderr, "] %d/%d tiles  %.3g samples/s  ETA %.0f s ", done, total,
+            el > 0 ? samples / el : 0.0, eta);
+    if (done >= total)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
 
 static int usage(void)
 {
@@ -111,6 +129,8 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
             goto fail;
         }
     }
+    if (isatty(2))
+        job.progress = progress_bar;
     irid_render_stats st;
     if (irid_render_run(&cl, &job, xyz, &st, &err) != 0)
         goto fail;

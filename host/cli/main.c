@@ -1,8 +1,14 @@
-/* irid: main.c -- command-line front: global options, then a subcommand. */
+/* irid: main.c -- command-line front: global options, then a subcommand.
+ * The CLI, not the library, owns the process: it installs the log sink that
+ * prints the library's warnings (and, with --verbose, its notes) and points
+ * PoCL's cache below irid's before any OpenCL call. */
+#define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/log.h"
+#include "cl/cl_runtime.h"
 #include "cli.h"
 
 #ifndef IRID_VERSION
@@ -37,6 +43,25 @@ static void usage(FILE *f)
                "(lane width override)\n");
 }
 
+/* "irid: MESSAGE" on stderr; verbose notes only with --verbose */
+static void log_to_stderr(void *user, irid_log_level level, const char *msg)
+{
+    const irid_cli *cli = user;
+    if (level == IRID_LOG_VERBOSE && !cli->verbose)
+        return;
+    fprintf(stderr, "irid: %s\n", msg);
+}
+
+/* POCL_CACHE_DIR below irid's cache unless the user set it; it must be set
+ * before the ICD loader initialises PoCL (the first clGetPlatformIDs). */
+static void pocl_cache_env(void)
+{
+    char dir[1200];
+    irid_cl_pocl_cache_dir(dir, sizeof dir);
+    if (dir[0] && !getenv("POCL_CACHE_DIR"))
+        setenv("POCL_CACHE_DIR", dir, 0);
+}
+
 int main(int argc, char **argv)
 {
     irid_cli cli = {-1, 0};
@@ -62,6 +87,8 @@ int main(int argc, char **argv)
         }
     }
     argc = n;
+    irid_log_set_sink(log_to_stderr, &cli);
+    pocl_cache_env();
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
         strcmp(argv[1], "help") == 0) {
         usage(argc < 2 ? stderr : stdout);

@@ -4,6 +4,8 @@
 
 #include <math.h>
 
+#include "kernels/spectrum_kinds.h"
+
 /* ---------------------------------------------------------------- tables */
 
 /* Split a wavelength into a table index and a fraction for linear
@@ -64,12 +66,14 @@ double irid_planck(double lambda_nm, double temperature_k)
     return per_m * 1e-9; /* per metre of wavelength -> per nm */
 }
 
+/* The renderer's formula (kernels/spectrum_kinds.h), in double: the
+ * reference of what render.cl evaluates in float. */
 double irid_planck_relative(double lambda_nm, double temperature_k)
 {
-    double ref = irid_planck(560.0, temperature_k);
-    if (!(ref > 0.0))
+    if (!(lambda_nm > 0.0 && temperature_k > 0.0))
         return 0.0;
-    return 100.0 * irid_planck(lambda_nm, temperature_k) / ref;
+    double r = irid_planck_rel560(lambda_nm, temperature_k);
+    return isfinite(r) ? 100.0 * r : 0.0; /* both exponentials overflow: far too cold */
 }
 
 /* ---------------------------------------------------- spectra to XYZ */

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/log.h"
 #include "cl/cl_errors.h"
 #include "film/film_eval.h"
 
@@ -136,8 +137,7 @@ int irid_film_device_init(irid_film_device *fd, irid_cl *cl, const irid_stack *s
         irid_film_device_free(fd);
         return irid_cl_fail(err, "clCreateKernel", rc);
     }
-    if (cl->verbose)
-        fprintf(stderr, "irid: %s\n", fd->features);
+    irid_logf(IRID_LOG_VERBOSE, "%s", fd->features);
     return 0;
 }
 

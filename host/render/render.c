@@ -8,13 +8,13 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "geom/bvh.h"
 #include "cl/cl_errors.h"
 #include "scene/env_map.h"
 #include "io/image_exr.h"
 #include "io/image_png.h"
+#include "kernels/render_buffers.h"
 #include "kernels/render_layout.h"
 #include "colour/spectrum.h"
 
@@ -215,7 +215,7 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
         of[IRID_OBJ_STEP] = (float)ob->step;
         of[IRID_OBJ_TOL] = (float)ob->tol;
         of[IRID_OBJ_GRAD_H] = (float)(ob->tol > 0 ? 4.0 * ob->tol : 1e-4);
-        d->any_base |= ob->base != 0;
+        d->any_base |= ob->base != IRID_RBASE_BLACK;
         if (ob->march) {
             d->any_march = 1;
             shell = ob->softness > shell ? ob->softness : shell;
@@ -349,66 +349,116 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     return 0;
 }
 
-/* The RSCENE_PARAMS of render.cl, from argument *a on. */
-static int set_scene_args(cl_kernel k, cl_uint *a, const render_data *d, cl_mem *bufs,
-                          const irid_render_job *job, irid_err *err)
+/* The scene's kernel arguments (kernels/render_buffers.h): one slot per
+ * buffer and per scalar, in the list's order. */
+#define RB_SLOT(T, name) RBUF_##name,
+#define RB_NONE(T, name)
+typedef enum rb_slot { IRID_RENDER_SCENE_ARGS(RB_SLOT, RB_NONE) RBUF_COUNT } rb_slot;
+#define RV_SLOT(T, name) RVAL_##name,
+typedef enum rv_slot { IRID_RENDER_SCENE_ARGS(RB_NONE, RV_SLOT) RVAL_COUNT } rv_slot;
+
+/* the host types of the list's OpenCL C types */
+typedef cl_int rb_host_int;
+#define RB_ELEM_float sizeof(cl_float)
+#define RB_ELEM_int sizeof(cl_int)
+#define RB_ELEM_float2 sizeof(cl_float2)
+#define RB_ELEM_float4 sizeof(cl_float4)
+#define RB_ELEM(T, name) RB_ELEM_##T,
+static const size_t rb_elem[RBUF_COUNT] = {IRID_RENDER_SCENE_ARGS(RB_ELEM, RB_NONE)};
+#define RB_NAME(T, name) #name,
+static const char *const scene_arg_names[] = {IRID_RENDER_SCENE_ARGS(RB_NAME, RB_NAME)};
+#define SCENE_ARG_COUNT ((int)(sizeof scene_arg_names / sizeof scene_arg_names[0]))
+
+int irid_render_scene_arg_count(void) { return SCENE_ARG_COUNT; }
+
+const char *irid_render_scene_arg_name(int i)
 {
-#define SARG(v) IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof(v), &(v)))
-    int np = d->pb.count, nodes = d->bvh.nodes, mnp = d->mpb.count, mnodes = d->mbvh.nodes;
-    int nl = job->nlights;
-    SARG(bufs[1]);
-    SARG(bufs[2]);
-    SARG(bufs[3]);
-    SARG(np);
-    SARG(bufs[4]);
-    SARG(bufs[5]);
-    SARG(bufs[6]);
-    SARG(nodes);
-    SARG(bufs[7]);
-    SARG(bufs[17]);
-    SARG(bufs[18]);
-    SARG(bufs[19]);
-    SARG(mnp);
-    SARG(bufs[20]);
-    SARG(bufs[21]);
-    SARG(bufs[22]);
-    SARG(mnodes);
-    SARG(bufs[23]);
-    for (int b = 8; b <= 13; b++)
-        SARG(bufs[b]);
-    SARG(bufs[14]);
-    SARG(nl);
-    SARG(bufs[15]);
-    SARG(bufs[16]);
-    SARG(bufs[24]);
-#undef SARG
+    return i >= 0 && i < SCENE_ARG_COUNT ? scene_arg_names[i] : NULL;
+}
+
+/* What each buffer holds: host data and its element count (no default: the
+ * compiler names a buffer of the list that has no case here). */
+typedef struct rb_src {
+    const void *data;
+    size_t count; /* elements of the buffer's type */
+} rb_src;
+
+static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_slot slot)
+{
+    switch (slot) {
+    case RBUF_ctrl: return (rb_src){d->pb.ctrl, 3 * (size_t)d->pb.npts};
+    case RBUF_table: return (rb_src){d->pb.table, 4 * (size_t)d->pb.count};
+    case RBUF_pbox: return (rb_src){d->pb.pbox, 6 * (size_t)d->pb.count};
+    case RBUF_bvh_box: return (rb_src){d->bvh.box, 6 * (size_t)d->bvh.nodes};
+    case RBUF_bvh_link: return (rb_src){d->bvh.link, 2 * (size_t)d->bvh.nodes};
+    case RBUF_bvh_prim: return (rb_src){d->bvh.prim, (size_t)d->bvh.count};
+    case RBUF_patch_object: return (rb_src){d->patch_object, (size_t)d->pb.count};
+    case RBUF_mctrl: return (rb_src){d->mpb.ctrl, 3 * (size_t)d->mpb.npts};
+    case RBUF_mtable: return (rb_src){d->mpb.table, 4 * (size_t)d->mpb.count};
+    case RBUF_mpbox: return (rb_src){d->mpb.pbox, 6 * (size_t)d->mpb.count};
+    case RBUF_mbvh_box: return (rb_src){d->mbvh.box, 6 * (size_t)d->mbvh.nodes};
+    case RBUF_mbvh_link: return (rb_src){d->mbvh.link, 2 * (size_t)d->mbvh.nodes};
+    case RBUF_mbvh_prim: return (rb_src){d->mbvh.prim, (size_t)d->mbvh.count};
+    case RBUF_mpatch_object: return (rb_src){d->mpatch_object, (size_t)d->mpb.count};
+    case RBUF_objects: return (rb_src){d->objects, IRID_OBJ_FLOATS * (size_t)job->nobjects};
+    case RBUF_stacks: return (rb_src){d->stacks, IRID_STACK_INTS * 2 * (size_t)job->nstacks};
+    case RBUF_media: return (rb_src){d->media, (size_t)d->nmedia};
+    case RBUF_mat_nk: return (rb_src){d->mat_nk, IRID_SPEC_COUNT * (size_t)d->nmat};
+    case RBUF_mat_n550: return (rb_src){d->mat_n550, (size_t)d->nmat};
+    case RBUF_stack_n0: return (rb_src){d->stack_n0, 2 * (size_t)job->nstacks};
+    case RBUF_lights: return (rb_src){d->lights, sizeof d->lights / sizeof d->lights[0]};
+    case RBUF_env: return (rb_src){d->env, IRID_ENV_FLOATS};
+    case RBUF_spec: return (rb_src){d->spec, 4 * IRID_SPEC_COUNT};
+    case RBUF_envmap:
+        return (rb_src){job->env_map, job->env_map ? (size_t)job->env_map_w * job->env_map_h : 0};
+    case RBUF_COUNT: break;
+    }
+    return (rb_src){NULL, 0};
+}
+
+static rb_host_int scene_value(const render_data *d, const irid_render_job *job, rv_slot slot)
+{
+    switch (slot) {
+    case RVAL_npatches: return d->pb.count;
+    case RVAL_nodes: return d->bvh.nodes;
+    case RVAL_mnpatches: return d->mpb.count;
+    case RVAL_mnodes: return d->mbvh.nodes;
+    case RVAL_nlights: return job->nlights;
+    case RVAL_COUNT: break;
+    }
     return 0;
 }
 
-static void progress(int done, int total, double t0, long long samples)
+/* The scene's arguments of render.cl's kernels, from argument *a on. */
+static int set_scene_args(cl_kernel k, cl_uint *a, const render_data *d, const cl_mem *bufs,
+                          const irid_render_job *job, irid_err *err)
 {
-    double el = now_s() - t0;
-    double eta = done > 0 ? el * (total - done) / done : 0;
-    int bar = 30, fill = total ? done * bar / total : bar;
-    fprintf(stderr, "\r[");
-    for (int i = 0; i < bar; i++)
-        fputc(i < fill ? '#' : '.', stderr);
-    fprintf(stderr, "] %d/%d tiles  %.3g samples/s  ETA %.0f s ", done, total,
-            el > 0 ? samples / el : 0.0, eta);
-    fflush(stderr);
+#define SET_BUF(T, name) IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof(cl_mem), &bufs[RBUF_##name]));
+#define SET_VAL(T, name)                                                                           \
+    {                                                                                              \
+        rb_host_##T v = scene_value(d, job, RVAL_##name);                                          \
+        IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof v, &v));                                 \
+    }
+    IRID_RENDER_SCENE_ARGS(SET_BUF, SET_VAL)
+#undef SET_BUF
+#undef SET_VAL
+    return 0;
 }
 
 /* Everything a launch needs: host data, device buffers, the program. */
 typedef struct render_ctx {
     render_data d;
-    cl_mem bufs[26];
+    cl_mem cam;
+    cl_mem bufs[RBUF_COUNT];
     irid_program prog;
     int have_data;
 } render_ctx;
 
 static void ctx_close(render_ctx *c)
 {
-    for (int i = 0; i < 26; i++)
+    if (c->cam)
+        clReleaseMemObject(c->cam);
+    for (int i = 0; i < RBUF_COUNT; i++)
         if (c->bufs[i])
             clReleaseMemObject(c->bufs[i]);
     irid_program_release(&c->prog);
@@ -498,32 +548,13 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
     free(prelude);
     if (rc != 0)
         goto done;
-    if (upload(cl, d.cam, sizeof d.cam, &bufs[0], err) || upload(cl, d.pb.ctrl, sizeof(float) * 3 * d.pb.npts, &bufs[1], err) ||
-        upload(cl, d.pb.table, sizeof(int) * 4 * d.pb.count, &bufs[2], err) ||
-        upload(cl, d.pb.pbox, sizeof(float) * 6 * d.pb.count, &bufs[3], err) ||
-        upload(cl, d.bvh.box, sizeof(float) * 6 * d.bvh.nodes, &bufs[4], err) ||
-        upload(cl, d.bvh.link, sizeof(int) * 2 * d.bvh.nodes, &bufs[5], err) ||
-        upload(cl, d.bvh.prim, sizeof(int) * d.bvh.count, &bufs[6], err) ||
-        upload(cl, d.patch_object, sizeof(int) * d.pb.count, &bufs[7], err) ||
-        upload(cl, d.objects, sizeof(float) * IRID_OBJ_FLOATS * job->nobjects, &bufs[8], err) ||
-        upload(cl, d.stacks, sizeof(int) * IRID_STACK_INTS * 2 * job->nstacks, &bufs[9], err) ||
-        upload(cl, d.media, sizeof(float) * 4 * d.nmedia, &bufs[10], err) ||
-        upload(cl, d.mat_nk, sizeof(float) * 2 * IRID_SPEC_COUNT * d.nmat, &bufs[11], err) ||
-        upload(cl, d.mat_n550, sizeof(float) * d.nmat, &bufs[12], err) ||
-        upload(cl, d.stack_n0, sizeof(float) * 2 * job->nstacks, &bufs[13], err) ||
-        upload(cl, d.lights, sizeof d.lights, &bufs[14], err) ||
-        upload(cl, d.env, sizeof d.env, &bufs[15], err) ||
-        upload(cl, d.spec, sizeof d.spec, &bufs[16], err) ||
-        upload(cl, d.mpb.ctrl, sizeof(float) * 3 * d.mpb.npts, &bufs[17], err) ||
-        upload(cl, d.mpb.table, sizeof(int) * 4 * d.mpb.count, &bufs[18], err) ||
-        upload(cl, d.mpb.pbox, sizeof(float) * 6 * d.mpb.count, &bufs[19], err) ||
-        upload(cl, d.mbvh.box, sizeof(float) * 6 * d.mbvh.nodes, &bufs[20], err) ||
-        upload(cl, d.mbvh.link, sizeof(int) * 2 * d.mbvh.nodes, &bufs[21], err) ||
-        upload(cl, d.mbvh.prim, sizeof(int) * d.mbvh.count, &bufs[22], err) ||
-        upload(cl, d.mpatch_object, sizeof(int) * d.mpb.count, &bufs[23], err) ||
-        upload(cl, job->env_map, job->env_map ? sizeof(float) * 4 * (size_t)job->env_map_w * job->env_map_h : 0,
-               &bufs[24], err))
+    if (upload(cl, d.cam, sizeof d.cam, &c->cam, err) != 0)
         goto done;
+    for (int b = 0; b < RBUF_COUNT; b++) {
+        rb_src src = scene_buffer(dp, job, (rb_slot)b);
+        if (upload(cl, src.data, src.count * rb_elem[b], &bufs[b], err) != 0)
+            goto done;
+    }
 #undef d
     return 0;
 done:
@@ -570,7 +601,6 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
     }
     int tiles_x = (job->width + tile - 1) / tile, tiles_y = (job->height + tile - 1) / tile;
     int ntiles = tiles_x * tiles_y, done_tiles = 0;
-    int tty = isatty(2);
     double ms_per_sample = -1;
     long long samples = 0;
     float eps = (float)d.eps, inv_ynorm = (float)d.inv_ynorm;
@@ -608,7 +638,7 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
         }                                                                                          \
     } while (0)
                 cl_int ww = job->width, hh = job->height;
-                ARG(bufs[0]);
+                ARG(c.cam);
                 ARG(ww);
                 ARG(hh);
                 ARG(x0);
@@ -674,11 +704,9 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
                     o[2] = a[2] * inv;
                 }
             done_tiles++;
-            if (tty)
-                progress(done_tiles, ntiles, t0, samples);
+            if (job->progress)
+                job->progress(job->progress_user, done_tiles, ntiles, now_s() - t0, samples);
         }
-    if (tty)
-        fputc('\n', stderr);
     /* every value must be finite: a NaN or Inf is a bug, not something to hide */
     for (size_t i = 0; i < (size_t)job->width * job->height * 3; i++)
         if (!isfinite(xyz[i])) {
@@ -769,7 +797,7 @@ static int camera_rays_args(cl_kernel k, cl_uint *a, render_ctx *c, const irid_r
 {
     cl_int ww = job->width, hh = job->height, spp = job->spp, npix = *(const int *)user;
     cl_uint seed = job->seed;
-    AUX_ARG(c->bufs[0]);
+    AUX_ARG(c->cam);
     AUX_ARG(ww);
     AUX_ARG(hh);
     AUX_ARG(spp);
@@ -783,11 +811,11 @@ static int camera_rays_args(cl_kernel k, cl_uint *a, render_ctx *c, const irid_r
 static int probe_args(cl_kernel k, cl_uint *a, render_ctx *c, const irid_render_job *job, cl_mem in, cl_mem out,
                       const void *user, irid_err *err)
 {
-    if (set_scene_args(k, a, &c->d, c->bufs, job, err) != 0)
-        return -1;
     float eps = (float)c->d.eps;
     cl_int n = *(const int *)user;
     AUX_ARG(eps);
+    if (set_scene_args(k, a, &c->d, c->bufs, job, err) != 0)
+        return -1;
     AUX_ARG(in);
     AUX_ARG(n);
     AUX_ARG(out);

@@ -8,13 +8,16 @@
 #include "geom/patches.h"
 #include "film/stack.h"
 
+#include "kernels/render_layout.h" /* the kinds and types of the fields below */
+
 typedef struct irid_spec {
-    int kind;     /* 0 constant, 1 D65 (relative, 1 at 560 nm) x value, 2 blackbody */
+    int kind;     /* an irid_rspec_kind: IRID_RSPEC_CONSTANT, _D65 (relative, 1 at 560 nm) x
+                     value, _BLACKBODY */
     double value; /* the constant, the D65 scale, or the temperature in K */
 } irid_spec;
 
 typedef struct irid_render_light {
-    int type;      /* 0 point, 1 directional, 2 sphere */
+    int type;      /* an irid_rlight: IRID_RLIGHT_POINT, _DIRECTIONAL, _SPHERE */
     double pos[3]; /* position, or the direction towards the light */
     double radius;
     double intensity;
@@ -24,7 +27,7 @@ typedef struct irid_render_light {
 typedef struct irid_render_object {
     irid_patch_model patches; /* world space */
     int stack;                /* index into irid_render_job.stacks */
-    int base;                 /* 0 black, 1 diffuse, 2 thin dielectric */
+    int base;                 /* an irid_rbase: IRID_RBASE_BLACK, _DIFFUSE, _DIELECTRIC (thin) */
     irid_spec albedo;
     double base_n;
     double roughness;         /* GGX alpha; 0 = mirror-like film */
@@ -32,11 +35,18 @@ typedef struct irid_render_object {
     /* a shape-modulated hypertexture: ray marched instead of intersected */
     int march;
     double softness;          /* s: the density falls from 1 on the patches to 0 at d = s */
-    int density_linear;       /* 1 - d/s (1) or 1 - (d/s)^2 (0) */
+    int density_linear;       /* an irid_rdensity: 1 - d/s (IRID_RDENSITY_LINEAR) or
+                                 1 - (d/s)^2 (IRID_RDENSITY_QUADRATIC) */
     double threshold;         /* the surface is H = threshold */
     double lipschitz;         /* bound of |grad H| (> 0: sphere tracing), else fixed steps */
     double step, tol;         /* fixed step; tolerance of the bisection and least step */
 } irid_render_object;
+
+/* Progress of irid_render_run, called after each finished tile (the last
+ * call has tiles_done == tiles_total): elapsed seconds since the call began
+ * and the samples rendered so far. */
+typedef void (*irid_render_progress_fn)(void *user, int tiles_done, int tiles_total,
+                                        double elapsed_s, long long samples);
 
 #define IRID_RENDER_MAX_LIGHTS 16
 #define IRID_RENDER_MAX_STACKS 16
@@ -46,7 +56,7 @@ typedef struct irid_render_job {
     int width, height;
     irid_render_light lights[IRID_RENDER_MAX_LIGHTS];
     int nlights;
-    int env_type; /* 0 uniform, 1 gradient (horizon to zenith along env_up) */
+    int env_type; /* an irid_renv: IRID_RENV_UNIFORM, _GRADIENT (horizon to zenith along env_up) */
     double env_up[3];
     double env_intensity;
     irid_spec env_zenith, env_horizon;
@@ -73,6 +83,9 @@ typedef struct irid_render_job {
      * is D65(lambda) / D65(560)) */
     float *spectral;
     int spectral_bins;
+    /* when non-NULL, told of the progress (the library never prints) */
+    irid_render_progress_fn progress;
+    void *progress_user;
 } irid_render_job;
 
 typedef struct irid_render_stats {
@@ -86,7 +99,7 @@ typedef struct irid_render_stats {
 
 /* Render the job.  xyz receives width * height * 3 floats (CIE XYZ, Y = 1 for
  * a white diffuse reflector under the D65 environment of intensity 1).
- * Progress goes to stderr when it is a terminal. */
+ * Progress goes to job->progress, if set; nothing is printed. */
 int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_render_stats *st,
                     irid_err *err);
 
@@ -96,6 +109,11 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
  * tests. */
 int irid_render_camera_rays(irid_cl *cl, const irid_render_job *job, const int *pix, int npix,
                             float *out, irid_err *err);
+
+/* The scene's kernel arguments of render.cl (kernels/render_buffers.h): how
+ * many, and the name of the i-th (NULL out of range).  For tests. */
+int irid_render_scene_arg_count(void);
+const char *irid_render_scene_arg_name(int i);
 
 /* Scene hits for n rays (origin xyz, direction xyz each): out gets 8 floats
  * per ray: t (-1 on a miss), normal xyz, object, u, v, 0.  For tests. */

@@ -64,7 +64,7 @@ double irid_env_uplift_radiance(const double K[3][3], const double rgb[3], doubl
     for (int r = 0; r < 3; r++)
         c[r] = K[r][0] * rgb[0] + K[r][1] * rgb[1] + K[r][2] * rgb[2];
     double s = irid_env_uplift(lambda_nm, c[0], c[1], c[2]);
-    /* relative D65, 1 at 560 nm, like spectrum kind 1 */
+    /* relative D65, 1 at 560 nm, like the render spectra of kind IRID_RSPEC_D65 */
     return fmax(s, 0.0) * irid_d65(lambda_nm) / irid_d65(560.0);
 }
 

@@ -1,0 +1,52 @@
+/* irid: render_buffers.h -- the scene's kernel arguments of kernels/render.cl,
+ * listed once, in order, for the kernel and the host (host/render/render.c):
+ * the kernels' parameter lists, the host's buffer uploads and its
+ * clSetKernelArg sequence all expand from IRID_RENDER_SCENE_ARGS, so the two
+ * sides cannot drift apart.  The buffers' contents are described in
+ * kernels/render_layout.h.
+ *
+ * IRID_RENDER_SCENE_ARGS(BUF, VAL) expands, in argument order, to
+ *   BUF(T, name)  a read-only buffer: __global const T *name in the kernel
+ *                 (T float, int, float2 or float4);
+ *   VAL(T, name)  a scalar passed by value: T name (T int).
+ * The entries are not separated: each expansion supplies its own commas.
+ */
+#ifndef IRID_RENDER_BUFFERS_H
+#define IRID_RENDER_BUFFERS_H
+
+#define IRID_RENDER_SCENE_ARGS(BUF, VAL)                                                           \
+    /* the exactly intersected objects: patches (kernels/patch_layout.h) */                        \
+    BUF(float, ctrl)                                                                               \
+    BUF(int, table)                                                                                \
+    BUF(float, pbox)                                                                               \
+    VAL(int, npatches)                                                                             \
+    /* ... their BVH (kernels/bvh.h) */                                                            \
+    BUF(float, bvh_box)                                                                            \
+    BUF(int, bvh_link)                                                                             \
+    BUF(int, bvh_prim)                                                                             \
+    VAL(int, nodes)                                                                                \
+    BUF(int, patch_object)                                                                         \
+    /* the ray-marched (shape-modulated) objects: patches, BVH, objects */                          \
+    BUF(float, mctrl)                                                                              \
+    BUF(int, mtable)                                                                               \
+    BUF(float, mpbox)                                                                              \
+    VAL(int, mnpatches)                                                                            \
+    BUF(float, mbvh_box)                                                                           \
+    BUF(int, mbvh_link)                                                                            \
+    BUF(int, mbvh_prim)                                                                            \
+    VAL(int, mnodes)                                                                               \
+    BUF(int, mpatch_object)                                                                        \
+    /* materials, films, lights, environment, colour tables */                                     \
+    BUF(float, objects)                                                                            \
+    BUF(int, stacks)                                                                               \
+    BUF(float4, media)                                                                             \
+    BUF(float2, mat_nk)                                                                            \
+    BUF(float, mat_n550)                                                                           \
+    BUF(float, stack_n0)                                                                           \
+    BUF(float, lights)                                                                             \
+    VAL(int, nlights)                                                                              \
+    BUF(float, env)                                                                                \
+    BUF(float, spec)                                                                               \
+    BUF(float4, envmap)
+
+#endif
