@@ -17,12 +17,15 @@ typedef enum irid_rspec_kind {
     IRID_RSPEC_BLACKBODY = 2  /* a blackbody of temperature value (K), 1 at 560 nm */
 } irid_rspec_kind;
 
-/* The second radiation constant c2 = h c / k in nm K, to the 7 digits the
- * renderer has always used (CODATA 2018: 1.438776877e7). */
+/* The second radiation constant c2 = h c / k in nm K: on the host the
+ * CODATA 2018 value (exact h, c, k, as host/colour/spectrum.c's irid_planck);
+ * in kernels the 7-digit float the renderer has always used, 1.438777e7f,
+ * one float ulp above the CODATA value's float (kept so that renders stay
+ * byte-identical; a relative difference of 1e-7). */
 #ifdef IRID_DEVICE
 #define IRID_PLANCK_C2_NM_K 1.438777e7f
 #else
-#define IRID_PLANCK_C2_NM_K 1.438777e7
+#define IRID_PLANCK_C2_NM_K 1.4387768775039338e7
 #endif
 
 /* Planck's law relative to its value at 560 nm, at the lanes' wavelengths

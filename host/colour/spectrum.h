@@ -44,8 +44,8 @@ double irid_planck(double lambda_nm, double temperature_k);
 
 /* The same curve scaled to 100 at 560 nm, the scale of the CIE illuminant
  * tables (so a blackbody light can replace D65 in the same units): the
- * renderer's formula of kernels/spectrum_kinds.h (c2 = 1.438777e7 nm K), in
- * double, so it is the reference of the kernel's blackbody spectra. */
+ * renderer's formula of kernels/spectrum_kinds.h, in double, so it is the
+ * reference of the kernel's blackbody spectra. */
 double irid_planck_relative(double lambda_nm, double temperature_k);
 
 /* ---------------------------------------------------- spectra to XYZ */
