@@ -350,7 +350,7 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
     (void)hint;
     (void)H0;
     float soft = ob[IRID_OBJ_SOFT], dd = dq->dist, xr = dd / soft;
-    int lin = ob[IRID_OBJ_DENSITY] == 1.0f;
+    int lin = ob[IRID_OBJ_DENSITY] == (float)IRID_RDENSITY_LINEAR;
     float D = lin ? fmax(1.0f - xr, 0.0f) : fmax(1.0f - xr * xr, 0.0f);
     float dD = xr < 1.0f ? (lin ? -1.0f / soft : -2.0f * xr / soft) : 0.0f;
     irid_v3 gd = dd > 0.0f ? irid_v3_scale(irid_v3_sub(x, dq->point), 1.0f / dd)

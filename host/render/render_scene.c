@@ -9,13 +9,16 @@
 #include "render/render_scene.h"
 
 #include "base/log.h"
+#include "kernels/render_layout.h"
 #include "scene/env_map.h"
 #include "render/specialize.h"
 
 static irid_spec spec_of(const irid_scene_spectrum *s)
 {
     irid_spec o;
-    o.kind = s->kind == IRID_SPECTRUM_D65 ? 1 : s->kind == IRID_SPECTRUM_BLACKBODY ? 2 : 0;
+    o.kind = s->kind == IRID_SPECTRUM_D65         ? IRID_RSPEC_D65
+             : s->kind == IRID_SPECTRUM_BLACKBODY ? IRID_RSPEC_BLACKBODY
+                                                  : IRID_RSPEC_CONSTANT;
     o.value = s->kind == IRID_SPECTRUM_D65 ? 1.0 : s->value;
     return o;
 }
@@ -40,13 +43,13 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
         o->intensity = l->intensity;
         o->radius = l->radius;
         if (l->type == IRID_LIGHT_DIRECTIONAL) {
-            o->type = 1; /* the kernel wants the direction towards the light */
+            o->type = IRID_RLIGHT_DIRECTIONAL; /* the kernel wants the direction towards the light */
             for (int k = 0; k < 3; k++)
                 o->pos[k] = -l->direction[k];
         } else {
-            o->type = l->type == IRID_LIGHT_SPHERE ? 2 : 0;
+            o->type = l->type == IRID_LIGHT_SPHERE ? IRID_RLIGHT_SPHERE : IRID_RLIGHT_POINT;
             memcpy(o->pos, l->position, sizeof o->pos);
-            if (o->type == 2) /* radiance on the sphere: seen from afar, intensity L pi r^2 */
+            if (o->type == IRID_RLIGHT_SPHERE) /* radiance on the sphere: seen from afar, intensity L pi r^2 */
                 o->intensity = l->intensity * 3.14159265358979323846 * l->radius * l->radius;
         }
     }
@@ -69,7 +72,7 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
         job->env_map_intensity = e->map_intensity;
     }
     job->env_intensity = e->present ? e->intensity : 0.0;
-    job->env_type = e->type == IRID_ENV_GRADIENT ? 1 : 0;
+    job->env_type = e->type == IRID_ENV_GRADIENT ? IRID_RENV_GRADIENT : IRID_RENV_UNIFORM;
     memcpy(job->env_up, e->up, sizeof job->env_up);
     job->env_zenith = spec_of(job->env_type ? &e->zenith : &e->spectrum);
     job->env_horizon = spec_of(job->env_type ? &e->horizon : &e->spectrum);
@@ -108,7 +111,9 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
         const irid_scene_material *mt = &so->material;
         job->stacks[job->nstacks] = (irid_stack *)&mt->stack;
         o->stack = job->nstacks++;
-        o->base = mt->base.type == IRID_BASE_DIFFUSE ? 1 : mt->base.type == IRID_BASE_DIELECTRIC ? 2 : 0;
+        o->base = mt->base.type == IRID_BASE_DIFFUSE      ? IRID_RBASE_DIFFUSE
+                  : mt->base.type == IRID_BASE_DIELECTRIC ? IRID_RBASE_DIELECTRIC
+                                                          : IRID_RBASE_BLACK;
         o->albedo = spec_of(&mt->base.albedo);
         o->base_n = mt->base.n;
         o->roughness = mt->roughness;
