@@ -84,7 +84,16 @@ IRID_FN float irid_mod_n(int material, float n, irid_v3 x, float u, float v)
 
 #define PI_F 3.14159265358979323846f
 
+/* Work counted per pixel (host/render/render.c sums them for the summary):
+ * distance queries of the march, those answered by Bezier clipping (not
+ * from a seed), march steps, and marched ray segments that ran out of
+ * steps. */
+typedef struct rstats {
+    uint queries, clipped, steps, exhausted;
+} rstats;
+
 typedef struct rscene {
+    rstats *st;         /* this work-item's counters */
     irid_patchset ps;   /* objects hit exactly */
     irid_bvh bvh;
     __global const int *patch_object;
@@ -307,15 +316,19 @@ IRID_FN float irid_mod_shape(int object, float D, irid_v3 x, float u, float v)
  * softness s), then the object's shape chain. */
 IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid_bz_hint *hint)
 {
+    s->st->queries++;
 #if IRID_RENDER_MARCH_HINT
+    int accepted0 = hint->accepted;
     /* the hint is trusted within its object's shell only */
     float rmax = hint->patch >= 0
                      ? s->objects[IRID_OBJ_FLOATS * s->mpatch_object[hint->patch] + IRID_OBJ_SOFT]
                      : 0.0f;
     *dq = irid_bz_distance_hinted(&s->mps, &s->mbvh, p, rmax, hint);
+    s->st->clipped += hint->accepted == accepted0;
 #else
     (void)hint;
     *dq = irid_bz_distance(&s->mps, &s->mbvh, p);
+    s->st->clipped++;
 #endif
     *obj = dq->patch >= 0 ? s->mpatch_object[dq->patch] : 0;
     __global const float *ob = s->objects + IRID_OBJ_FLOATS * *obj;
@@ -448,6 +461,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     for (int i = 0; i < IRID_RENDER_MARCH_MAX_STEPS; i++) {
         if (!(t < tmax))
             return 0;
+        s->st->steps++;
         irid_v3 p = irid_v3_add(o, irid_v3_scale(d, t));
         float H = hyper(s, p, &dq, &obj, &hint);
         __global const float *ob = s->objects + IRID_OBJ_FLOATS * obj;
@@ -534,6 +548,7 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
         found = 1;
     } else if (r == 2) {
         h->exhausted = 1;
+        s->st->exhausted++;
     }
 #endif
     return found;
@@ -627,6 +642,8 @@ __kernel void render_probe(float eps RSCENE_PARAMS, __global const float *rays, 
         return;
     rscene S;
     rscene_init(&S RSCENE_ARGS);
+    rstats st = {0, 0, 0, 0};
+    S.st = &st;
     __global const float *r = rays + 6 * i;
     rhit h;
     int hit = scene_hit(&S, irid_v3_make(r[0], r[1], r[2]), v3_norm(irid_v3_make(r[3], r[4], r[5])),
@@ -702,7 +719,7 @@ __kernel void render_camera_rays(__global const float *cam, int img_w, int img_h
 __kernel void render_tile(__global const float *cam, int img_w, int img_h, int tx0, int ty0, int tw,
                           int th, int sample0, int nsamples, int spp, uint seed, int max_depth, float eps,
                           float inv_ynorm RSCENE_PARAMS, __global float4 *accum,
-                          __global float *spec_acc)
+                          __global float *spec_acc, __global uint4 *stats)
 {
     int gid = (int)get_global_id(0);
     if (gid >= tw * th)
@@ -710,6 +727,8 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
     int px = tx0 + gid % tw, py = ty0 + gid / tw;
     rscene S;
     rscene_init(&S RSCENE_ARGS);
+    rstats st = {0, 0, 0, 0};
+    S.st = &st;
     irid_v3 origin = irid_v3_make(cam[0], cam[1], cam[2]);
     float4 acc = accum[gid];
     const float dl = 400.0f / (float)IRID_RENDER_K;
@@ -895,4 +914,5 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
         acc += (float4)(X * k, Y * k, Z * k, 1.0f);
     }
     accum[gid] = acc;
+    stats[gid] += (uint4)(st.queries, st.clipped, st.steps, st.exhausted);
 }

@@ -146,6 +146,18 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
            scene_path, job.width, job.height, job.spp, job.wavelengths, st.seconds,
            st.samples_per_s, st.peak_rss_kb / 1024.0, exr, png ? ", " : "", png ? png : "",
            spectral_exr ? ", " : "", spectral_exr ? spectral_exr : "");
+    if (st.march_steps > 0) {
+        double ns = (double)job.width * job.height * job.spp;
+        printf("march: %.3g steps and %.3g distance queries per sample (%.1f%% by Bezier clipping), "
+               "%lld ray segments out of steps\n",
+               st.march_steps / ns, st.march_queries / ns,
+               st.march_queries ? 100.0 * st.march_clipped / st.march_queries : 0.0, st.march_exhausted);
+        if (st.march_exhausted > 0)
+            fprintf(stderr,
+                    "irid: warning: %lld marched ray segments ran out of steps (render.march.max_steps = %d) "
+                    "and were taken as misses; raise max_steps or the step\n",
+                    st.march_exhausted, job.march_max_steps);
+    }
     status = 0;
 fail:
     if (status)

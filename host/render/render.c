@@ -570,9 +570,10 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
     double t0 = now_s();
     int status = -1;
     cl_int rc = CL_SUCCESS;
-    cl_mem accum = NULL, spec = NULL;
+    cl_mem accum = NULL, spec = NULL, stats = NULL;
     cl_kernel k = NULL;
     float *acc = NULL, *sacc = NULL;
+    cl_uint *sta = NULL;
     render_ctx c;
     if (ctx_open(&c, cl, job, st->features, sizeof st->features, err) != 0)
         return -1;
@@ -599,6 +600,12 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
         irid_cl_fail(err, "clCreateBuffer", rc);
         goto done;
     }
+    stats = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(cl_uint) * 4 * tile * tile, NULL, &rc);
+    sta = malloc(sizeof(cl_uint) * 4 * tile * tile);
+    if (rc != CL_SUCCESS || !sta) {
+        irid_cl_fail(err, "clCreateBuffer", rc);
+        goto done;
+    }
     int tiles_x = (job->width + tile - 1) / tile, tiles_y = (job->height + tile - 1) / tile;
     int ntiles = tiles_x * tiles_y, done_tiles = 0;
     double ms_per_sample = -1;
@@ -616,6 +623,10 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
             if (rc == CL_SUCCESS && nbins)
                 rc = clEnqueueFillBuffer(cl->queue, spec, &zero, sizeof zero, 0,
                                          sizeof(float) * 2 * nbins * tw * th, 0, NULL, NULL);
+            static const cl_uint uzero = 0;
+            if (rc == CL_SUCCESS)
+                rc = clEnqueueFillBuffer(cl->queue, stats, &uzero, sizeof uzero, 0,
+                                         sizeof(cl_uint) * 4 * tw * th, 0, NULL, NULL);
             if (rc != CL_SUCCESS) {
                 irid_cl_fail(err, "clEnqueueFillBuffer", rc);
                 goto done;
@@ -657,6 +668,7 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
                     goto done;
                 ARG(accum);
                 ARG(spec);
+                ARG(stats);
 #undef ARG
                 size_t local = 16, global = ((size_t)(tw * th) + local - 1) / local * local;
                 cl_event ev;
@@ -677,6 +689,18 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
             if (rc != CL_SUCCESS) {
                 irid_cl_fail(err, "clEnqueueReadBuffer", rc);
                 goto done;
+            }
+            rc = clEnqueueReadBuffer(cl->queue, stats, CL_TRUE, 0, sizeof(cl_uint) * 4 * tw * th, sta,
+                                     0, NULL, NULL);
+            if (rc != CL_SUCCESS) {
+                irid_cl_fail(err, "clEnqueueReadBuffer", rc);
+                goto done;
+            }
+            for (int i = 0; i < tw * th; i++) {
+                st->march_queries += sta[4 * i];
+                st->march_clipped += sta[4 * i + 1];
+                st->march_steps += sta[4 * i + 2];
+                st->march_exhausted += sta[4 * i + 3];
             }
             if (nbins) {
                 rc = clEnqueueReadBuffer(cl->queue, spec, CL_TRUE, 0,
@@ -725,9 +749,12 @@ done:
         clReleaseMemObject(accum);
     if (spec)
         clReleaseMemObject(spec);
+    if (stats)
+        clReleaseMemObject(stats);
     if (k)
         clReleaseKernel(k);
     free(acc);
+    free(sta);
     free(sacc);
     ctx_close(&c);
     return status;

@@ -94,6 +94,11 @@ typedef struct irid_render_stats {
     double rays_per_s;
     long long rays;
     long peak_rss_kb;
+    /* the march's work, summed over every pixel and sample (0 without
+     * marched objects): distance queries, those answered by Bezier clipping
+     * rather than from a seed, march steps, and marched ray segments that
+     * ran out of steps (render.march.max_steps) and were taken as misses */
+    long long march_queries, march_clipped, march_steps, march_exhausted;
     char features[1024]; /* the kernel specialisation, explained */
 } irid_render_stats;
 
