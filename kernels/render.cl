@@ -100,6 +100,7 @@ typedef struct rscene {
     irid_patchset mps;  /* shape-modulated objects, ray marched */
     irid_bvh mbvh;      /* over mps, boxes inflated by each object's shell */
     __global const int *mpatch_object;
+    __global const float4 *mpiece_uv; /* each marched piece's rectangle in its source patch */
     __global const float *objects;
     __global const int *stacks;
     __global const float4 *media;
@@ -311,6 +312,16 @@ IRID_FN float irid_mod_shape(int object, float D, irid_v3 x, float u, float v)
 }
 #endif
 
+/* The source patch's (u, v) of a marched piece's (pu, pv): the host splits
+ * long patches into pieces (host/geom/patch_split.h), and the modulation
+ * functions see the source's parameters. */
+IRID_FN void piece_uv(const rscene *s, int piece, float pu, float pv, float *u, float *v)
+{
+    float4 m = s->mpiece_uv[piece];
+    *u = m.x + pu * m.y;
+    *v = m.z + pv * m.w;
+}
+
 /* The hypertexture at p (paper eqs. 5-6): the distance to the nearest
  * marched patch, the density D (falling from 1 on the surface to 0 at the
  * softness s), then the object's shape chain. */
@@ -334,7 +345,9 @@ IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid
     __global const float *ob = s->objects + IRID_OBJ_FLOATS * *obj;
     float x = dq->dist / ob[IRID_OBJ_SOFT];
     float D = ob[IRID_OBJ_DENSITY] == (float)IRID_RDENSITY_LINEAR ? fmax(1.0f - x, 0.0f) : fmax(1.0f - x * x, 0.0f);
-    return irid_mod_shape(*obj, D, p, dq->u, dq->v);
+    float u, v;
+    piece_uv(s, dq->patch, dq->u, dq->v, &u, &v);
+    return irid_mod_shape(*obj, D, p, u, v);
 }
 
 /* The least step at t: a few float ulps of t, so that t + step > t. */
@@ -368,7 +381,9 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
     float dD = xr < 1.0f ? (lin ? -1.0f / soft : -2.0f * xr / soft) : 0.0f;
     irid_v3 gd = dd > 0.0f ? irid_v3_scale(irid_v3_sub(x, dq->point), 1.0f / dd)
                            : irid_v3_scale(dq->normal, dq->side < 0 ? -1.0f : 1.0f);
-    float u = dq->u, v = dq->v;
+    float u, v;
+    piece_uv(s, dq->patch, dq->u, dq->v, &u, &v);
+    float4 span = s->mpiece_uv[dq->patch];
     const float hD = 1e-3f;
     float HD = (irid_mod_shape(obj, D + hD, x, u, v) - irid_mod_shape(obj, D - hD, x, u, v)) /
                (2.0f * hD);
@@ -381,18 +396,21 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
             irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, -e, 0)), u, v)) * i2e;
     g.z += (irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, 0, e)), u, v) -
             irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, 0, -e)), u, v)) * i2e;
-    /* through u and v: grad u = (c S_u - b S_v)/det, grad v = (a S_v - b S_u)/det */
+    /* through the piece's parameters (s, t) (the source's u = u0 + s span.y,
+     * v = v0 + t span.w): grad s = (c S_s - b S_t)/det, grad t = (a S_t - b S_s)/det */
     irid_bz_patch bp;
     irid_bz_load(&s->mps, dq->patch, dq->point, &bp);
     irid_bz_jet j = irid_bz_eval(&bp, u, v);
     float a = irid_v3_dot(j.su, j.su), b = irid_v3_dot(j.su, j.sv), c = irid_v3_dot(j.sv, j.sv);
     float det = a * c - b * b;
     if (det > 1e-12f * a * c && a > 0.0f && c > 0.0f) {
-        float eu = e / sqrt(a), ev = e / sqrt(c);
-        float Hu = (irid_mod_shape(obj, D, x, u + eu, v) - irid_mod_shape(obj, D, x, u - eu, v)) /
-                   (2.0f * eu);
-        float Hv = (irid_mod_shape(obj, D, x, u, v + ev) - irid_mod_shape(obj, D, x, u, v - ev)) /
-                   (2.0f * ev);
+        float es = e / sqrt(a), et = e / sqrt(c);
+        float Hu = (irid_mod_shape(obj, D, x, u + es * span.y, v) -
+                    irid_mod_shape(obj, D, x, u - es * span.y, v)) /
+                   (2.0f * es);
+        float Hv = (irid_mod_shape(obj, D, x, u, v + et * span.w) -
+                    irid_mod_shape(obj, D, x, u, v - et * span.w)) /
+                   (2.0f * et);
         irid_v3 gu = irid_v3_scale(irid_v3_sub(irid_v3_scale(j.su, c), irid_v3_scale(j.sv, b)), 1.0f / det);
         irid_v3 gv = irid_v3_scale(irid_v3_sub(irid_v3_scale(j.sv, a), irid_v3_scale(j.su, b)), 1.0f / det);
         g = irid_v3_add(g, irid_v3_add(irid_v3_scale(gu, Hu), irid_v3_scale(gv, Hv)));
@@ -508,8 +526,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             int und;
             h->n = march_normal(s, x, Hx, &dq, obj, &hint, &und);
             h->t = a;
-            h->u = dq.u;
-            h->v = dq.v;
+            piece_uv(s, dq.patch, dq.u, dq.v, &h->u, &h->v);
             h->obj = obj;
             h->n_undefined = und;
             return 1;
@@ -619,6 +636,7 @@ IRID_FN void rscene_init(rscene *S RSCENE_PARAMS)
     S->mps = irid_patchset_make(mctrl, mtable, mpbox, mnpatches);
     S->mbvh = irid_bvh_make(mbvh_box, mbvh_link, mbvh_prim, mnodes);
     S->mpatch_object = mpatch_object;
+    S->mpiece_uv = mpiece_uv;
     S->objects = objects;
     S->stacks = stacks;
     S->media = media;

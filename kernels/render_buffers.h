@@ -36,6 +36,8 @@
     BUF(int, mbvh_prim)                                                                            \
     VAL(int, mnodes)                                                                               \
     BUF(int, mpatch_object)                                                                        \
+    /* ... each marched piece's rectangle in its source patch: u0, u1 - u0, v0, v1 - v0 */         \
+    BUF(float4, mpiece_uv)                                                                         \
     /* materials, films, lights, environment, colour tables */                                     \
     BUF(float, objects)                                                                            \
     BUF(int, stacks)                                                                               \

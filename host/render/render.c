@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "geom/bvh.h"
+#include "geom/patch_split.h"
 #include "cl/cl_errors.h"
 #include "scene/env_map.h"
 #include "io/image_exr.h"
@@ -52,6 +53,7 @@ typedef struct render_data {
     irid_patch_buffers pb, mpb; /* exact and marched objects */
     irid_bvh_data bvh, mbvh;
     int *patch_object, *mpatch_object;
+    float *mpiece_uv; /* 4 per marched piece (kernels/render_buffers.h) */
     int any_march;
     float *objects;
     int *stacks;
@@ -75,6 +77,7 @@ static void render_data_free(render_data *d)
     irid_bvh_free(&d->mbvh);
     free(d->patch_object);
     free(d->mpatch_object);
+    free(d->mpiece_uv);
     free(d->objects);
     free(d->stacks);
     free(d->media);
@@ -174,31 +177,62 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     irid_patch_model all, mall;
     irid_patches_init(&all);
     irid_patches_init(&mall);
-    int total = 0;
-    for (int o = 0; o < job->nobjects; o++)
-        total += job->objects[o].patches.count;
+    /* the marched objects' patches split into pieces with tight boxes */
+    irid_patch_model *split = calloc(at_least_one(job->nobjects), sizeof *split);
+    irid_piece_map **maps = calloc(at_least_one(job->nobjects), sizeof *maps);
+    if (!split || !maps) {
+        free(split);
+        free(maps);
+        return irid_fail(err, "out of memory");
+    }
+    int total = 0, rc_split = 0;
+    for (int o = 0; o < job->nobjects && rc_split == 0; o++) {
+        const irid_render_object *ob = &job->objects[o];
+        irid_patches_init(&split[o]);
+        if (ob->march && ob->split_extent >= 0 && ob->patches.count > 0) {
+            double ext = ob->split_extent;
+            if (ext == 0)
+                ext = fmax(4.0 * ob->softness, irid_patches_diagonal(&ob->patches) / 64.0);
+            irid_split_opts so = {ext, IRID_RENDER_SPLIT_MAX_PIECES};
+            rc_split = irid_patches_split(&ob->patches, &so, &split[o], &maps[o], err);
+            total += split[o].count;
+        } else {
+            total += ob->patches.count;
+        }
+    }
     d->patch_object = malloc(sizeof(int) * at_least_one(total));
     d->mpatch_object = malloc(sizeof(int) * at_least_one(total));
+    d->mpiece_uv = malloc(sizeof(float) * 4 * at_least_one(total));
     d->objects = calloc(at_least_one(job->nobjects), sizeof(float) * IRID_OBJ_FLOATS);
-    if (!d->patch_object || !d->mpatch_object || !d->objects)
-        return irid_fail(err, "out of memory");
+    if (rc_split == 0 && (!d->patch_object || !d->mpatch_object || !d->mpiece_uv || !d->objects))
+        rc_split = irid_fail(err, "out of memory");
     int k = 0, mk = 0;
     double shell = 0;
-    for (int o = 0; o < job->nobjects; o++) {
+    for (int o = 0; o < job->nobjects && rc_split == 0; o++) {
         const irid_render_object *ob = &job->objects[o];
-        const irid_patch_model *m = &ob->patches;
+        const irid_patch_model *m = maps[o] ? &split[o] : &ob->patches;
         for (int p = 0; p < m->count; p++) {
             if (irid_patches_add(ob->march ? &mall : &all, m->deg[2 * p], m->deg[2 * p + 1],
                                  m->pts + 3 * m->first[p], err) != 0) {
-                irid_patches_free(&all);
-                irid_patches_free(&mall);
-                return -1;
+                rc_split = -1;
+                break;
             }
-            if (ob->march)
+            if (ob->march) {
+                float *uv = d->mpiece_uv + 4 * mk;
+                if (maps[o]) {
+                    const irid_piece_map *pm = &maps[o][p];
+                    uv[0] = (float)pm->u0, uv[1] = (float)(pm->u1 - pm->u0);
+                    uv[2] = (float)pm->v0, uv[3] = (float)(pm->v1 - pm->v0);
+                } else {
+                    uv[0] = 0, uv[1] = 1, uv[2] = 0, uv[3] = 1;
+                }
                 d->mpatch_object[mk++] = o;
-            else
+            } else {
                 d->patch_object[k++] = o;
+            }
         }
+        if (rc_split != 0)
+            break;
         float *of = d->objects + IRID_OBJ_FLOATS * o;
         of[IRID_OBJ_STACK] = (float)ob->stack;
         of[IRID_OBJ_BASE] = (float)ob->base;
@@ -220,6 +254,17 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
             d->any_march = 1;
             shell = ob->softness > shell ? ob->softness : shell;
         }
+    }
+    for (int o = 0; o < job->nobjects; o++) {
+        irid_patches_free(&split[o]);
+        free(maps[o]);
+    }
+    free(split);
+    free(maps);
+    if (rc_split != 0) {
+        irid_patches_free(&all);
+        irid_patches_free(&mall);
+        return -1;
     }
     double lo[3], hi[3], mlo[3], mhi[3];
     irid_patches_bounds(&all, lo, hi);
@@ -400,6 +445,7 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_mbvh_link: return (rb_src){d->mbvh.link, 2 * (size_t)d->mbvh.nodes};
     case RBUF_mbvh_prim: return (rb_src){d->mbvh.prim, (size_t)d->mbvh.count};
     case RBUF_mpatch_object: return (rb_src){d->mpatch_object, (size_t)d->mpb.count};
+    case RBUF_mpiece_uv: return (rb_src){d->mpiece_uv, 4 * (size_t)d->mpb.count};
     case RBUF_objects: return (rb_src){d->objects, IRID_OBJ_FLOATS * (size_t)job->nobjects};
     case RBUF_stacks: return (rb_src){d->stacks, IRID_STACK_INTS * 2 * (size_t)job->nstacks};
     case RBUF_media: return (rb_src){d->media, (size_t)d->nmedia};

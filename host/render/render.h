@@ -40,6 +40,10 @@ typedef struct irid_render_object {
     double threshold;         /* the surface is H = threshold */
     double lipschitz;         /* bound of |grad H| (> 0: sphere tracing), else fixed steps */
     double step, tol;         /* fixed step; tolerance of the bisection and least step */
+    /* marched patches are split (geom/patch_split.h) into pieces whose
+     * control-net boxes are at most this wide; 0: automatic (4 softness
+     * radii, at least 1/64 of the object's diagonal); < 0: not split */
+    double split_extent;
 } irid_render_object;
 
 /* Progress of irid_render_run, called after each finished tile (the last
@@ -50,6 +54,8 @@ typedef void (*irid_render_progress_fn)(void *user, int tiles_done, int tiles_to
 
 #define IRID_RENDER_MAX_LIGHTS 16
 #define IRID_RENDER_MAX_STACKS 16
+/* at most this many pieces per marched patch (irid_render_object.split_extent) */
+#define IRID_RENDER_SPLIT_MAX_PIECES 64
 
 typedef struct irid_render_job {
     double from[3], at[3], up[3], fov_deg;

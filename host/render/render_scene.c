@@ -126,6 +126,8 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
     job->modulation_code = film_code;
     job->shape_code = shape_code;
     job->march_max_steps = r->march_max_steps;
+    for (int o = 0; o < job->nobjects; o++) /* render.march.split: absent automatic, 0 off */
+        job->objects[o].split_extent = r->march_split < 0 ? 0.0 : r->march_split == 0 ? -1.0 : r->march_split;
     job->normal_method = r->normal == IRID_NORMAL_CHAIN     ? 2
                          : r->normal == IRID_NORMAL_CENTRAL ? 1
                                                             : 0;

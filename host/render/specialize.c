@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/log.h"
 #include "scene/modulation.h"
 
 /* de Casteljau on one patch of a model: S(u, v). */
@@ -142,6 +143,20 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
             ro->threshold = ht->threshold;
             ro->step = irid_scene_march_step(sc, so);
             ro->tol = irid_scene_march_tolerance(sc, so);
+            /* A chain that is above the threshold where D = 0 (at the shell's
+             * edge and beyond) lifts the surface out of the shell: it is cut
+             * at the shell, with kinked normals.  From the chain's range. */
+            double h0lo, h0hi;
+            irid_mod_range(c, 0.0, 0.0, &h0lo, &h0hi);
+            if (h0hi > ht->threshold) {
+                irid_logf(IRID_LOG_WARN,
+                          "%s: %s: its shape chain reaches H = %.4g at the edge of the "
+                          "hypertexture's shell (D = 0), above the threshold %.4g, so the surface is cut at "
+                          "the shell (softness %.4g) with kinked normals; keep the chain at most %.4g where "
+                          "D = 0 (e.g. lower its positive terms by %.4g) or raise the threshold above %.4g",
+                          sc->file, so->name, h0hi,
+                          ht->threshold, ht->softness, ht->threshold, h0hi - ht->threshold, h0hi);
+            }
             /* |grad H| <= L_in |grad D| + L_x + L_u |grad u| + L_v |grad v| */
             double lin = irid_mod_lipschitz_range(c, IRID_MOD_WRT_IN, 0, 1);
             double lx = irid_mod_lipschitz_range(c, IRID_MOD_WRT_X, 0, 1);

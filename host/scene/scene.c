@@ -1123,7 +1123,7 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     static const char *const keys[] = {"spp", "wavelengths", "max_depth", "seed", "march",
                                        "normal", "tile", "comment", NULL};
     static const char *const march_keys[] = {"mode", "step", "tolerance", "max_steps",
-                                             "distance", "comment", NULL};
+                                             "distance", "split", "comment", NULL};
     static const char *const dists[] = {"seeded", "verified", "clip", NULL};
     static const char *const modes[] = {"lipschitz", "fixed", NULL};
     static const char *const normals[] = {"central", "one_sided", "chain", NULL};
@@ -1156,6 +1156,7 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
             get_number(c, jm, mp, "step", NONNEG, &r->march_step) < 0 ||
             get_number(c, jm, mp, "tolerance", NONNEG, &r->march_tolerance) < 0 ||
             get_int(c, jm, mp, "max_steps", 1, 1000000, &r->march_max_steps) < 0 ||
+            get_number(c, jm, mp, "split", NONNEG, &r->march_split) < 0 ||
             get_enum(c, jm, mp, "distance", dists, "march distance method", &dist) < 0)
             return -1;
         r->march_mode = (irid_march_mode)mode;
@@ -1189,6 +1190,7 @@ void irid_scene_defaults(irid_scene *s)
     r->march_mode = IRID_MARCH_LIPSCHITZ;
     r->march_step = 0.0;
     r->march_tolerance = 0.0;
+    r->march_split = -1.0; /* automatic */
     r->march_max_steps = 1024;
     r->march_distance = IRID_MARCH_DIST_SEEDED;
     r->normal = IRID_NORMAL_CHAIN;

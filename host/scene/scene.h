@@ -208,6 +208,8 @@ typedef struct irid_scene_render {
     double march_step;      /* scene units, >= 0; 0: softness / 8 (see irid_scene_march_step) */
     double march_tolerance; /* scene units, >= 0; 0: softness / 1000 */
     int march_max_steps;    /* per ray and marched object, 1..1000000; default 1024 */
+    double march_split;     /* largest piece of a split marched patch, scene units; 0: no split;
+                             * < 0 (the default when absent): automatic */
     irid_march_distance march_distance; /* default seeded */
     irid_normal_mode normal; /* default central */
     int tile;          /* square tile edge in pixels, 1..4096; default 64 */
