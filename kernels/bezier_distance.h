@@ -88,9 +88,6 @@
 #ifndef IRID_BZ_MAX_EDGE_STEPS /* clips per edge */
 #define IRID_BZ_MAX_EDGE_STEPS 24
 #endif
-#ifndef IRID_BZ_STACK /* pending sub-regions per face or edge */
-#define IRID_BZ_STACK 8
-#endif
 #ifndef IRID_BZ_SEED_ITERS /* method 1: Newton steps per patch */
 #define IRID_BZ_SEED_ITERS 6
 #endif
@@ -441,134 +438,67 @@ IRID_FN int irid_bz_clip_face(const irid_bz_level *l, const real *net, int nu, i
     return irid_clip_band(lo, hi, dir == 0 ? nu : nv - 1, -l->slack, l->slack, a, b);
 }
 
-typedef struct irid_bz_face_item {
-    real u0, u1, v0, v1;
-    irid_bz_sub f;
-    real net[IRID_BZ_HN];
-} irid_bz_face_item;
+/* A region's frame travels with it in the search's aux values. */
+IRID_FN void irid_bz_sub_put(real *aux, irid_bz_sub f)
+{
+    aux[0] = f.off.x;
+    aux[1] = f.off.y;
+    aux[2] = f.off.z;
+    aux[3] = f.rad;
+}
 
-/* Critical points of h on the face, by alternate clipping (see the top).
+IRID_FN irid_bz_sub irid_bz_sub_get(const real *aux)
+{
+    irid_bz_sub f;
+    f.off = irid_v3_make(aux[0], aux[1], aux[2]);
+    f.rad = aux[3];
+    return f;
+}
+
+/* Critical points of h on the face, by alternate clipping (see the top;
+ * the loop is bezier_clip.h's, halving toward the lower bound of h first).
  * f0 is the frame of H (the patch's own). */
-IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0)
+IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0, irid_clip_search *s)
 {
     const int nu = 2 * c->p.du, nv = 2 * c->p.dv, nh = (nu + 1) * (nv + 1);
     const real tol = IRID_R(IRID_BZ_TOL_UV);
-    irid_bz_face_item stack[IRID_BZ_STACK];
-    int top = 0;
-    real net[IRID_BZ_HN], other[IRID_BZ_HN];
+    irid_clip_begin(s, nu, nv, 1, 0, 2);
     for (int k = 0; k < nh; k++)
-        net[k] = H[k];
-    irid_bz_sub f = f0;
-    real u0 = IRID_R(0), u1 = IRID_R(1), v0 = IRID_R(0), v1 = IRID_R(1);
-    int dir = 0, stall = 0, steps = 0;
+        s->cur.net[k] = H[k];
+    irid_bz_sub_put(s->cur.aux, f0);
+    int steps = 0;
     for (;;) {
+        irid_clip_region *r = &s->cur;
+        irid_bz_sub f = irid_bz_sub_get(r->aux);
         int done = 0;
         real hmin, hmax;
-        irid_clip_minmax(net, nh, &hmin, &hmax);
+        irid_clip_minmax(r->net, nh, &hmin, &hmax);
         irid_bz_level l = irid_bz_level_of(c, f);
         int flat = irid_bz_flatness(c, &l, hmin, hmax);
-        if (flat == 2 && steps < IRID_BZ_MAX_STEPS && irid_bz_recentre(c, -1, u0, u1, v0, v1, net, &f)) {
+        if (flat == 2 && steps < IRID_BZ_MAX_STEPS &&
+            irid_bz_recentre(c, -1, r->u0, r->u1, r->v0, r->v1, r->net, &f)) {
             steps++;
-            dir = 0;
-            stall = 0;
+            irid_bz_sub_put(r->aux, f);
+            irid_clip_restart(s);
             continue;
         }
         if (hmin >= l.thr + l.slack) {
             done = 1;
-        } else if (flat || steps >= IRID_BZ_MAX_STEPS || (u1 - u0 <= tol && v1 - v0 <= tol)) {
-            irid_bz_candidate(c, IRID_R(0.5) * (u0 + u1), IRID_R(0.5) * (v0 + v1), 1, 1);
+        } else if (flat || steps >= IRID_BZ_MAX_STEPS || (r->u1 - r->u0 <= tol && r->v1 - r->v0 <= tol)) {
+            irid_bz_candidate(c, IRID_R(0.5) * (r->u0 + r->u1), IRID_R(0.5) * (r->v0 + r->v1), 1, 1);
             done = 1;
         } else {
             steps++;
             real a, b;
-            if (!irid_bz_clip_face(&l, net, nu, nv, dir, &a, &b)) {
+            if (!irid_bz_clip_face(&l, r->net, nu, nv, s->dir, &a, &b))
                 done = 1;
-            } else {
-                if (a > IRID_R(0) || b < IRID_R(1)) {
-                    irid_bz_net_restrict(net, nu, nv, dir, a, b);
-                    if (dir == 0) {
-                        real w = u1 - u0;
-                        u1 = u0 + b * w;
-                        u0 = u0 + a * w;
-                    } else {
-                        real w = v1 - v0;
-                        v1 = v0 + b * w;
-                        v0 = v0 + a * w;
-                    }
-                }
-                stall = b - a > IRID_R(0.8) ? stall + 1 : 0;
-                if (stall >= 2) {
-                    /* Two clips in a row removed less than 20%: halve the
-                     * wider side, search the half with the lower bound
-                     * first. */
-                    int sd = (u1 - u0 >= v1 - v0) ? 0 : 1;
-                    irid_bz_net_halve(net, other, nu, nv, sd);
-                    real m0, m1, x0, x1;
-                    irid_clip_minmax(net, nh, &m0, &x0);
-                    irid_clip_minmax(other, nh, &m1, &x1);
-                    real su0 = u0, su1 = u1, sv0 = v0, sv1 = v1; /* the pushed half */
-                    real um = IRID_R(0.5) * (u0 + u1), vm = IRID_R(0.5) * (v0 + v1);
-                    int keep_first = m0 <= m1;
-                    if (sd == 0) {
-                        if (keep_first) {
-                            su0 = um;
-                            u1 = um;
-                        } else {
-                            su1 = um;
-                            u0 = um;
-                        }
-                    } else {
-                        if (keep_first) {
-                            sv0 = vm;
-                            v1 = vm;
-                        } else {
-                            sv1 = vm;
-                            v0 = vm;
-                        }
-                    }
-                    const real *pushed = keep_first ? other : net;
-                    if (top < IRID_BZ_STACK) {
-                        irid_bz_face_item *s = &stack[top++];
-                        s->u0 = su0;
-                        s->u1 = su1;
-                        s->v0 = sv0;
-                        s->v1 = sv1;
-                        s->f = f;
-                        for (int k = 0; k < nh; k++)
-                            s->net[k] = pushed[k];
-                    } else {
-                        irid_bz_candidate(c, IRID_R(0.5) * (su0 + su1), IRID_R(0.5) * (sv0 + sv1), 1, 1);
-                    }
-                    if (!keep_first)
-                        for (int k = 0; k < nh; k++)
-                            net[k] = other[k];
-                    stall = 0;
-                }
-                dir ^= 1;
-            }
+            else if (irid_clip_keep(s, a, b))
+                irid_bz_candidate(c, s->pu, s->pv, 1, 1);
         }
-        if (done) {
-            if (top == 0)
-                break;
-            irid_bz_face_item *s = &stack[--top];
-            u0 = s->u0;
-            u1 = s->u1;
-            v0 = s->v0;
-            v1 = s->v1;
-            f = s->f;
-            for (int k = 0; k < nh; k++)
-                net[k] = s->net[k];
-            dir = 0;
-            stall = 0;
-        }
+        if (done && !irid_clip_next(s))
+            break;
     }
 }
-
-typedef struct irid_bz_edge_item {
-    real t0, t1;
-    irid_bz_sub f;
-    real e[IRID_BZ_HCOLS];
-} irid_bz_edge_item;
 
 IRID_FN void irid_bz_edge_candidate(irid_bz_dctx *c, int edge, real t)
 {
@@ -580,36 +510,42 @@ IRID_FN void irid_bz_edge_candidate(irid_bz_dctx *c, int edge, real t)
 
 /* Minima of h along one edge: 0 is v = 0, 1 is v = 1, 2 is u = 0, 3 is
  * u = 1.  The edge's net is the matching boundary row of H; its
- * differences are the corrected eq. 13 for the edge curve. */
-IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0, int edge)
+ * differences are the corrected eq. 13 for the edge curve.  The same
+ * search in one variable (t = the region's u), halving at once when a clip
+ * removes less than 20%, the first half first. */
+IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0, int edge, irid_clip_search *s)
 {
     const int nu = 2 * c->p.du, nv = 2 * c->p.dv;
     const int n = edge < 2 ? nu : nv;
     const real tol = IRID_R(IRID_BZ_TOL_UV);
-    real e[IRID_BZ_HCOLS], g[IRID_BZ_HCOLS], other[IRID_BZ_HCOLS];
+    real g[IRID_BZ_HCOLS];
+    irid_clip_begin(s, n, 0, 1, -1, 1);
     for (int i = 0; i <= n; i++) {
         int at = edge == 0 ? i * (nv + 1) : edge == 1 ? i * (nv + 1) + nv : edge == 2 ? i : nu * (nv + 1) + i;
-        e[i] = H[at];
+        s->cur.net[i] = H[at];
     }
-    irid_bz_edge_item stack[IRID_BZ_STACK];
-    irid_bz_sub f = f0;
-    int top = 0, steps = 0;
-    real t0 = IRID_R(0), t1 = IRID_R(1);
+    irid_bz_sub_put(s->cur.aux, f0);
+    int steps = 0;
     for (;;) {
+        irid_clip_region *r = &s->cur;
+        const real *e = r->net;
+        irid_bz_sub f = irid_bz_sub_get(r->aux);
         int done = 0;
         real emin, emax;
         irid_clip_minmax(e, n + 1, &emin, &emax);
         irid_bz_level l = irid_bz_level_of(c, f);
         int flat = irid_bz_flatness(c, &l, emin, emax);
         if (flat == 2 && steps < IRID_BZ_MAX_EDGE_STEPS &&
-            irid_bz_recentre(c, edge, t0, t1, IRID_R(0), IRID_R(1), e, &f)) {
+            irid_bz_recentre(c, edge, r->u0, r->u1, IRID_R(0), IRID_R(1), r->net, &f)) {
             steps++;
+            irid_bz_sub_put(r->aux, f);
+            irid_clip_restart(s);
             continue;
         }
         if (emin >= l.thr + l.slack) {
             done = 1;
-        } else if (flat || steps >= IRID_BZ_MAX_EDGE_STEPS || t1 - t0 <= tol) {
-            irid_bz_edge_candidate(c, edge, IRID_R(0.5) * (t0 + t1));
+        } else if (flat || steps >= IRID_BZ_MAX_EDGE_STEPS || r->u1 - r->u0 <= tol) {
+            irid_bz_edge_candidate(c, edge, IRID_R(0.5) * (r->u0 + r->u1));
             done = 1;
         } else {
             steps++;
@@ -618,45 +554,13 @@ IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0,
                 g[i] = e[i + 1] - e[i];
             int ok = irid_clip_below(e, n, l.thr + l.slack, &a, &b) &&
                      irid_clip_band(g, g, n - 1, -l.slack, l.slack, &a, &b);
-            if (!ok) {
+            if (!ok)
                 done = 1;
-            } else {
-                if (a > IRID_R(0) || b < IRID_R(1)) {
-                    irid_bz_segment(e, n, 1, a, b);
-                    real w = t1 - t0;
-                    t1 = t0 + b * w;
-                    t0 = t0 + a * w;
-                }
-                if (b - a > IRID_R(0.8)) {
-                    for (int i = 0; i <= n; i++)
-                        other[i] = e[i];
-                    irid_bz_keep_left(e, n, 1, IRID_R(0.5));
-                    irid_bz_keep_right(other, n, 1, IRID_R(0.5));
-                    real tm = IRID_R(0.5) * (t0 + t1);
-                    if (top < IRID_BZ_STACK) {
-                        irid_bz_edge_item *s = &stack[top++];
-                        s->t0 = tm;
-                        s->t1 = t1;
-                        s->f = f;
-                        for (int i = 0; i <= n; i++)
-                            s->e[i] = other[i];
-                    } else {
-                        irid_bz_edge_candidate(c, edge, IRID_R(0.5) * (tm + t1));
-                    }
-                    t1 = tm;
-                }
-            }
+            else if (irid_clip_keep(s, a, b))
+                irid_bz_edge_candidate(c, edge, s->pu);
         }
-        if (done) {
-            if (top == 0)
-                break;
-            irid_bz_edge_item *s = &stack[--top];
-            t0 = s->t0;
-            t1 = s->t1;
-            f = s->f;
-            for (int i = 0; i <= n; i++)
-                e[i] = s->e[i];
-        }
+        if (done && !irid_clip_next(s))
+            break;
     }
 }
 
@@ -697,7 +601,7 @@ IRID_FN void irid_bz_seed(irid_bz_dctx *c, int iters)
 /* Method 0: corners, face, edges. */
 IRID_FN void irid_bz_solve_clip(irid_bz_dctx *c, real rad)
 {
-    real H[IRID_BZ_HN];
+    real H[IRID_BZ_HN] = {IRID_R(0)}; /* all written by irid_bz_hnet; set so that GCC sees it */
     irid_bz_sub f0;
     f0.off = irid_v3_make(IRID_R(0), IRID_R(0), IRID_R(0));
     f0.rad = rad;
@@ -710,9 +614,10 @@ IRID_FN void irid_bz_solve_clip(irid_bz_dctx *c, real rad)
     irid_bz_level l = irid_bz_level_of(c, f0);
     if (hmin >= l.thr + l.slack)
         return; /* the whole patch is farther than the best so far */
-    irid_bz_face_search(c, H, f0);
+    irid_clip_search s; /* one search state serves the face and the edges */
+    irid_bz_face_search(c, H, f0, &s);
     for (int e = 0; e < 4; e++)
-        irid_bz_edge_search(c, H, f0, e);
+        irid_bz_edge_search(c, H, f0, e, &s);
 }
 
 /* Method 1: Newton from the nearest control point's parameters only. */

@@ -40,9 +40,6 @@
 #ifndef IRID_BZ_RAY_MAX_STEPS
 #define IRID_BZ_RAY_MAX_STEPS 96
 #endif
-#ifndef IRID_BZ_STACK
-#define IRID_BZ_STACK 8
-#endif
 #define IRID_BZ_RAY_SLACK_ULPS 64
 
 typedef struct irid_bz_hit {
@@ -61,11 +58,6 @@ typedef struct irid_bz_rctx {
     real bc, bu, bv;
     int found;
 } irid_bz_rctx;
-
-typedef struct irid_bz_ray_item {
-    real u0, u1, v0, v1;
-    irid_bz_patch n;
-} irid_bz_ray_item;
 
 /* Newton on (a, b) = 0 from (u, v); records the hit if it is one. */
 IRID_FN void irid_bz_ray_candidate(irid_bz_rctx *c, real u, real v)
@@ -108,16 +100,18 @@ IRID_FN void irid_bz_ray_candidate(irid_bz_rctx *c, real u, real v)
     }
 }
 
-/* The kept interval of a clip along dir; 0 when the region cannot hold a
- * hit in [tlo, thi]. */
-IRID_FN int irid_bz_ray_clip(const irid_bz_rctx *c, const irid_bz_patch *n, int dir, real *a, real *b)
+/* The kept interval of a clip along dir of the sub-region whose ray
+ * coordinates are the nets x, y, z (of the patch's degrees); 0 when it
+ * cannot hold a hit in [tlo, thi]. */
+IRID_FN int irid_bz_ray_clip(const irid_bz_rctx *c, const real *x, const real *y, const real *z, int dir,
+                             real *a, real *b)
 {
-    const int du = n->du, dv = n->dv, np = (du + 1) * (dv + 1);
+    const int du = c->p.du, dv = c->p.dv, np = (du + 1) * (dv + 1);
     const int k00 = 0, k01 = dv, k10 = du * (dv + 1), k11 = du * (dv + 1) + dv;
-    real vx = (n->x[k01] - n->x[k00]) + (n->x[k11] - n->x[k10]);
-    real vy = (n->y[k01] - n->y[k00]) + (n->y[k11] - n->y[k10]);
-    real ux = (n->x[k10] - n->x[k00]) + (n->x[k11] - n->x[k01]);
-    real uy = (n->y[k10] - n->y[k00]) + (n->y[k11] - n->y[k01]);
+    real vx = (x[k01] - x[k00]) + (x[k11] - x[k10]);
+    real vy = (y[k01] - y[k00]) + (y[k11] - y[k10]);
+    real ux = (x[k10] - x[k00]) + (x[k11] - x[k01]);
+    real uy = (y[k10] - y[k00]) + (y[k11] - y[k01]);
     /* The line runs along v to clip u, along u to clip v; if that direction
      * has collapsed, perpendicular to the other one. */
     real lx = dir == 0 ? vx : ux, ly = dir == 0 ? vy : uy;
@@ -136,122 +130,56 @@ IRID_FN int irid_bz_ray_clip(const irid_bz_rctx *c, const irid_bz_patch *n, int 
     ly /= ll;
     real f[IRID_BZ_NPTS], lo[IRID_BZ_MAXDEG + 1], hi[IRID_BZ_MAXDEG + 1];
     for (int k = 0; k < np; k++)
-        f[k] = lx * n->y[k] - ly * n->x[k];
+        f[k] = lx * y[k] - ly * x[k];
     *a = IRID_R(0);
     *b = IRID_R(1);
     const int deg = dir == 0 ? du : dv;
     irid_clip_columns(f, du, dv, dir, lo, hi);
     if (!irid_clip_band(lo, hi, deg, -c->sigma, c->sigma, a, b))
         return 0;
-    irid_clip_columns(n->z, du, dv, dir, lo, hi);
+    irid_clip_columns(z, du, dv, dir, lo, hi);
     return irid_clip_band(lo, hi, deg, c->tlo - c->sigma, c->thi + c->sigma, a, b);
 }
 
-IRID_FN void irid_bz_ray_restrict(irid_bz_patch *n, int dir, real a, real b)
-{
-    irid_bz_net_restrict(n->x, n->du, n->dv, dir, a, b);
-    irid_bz_net_restrict(n->y, n->du, n->dv, dir, a, b);
-    irid_bz_net_restrict(n->z, n->du, n->dv, dir, a, b);
-}
-
-/* All hits of the prepared patch with c in (tlo, thi); keeps the nearest. */
+/* All hits of the prepared patch with c in (tlo, thi); keeps the nearest.
+ * The search (bezier_clip.h) carries the three nets a, b, c of each
+ * sub-region one after another and halves toward the smaller c first. */
 IRID_FN void irid_bz_ray_search(irid_bz_rctx *c)
 {
     const int np = (c->p.du + 1) * (c->p.dv + 1);
     const real tol = IRID_R(IRID_BZ_RAY_TOL_UV);
-    irid_bz_ray_item stack[IRID_BZ_STACK];
-    int top = 0;
-    irid_bz_patch n = c->p, other;
-    real u0 = IRID_R(0), u1 = IRID_R(1), v0 = IRID_R(0), v1 = IRID_R(1);
-    int dir = 0, stall = 0, steps = 0;
+    irid_clip_search s;
+    irid_clip_begin(&s, c->p.du, c->p.dv, 3, 2, 2);
+    for (int k = 0; k < np; k++) {
+        s.cur.net[k] = c->p.x[k];
+        s.cur.net[np + k] = c->p.y[k];
+        s.cur.net[2 * np + k] = c->p.z[k];
+    }
+    int steps = 0;
     for (;;) {
+        const irid_clip_region *r = &s.cur;
+        const real *x = r->net, *y = r->net + np, *z = r->net + 2 * np;
         int done = 0;
         real amin, amax, bmin, bmax, cmin, cmax;
-        irid_clip_minmax(n.x, np, &amin, &amax);
-        irid_clip_minmax(n.y, np, &bmin, &bmax);
-        irid_clip_minmax(n.z, np, &cmin, &cmax);
+        irid_clip_minmax(x, np, &amin, &amax);
+        irid_clip_minmax(y, np, &bmin, &bmax);
+        irid_clip_minmax(z, np, &cmin, &cmax);
         if (amin > c->sigma || amax < -c->sigma || bmin > c->sigma || bmax < -c->sigma ||
             cmax < c->tlo - c->sigma || cmin > c->thi + c->sigma) {
             done = 1;
-        } else if (steps >= IRID_BZ_RAY_MAX_STEPS || (u1 - u0 <= tol && v1 - v0 <= tol)) {
-            irid_bz_ray_candidate(c, IRID_R(0.5) * (u0 + u1), IRID_R(0.5) * (v0 + v1));
+        } else if (steps >= IRID_BZ_RAY_MAX_STEPS || (r->u1 - r->u0 <= tol && r->v1 - r->v0 <= tol)) {
+            irid_bz_ray_candidate(c, IRID_R(0.5) * (r->u0 + r->u1), IRID_R(0.5) * (r->v0 + r->v1));
             done = 1;
         } else {
             steps++;
             real a, b;
-            if (!irid_bz_ray_clip(c, &n, dir, &a, &b)) {
+            if (!irid_bz_ray_clip(c, x, y, z, s.dir, &a, &b))
                 done = 1;
-            } else {
-                if (a > IRID_R(0) || b < IRID_R(1)) {
-                    irid_bz_ray_restrict(&n, dir, a, b);
-                    if (dir == 0) {
-                        real w = u1 - u0;
-                        u1 = u0 + b * w;
-                        u0 = u0 + a * w;
-                    } else {
-                        real w = v1 - v0;
-                        v1 = v0 + b * w;
-                        v0 = v0 + a * w;
-                    }
-                }
-                stall = b - a > IRID_R(0.8) ? stall + 1 : 0;
-                if (stall >= 2) {
-                    int sd = (u1 - u0 >= v1 - v0) ? 0 : 1;
-                    other = n;
-                    irid_bz_ray_restrict(&n, sd, IRID_R(0), IRID_R(0.5));
-                    irid_bz_ray_restrict(&other, sd, IRID_R(0.5), IRID_R(1));
-                    real c0, c1, x0, x1;
-                    irid_clip_minmax(n.z, np, &c0, &x0);
-                    irid_clip_minmax(other.z, np, &c1, &x1);
-                    int keep_first = c0 <= c1;
-                    real um = IRID_R(0.5) * (u0 + u1), vm = IRID_R(0.5) * (v0 + v1);
-                    real su0 = u0, su1 = u1, sv0 = v0, sv1 = v1;
-                    if (sd == 0) {
-                        if (keep_first) {
-                            su0 = um;
-                            u1 = um;
-                        } else {
-                            su1 = um;
-                            u0 = um;
-                        }
-                    } else {
-                        if (keep_first) {
-                            sv0 = vm;
-                            v1 = vm;
-                        } else {
-                            sv1 = vm;
-                            v0 = vm;
-                        }
-                    }
-                    if (top < IRID_BZ_STACK) {
-                        irid_bz_ray_item *s = &stack[top++];
-                        s->u0 = su0;
-                        s->u1 = su1;
-                        s->v0 = sv0;
-                        s->v1 = sv1;
-                        s->n = keep_first ? other : n;
-                    } else {
-                        irid_bz_ray_candidate(c, IRID_R(0.5) * (su0 + su1), IRID_R(0.5) * (sv0 + sv1));
-                    }
-                    if (!keep_first)
-                        n = other;
-                    stall = 0;
-                }
-                dir ^= 1;
-            }
+            else if (irid_clip_keep(&s, a, b))
+                irid_bz_ray_candidate(c, s.pu, s.pv);
         }
-        if (done) {
-            if (top == 0)
-                break;
-            irid_bz_ray_item *s = &stack[--top];
-            u0 = s->u0;
-            u1 = s->u1;
-            v0 = s->v0;
-            v1 = s->v1;
-            n = s->n;
-            dir = 0;
-            stall = 0;
-        }
+        if (done && !irid_clip_next(&s))
+            break;
     }
 }
 
