@@ -35,15 +35,12 @@
 #include "geom/bezier_ref.h"
 #include "harness.h"
 #include "kernels/patch_layout.h"
+#include "ref/bezier_models.h"
+#include "ref/data_dir.h"
+#include "ref/rng.h"
 
 static uint64_t rng = 0x243F6A8885A308D3ULL;
-static double unit(void)
-{
-    rng ^= rng >> 12;
-    rng ^= rng << 25;
-    rng ^= rng >> 27;
-    return (double)((rng * 2685821657736338717ULL) >> 11) * 0x1.0p-53;
-}
+static double unit(void) { return ref_xorshift_unit(&rng); }
 static double sym(void) { return 2.0 * unit() - 1.0; }
 
 typedef struct queries {
@@ -217,13 +214,6 @@ static void check_model(irid_cl *cl, const char *label, const irid_patch_model *
     free(ob);
 }
 
-static void load_model(const char *spec, irid_patch_model *m)
-{
-    irid_err err;
-    if (!CHECK(irid_patches_load(spec, m, &err) == 0, "load %s: %s", spec, err.msg))
-        exit(1);
-    irid_patches_round_to_float(m);
-}
 
 int main(void)
 {
@@ -233,7 +223,7 @@ int main(void)
     /* The comparison can fail: a wrong distance is caught. */
     {
         irid_patch_model m;
-        load_model("synth:saddle", &m);
+        ref_bz_load_model("synth:saddle", &m);
         double Q[3] = {0.1, 0.2, 0.5};
         irid_ref_dist r;
         irid_ref_distance(&m, Q, &r);
@@ -246,7 +236,7 @@ int main(void)
                                          "synth:bowl", "synth:curved"};
     for (int i = 0; i < 6; i++) {
         irid_patch_model m;
-        load_model(single[i], &m);
+        ref_bz_load_model(single[i], &m);
         queries q = {0};
         generic_queries(&m, &q, 160, 60);
         if (i == 0) {
@@ -288,7 +278,7 @@ int main(void)
 
     {
         irid_patch_model m;
-        load_model("synth:sphere", &m);
+        ref_bz_load_model("synth:sphere", &m);
         queries q = {0};
         generic_queries(&m, &q, 100, 30);
         add_q(&q, 0, 0, 0); /* centre: every point at distance ~1 */
@@ -319,7 +309,7 @@ int main(void)
     static const char *const multi[] = {"synth:random:100:7", "synth:mixed"};
     for (int i = 0; i < 2; i++) {
         irid_patch_model m;
-        load_model(multi[i], &m);
+        ref_bz_load_model(multi[i], &m);
         queries q = {0};
         generic_queries(&m, &q, 300, 100);
         check_model(&cl, i ? "mixed" : "random100", &m, &q);
@@ -330,9 +320,8 @@ int main(void)
     {
         irid_patch_model m;
         char path[2048];
-        const char *src = getenv("IRID_SOURCE_DIR");
-        snprintf(path, sizeof path, "%s/tests/data/patches/teapot.bpt", src ? src : ".");
-        load_model(path, &m);
+        ref_data_path(path, sizeof path, "patches/teapot.bpt");
+        ref_bz_load_model(path, &m);
         queries q = {0};
         generic_queries(&m, &q, 200, 60);
         /* the lid's apex and the bottom's centre are collapsed edges */

@@ -36,15 +36,12 @@
 #include "geom/bezier_ref.h"
 #include "harness.h"
 #include "kernels/patch_layout.h"
+#include "ref/bezier_models.h"
+#include "ref/data_dir.h"
+#include "ref/rng.h"
 
 static uint64_t rng = 0x13198A2E03707344ULL;
-static double unit(void)
-{
-    rng ^= rng >> 12;
-    rng ^= rng << 25;
-    rng ^= rng >> 27;
-    return (double)((rng * 2685821657736338717ULL) >> 11) * 0x1.0p-53;
-}
+static double unit(void) { return ref_xorshift_unit(&rng); }
 static double sym(void) { return 2.0 * unit() - 1.0; }
 
 enum { SET_AIMED, SET_RANDOM, SET_GRAZING, SET_TANGENT, SET_EDGES, SET_APEX, SET_START, SET_FAR, NSETS };
@@ -207,10 +204,7 @@ static void make_rays(const irid_patch_model *m, rays *R, const double *apex, in
     }
 }
 
-typedef struct result {
-    double t, u, v;
-    int patch;
-} result;
+typedef ref_bz_hit result;
 
 static void kernel_hits(irid_cl *cl, const irid_patch_model *m, int brute, const rays *R, double tmin_start,
                         result *out)
@@ -251,59 +245,7 @@ static void kernel_hits(irid_cl *cl, const irid_patch_model *m, int brute, const
     irid_bz_scene_close(&sc);
 }
 
-static void ref_hit(const irid_patch_model *m, const float *r, double dx, double dy, double dz, double tmin,
-                    result *out)
-{
-    double o[3] = {(double)r[0] + dx, (double)r[1] + dy, (double)r[2] + dz}, d[3] = {r[3], r[4], r[5]};
-    irid_ref_hit h;
-    irid_ref_intersect(m, o, d, tmin, &h);
-    out->t = h.t;
-    out->u = h.u;
-    out->v = h.v;
-    out->patch = h.patch;
-}
-
-static int same(const result *a, const result *b, double tol)
-{
-    if (a->patch < 0 || b->patch < 0)
-        return a->patch < 0 && b->patch < 0;
-    return fabs(a->t - b->t) <= tol;
-}
-
-/* The reference's answers for rays moved by 1.5 tol across the ray: the
- * ray is within tol of a silhouette if they change, or if one of them is
- * the kernel's answer. */
-static int near_silhouette(const irid_patch_model *m, const float *r, double tmin, double tol,
-                           const result *ref, const result *got)
-{
-    double d[3] = {r[3], r[4], r[5]}, e1[3], e2[3];
-    double a[3] = {fabs(d[0]) < 0.6 ? 1 : 0, fabs(d[0]) < 0.6 ? 0 : 1, 0};
-    e1[0] = d[1] * a[2] - d[2] * a[1];
-    e1[1] = d[2] * a[0] - d[0] * a[2];
-    e1[2] = d[0] * a[1] - d[1] * a[0];
-    norm3(e1);
-    e2[0] = d[1] * e1[2] - d[2] * e1[1];
-    e2[1] = d[2] * e1[0] - d[0] * e1[2];
-    e2[2] = d[0] * e1[1] - d[1] * e1[0];
-    for (int k = 0; k < 8; k++) {
-        double ang = k * 0.7853981633974483, c = 1.5 * tol * cos(ang), s = 1.5 * tol * sin(ang);
-        result q;
-        ref_hit(m, r, c * e1[0] + s * e2[0], c * e1[1] + s * e2[1], c * e1[2] + s * e2[2], tmin, &q);
-        if (!same(&q, ref, tol) || same(&q, got, 2 * tol))
-            return 1;
-    }
-    return 0;
-}
-
-/* 3-D distance from S(u, v) to the patch boundary, to first order. */
-static double boundary_distance(const irid_patch_model *m, const result *h)
-{
-    double s[3], su[3], sv[3];
-    irid_ref_eval(m, h->patch, h->u, h->v, s, su, sv);
-    double lu = sqrt(su[0] * su[0] + su[1] * su[1] + su[2] * su[2]);
-    double lv = sqrt(sv[0] * sv[0] + sv[1] * sv[1] + sv[2] * sv[2]);
-    return fmin(fmin(h->u, 1 - h->u) * lu, fmin(h->v, 1 - h->v) * lv);
-}
+static const double no_offset[3] = {0, 0, 0};
 
 static void check_model(irid_cl *cl, const char *label, const irid_patch_model *m, const double *apex, int napex)
 {
@@ -322,7 +264,7 @@ static void check_model(irid_cl *cl, const char *label, const irid_patch_model *
         double tmin = set == SET_START ? tstart : 0.0;
         cnt[set]++;
         result ref;
-        ref_hit(m, r, 0, 0, 0, tmin, &ref);
+        ref_bz_ray_hit(m, r, no_offset, tmin, &ref);
         result gg = kb[k];
         const result *g = &gg;
         hits[set] += g->patch >= 0;
@@ -346,10 +288,10 @@ static void check_model(irid_cl *cl, const char *label, const irid_patch_model *
                       k, set_names[set], g->t, g->patch, g->u, g->v, sqrt(e), tp);
             gg.t = tp;
         }
-        if (!same(g, &ref, tol)) {
+        if (!ref_bz_same_hit(g, &ref, tol)) {
             /* the nearer of the two answers, if only one hit or they differ */
             const result *lone = g->patch < 0 ? &ref : ref.patch < 0 ? g : (g->t < ref.t ? g : &ref);
-            if (boundary_distance(m, lone) <= tol || near_silhouette(m, r, tmin, tol, &ref, g)) {
+            if (ref_bz_boundary_distance(m, lone) <= tol || ref_bz_near_silhouette(m, r, tmin, tol, &ref, g)) {
                 amb[set]++;
             } else if (bad++ < 8) {
                 CHECK(0, "%s ray %d (%s) o (%.9g %.9g %.9g) d (%.9g %.9g %.9g): kernel t %.9g patch %d uv %.6f %.6f, "
@@ -368,7 +310,7 @@ static void check_model(irid_cl *cl, const char *label, const irid_patch_model *
             }
             fb.t = tp / dd;
         }
-        if (!same(g, &fb, tol) && !near_silhouette(m, r, tmin, tol, g, &fb) && bad_bvh++ < 4)
+        if (!ref_bz_same_hit(g, &fb, tol) && !ref_bz_near_silhouette(m, r, tmin, tol, g, &fb) && bad_bvh++ < 4)
             CHECK(0, "%s ray %d (%s): BVH t %.9g patch %d, brute force t %.9g patch %d", label, k, set_names[set], g->t,
                   g->patch, fb.t, fb.patch);
     }
@@ -394,13 +336,6 @@ static void check_model(irid_cl *cl, const char *label, const irid_patch_model *
     free(R.set);
 }
 
-static void load_model(const char *spec, irid_patch_model *m)
-{
-    irid_err err;
-    if (!CHECK(irid_patches_load(spec, m, &err) == 0, "load %s: %s", spec, err.msg))
-        exit(1);
-    irid_patches_round_to_float(m);
-}
 
 int main(void)
 {
@@ -411,13 +346,13 @@ int main(void)
      * a plain aimed ray is not excused. */
     {
         irid_patch_model m;
-        load_model("synth:saddle", &m);
+        ref_bz_load_model("synth:saddle", &m);
         float r[6] = {0.1f, 0.2f, 5.0f, 0.0f, 0.0f, -1.0f};
         result ref, miss = {-1, 0, 0, -1};
-        ref_hit(&m, r, 0, 0, 0, 0.0, &ref);
+        ref_bz_ray_hit(&m, r, no_offset, 0.0, &ref);
         CHECK(ref.patch == 0 && fabs(ref.t - (5.0 - (0.01 - 0.04))) < 1e-6, "saddle hit at z = x^2 - y^2 (t %.9g)",
               ref.t);
-        CHECK(!near_silhouette(&m, r, 0.0, 1e-5 * irid_patches_diagonal(&m), &ref, &miss),
+        CHECK(!ref_bz_near_silhouette(&m, r, 0.0, 1e-5 * irid_patches_diagonal(&m), &ref, &miss),
               "a plain hit is not near a silhouette");
         irid_patches_free(&m);
     }
@@ -427,7 +362,7 @@ int main(void)
     static const double octant_apex[3] = {0, 0, 1}, cone_apex[3] = {0, 0, 1}, sphere_apex[6] = {0, 0, 1, 0, 0, -1};
     for (int i = 0; i < 8; i++) {
         irid_patch_model m;
-        load_model(specs[i], &m);
+        ref_bz_load_model(specs[i], &m);
         const double *apex = i == 0 ? octant_apex : i == 2 ? cone_apex : i == 5 ? sphere_apex : NULL;
         check_model(&cl, specs[i] + 6, &m, apex, apex ? (i == 5 ? 2 : 1) : 0);
         irid_patches_free(&m);
@@ -435,9 +370,8 @@ int main(void)
     {
         irid_patch_model m;
         char path[2048];
-        const char *src = getenv("IRID_SOURCE_DIR");
-        snprintf(path, sizeof path, "%s/tests/data/patches/teapot.bpt", src ? src : ".");
-        load_model(path, &m);
+        ref_data_path(path, sizeof path, "patches/teapot.bpt");
+        ref_bz_load_model(path, &m);
         static const double apex[6] = {0, 0, 3.15, 0, 0, 0};
         check_model(&cl, "teapot", &m, apex, 2);
         irid_patches_free(&m);

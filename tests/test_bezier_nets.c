@@ -5,8 +5,9 @@
  *   - de Casteljau segments and halves against the original curve;
  *   - the squared-distance net (kernels/bezier_distance.h) evaluated as a
  *     degree 2N x 2M Bernstein surface equals |S - C|^2 + 2 (C - Q).(S - C);
- *   - its differences are the corrected eq. 18 of the paper
- *     (shared/paper-notes.md), summed here term by term:
+ *   - its differences are the corrected eq. 18 of the paper (the
+ *     correction is stated in kernels/bezier_distance.h's top comment),
+ *     summed here term by term:
  *       A_ij = N sum_{k+n=i, l+m=j} (P_{k+1,l} - P_kl).(P_nm - Q)
  *              C(N-1,k) C(N,n) C(M,l) C(M,m) / (C(2N-1,i) C(2M,j)),
  *     and the edge rows are the corrected eq. 13;
@@ -28,15 +29,10 @@
 #include "geom/bvh.h" /* host/bvh.h: the build */
 #include "harness.h"
 #include "geom/patches.h"
+#include "ref/rng.h"
 
 static uint64_t rng = 0xA4093822299F31D0ULL;
-static double unit(void)
-{
-    rng ^= rng >> 12;
-    rng ^= rng << 25;
-    rng ^= rng >> 27;
-    return (double)((rng * 2685821657736338717ULL) >> 11) * 0x1.0p-53;
-}
+static double unit(void) { return ref_xorshift_unit(&rng); }
 static double sym(void) { return 2.0 * unit() - 1.0; }
 
 static double C(int n, int k)

@@ -37,6 +37,7 @@
 #include "geom/bezier_ref.h"
 #include "harness.h"
 #include "kernels/patch_layout.h"
+#include "ref/data_dir.h"
 
 #define STEPS 32
 #define RAYS 256
@@ -169,8 +170,7 @@ int main(void)
     irid_cl cl;
     th_open(&cl);
     char teapot[1024];
-    const char *src = getenv("IRID_SOURCE_DIR");
-    snprintf(teapot, sizeof teapot, "%s/tests/data/patches/teapot.bpt", src ? src : ".");
+    ref_data_path(teapot, sizeof teapot, "patches/teapot.bpt");
     model(&cl, "synth:sphere", 0.5 / 3.4641, 0.0, 0);
     model(&cl, teapot, 0.005, 0.005, 0.02);
     irid_cl_close(&cl);

@@ -20,7 +20,6 @@
  *     the chart cannot evaluate): -1, a message naming the path, no file or
  *     temporary left, an existing target byte-identical afterwards. */
 #define _POSIX_C_SOURCE 200809L
-#include <dirent.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -33,6 +32,7 @@
 #include "film/film_chart.h"
 #include "film/film_eval.h"
 #include "harness.h"
+#include "ref/scratch_files.h"
 #include "io/image_png.h"
 #include "colour/spectrum.h"
 #include "film/stack.h"
@@ -43,30 +43,6 @@
 #define PI 3.14159265358979323846
 
 static char tmpdir[] = "/tmp/irid-test-film-chart-XXXXXX";
-
-static void path_in(char *out, size_t cap, const char *name)
-{
-    snprintf(out, cap, "%s/%s", tmpdir, name);
-}
-
-static int file_exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-static int count_temporaries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d)
-        return -1;
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)))
-        n += strstr(e->d_name, ".tmp.") != NULL;
-    closedir(d);
-    return n;
-}
 
 static int make_film(double d_nm, irid_stack *s)
 {
@@ -179,7 +155,7 @@ static int is_ink(const irid_png_image *img, int x, int y)
 static void test_chart_contents(const irid_stack *film)
 {
     char path[512];
-    path_in(path, sizeof path, "chart.png");
+    ref_path_in(path, sizeof path, tmpdir, "chart.png");
     irid_err err;
     int rc = irid_film_chart(film, path, &err);
     CHECK(rc == 0, "irid_film_chart: %s", rc ? err.msg : "");
@@ -311,9 +287,9 @@ static void test_device_matches_host(irid_cl *cl, const irid_stack *film)
     }
     /* The device path writes the chart too. */
     char path[512];
-    path_in(path, sizeof path, "chart-device.png");
+    ref_path_in(path, sizeof path, tmpdir, "chart-device.png");
     rc = irid_film_chart_ex(film, path, &o, &err);
-    CHECK(rc == 0 && file_exists(path), "chart on the device: %s", rc ? err.msg : "");
+    CHECK(rc == 0 && ref_file_exists(path), "chart on the device: %s", rc ? err.msg : "");
     free(host);
     free(dev);
 }
@@ -322,25 +298,25 @@ static void test_failures(const irid_stack *film)
 {
     irid_err err;
     char missing[512];
-    path_in(missing, sizeof missing, "no-such-dir/chart.png");
+    ref_path_in(missing, sizeof missing, tmpdir, "no-such-dir/chart.png");
     int rc = irid_film_chart(film, missing, &err);
     CHECK(rc == -1, "a missing directory fails");
     CHECK(rc == -1 && strstr(err.msg, missing), "message names the path: %s", err.msg);
-    CHECK(!file_exists(missing), "no file in a missing directory");
+    CHECK(!ref_file_exists(missing), "no file in a missing directory");
 
     char dirtarget[512];
-    path_in(dirtarget, sizeof dirtarget, "is-a-dir.png");
+    ref_path_in(dirtarget, sizeof dirtarget, tmpdir, "is-a-dir.png");
     mkdir(dirtarget, 0755);
     rc = irid_film_chart(film, dirtarget, &err);
     CHECK(rc == -1, "a target that is a directory fails");
-    CHECK(count_temporaries(tmpdir) == 0, "no temporary left after a failed rename");
+    CHECK(ref_count_temporaries(tmpdir) == 0, "no temporary left after a failed rename");
 
     /* A stack whose material is tabulated only over 400-700 nm cannot be
      * charted over 380-780 nm: the error comes before any file is made, and
      * an existing chart stays as it was. */
     char csv[512], json[1024], keep[512];
-    path_in(csv, sizeof csv, "narrow.csv");
-    path_in(keep, sizeof keep, "keep.png");
+    ref_path_in(csv, sizeof csv, tmpdir, "narrow.csv");
+    ref_path_in(keep, sizeof keep, tmpdir, "keep.png");
     FILE *f = fopen(csv, "w");
     if (f) {
         fprintf(f, "wavelength_nm,n,k\n400,1.6,0\n550,1.6,0\n700,1.6,0\n");
@@ -366,7 +342,7 @@ static void test_failures(const irid_stack *film)
               memcmp(got, old, len) == 0,
           "existing target untouched");
     free(got);
-    CHECK(count_temporaries(tmpdir) == 0, "no temporary left after a failed chart");
+    CHECK(ref_count_temporaries(tmpdir) == 0, "no temporary left after a failed chart");
     irid_stack_free(&narrow);
 }
 
@@ -375,10 +351,10 @@ static void cleanup(void)
     const char *names[] = {"chart.png", "chart-device.png", "narrow.csv", "keep.png", NULL};
     char p[512];
     for (int i = 0; names[i]; i++) {
-        path_in(p, sizeof p, names[i]);
+        ref_path_in(p, sizeof p, tmpdir, names[i]);
         remove(p);
     }
-    path_in(p, sizeof p, "is-a-dir.png");
+    ref_path_in(p, sizeof p, tmpdir, "is-a-dir.png");
     rmdir(p);
     rmdir(tmpdir);
 }

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "film/film_eval.h"
+#include "ref/data_dir.h"
 #include "ref/film_golden.h"
 #include "harness.h"
 
@@ -20,8 +21,7 @@ static const char *const names[4] = {"Rs", "Rp", "Ts", "Tp"};
 int main(void)
 {
     char path[1024];
-    const char *src = getenv("IRID_SOURCE_DIR");
-    snprintf(path, sizeof path, "%s/tests/data/film_golden.csv", src ? src : ".");
+    ref_data_path(path, sizeof path, "film_golden.csv");
     golden_row *rows;
     int n = golden_load(path, &rows);
     if (n < 0)

@@ -1,7 +1,10 @@
 /* irid: test_film_physics -- the thin-film recurrence (kernels/film.h, film.cl)
- * against physics: conservation laws, analytic results written out here in
- * C99 <complex.h>, the hard cases of ../shared/paper-notes.md, the presets,
- * and every kernel specialisation the host can choose.  (Golden data from
+ * against physics: conservation laws, analytic results in C99 <complex.h>
+ * (tests/ref/film_cases.c, shared with `irid-bench stability`), the hard
+ * cases listed below (the conventions are docs/physics.md, "Thin-film
+ * interference"; the two inputs the float kernel is known to miss are its
+ * "Known limits of the float kernel"), the presets, and every kernel
+ * specialisation the host can choose.  (Golden data from
  * the tmm package is test_film_golden's job and is not repeated here.)
  *
  * "float" is the OpenCL kernel, "double" the host reference
@@ -92,11 +95,11 @@
 #include "harness.h"
 #include "film/materials.h"
 #include "film/stack.h"
+#include "ref/film_cases.h"
+#include "ref/rng.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
-#define MAX_PTS 16
-#define MAX_LAM 512
 #define MAX_FILMS 1000
 #define PALETTE 48 /* distinct film materials in a random stack */
 
@@ -104,20 +107,12 @@ static const char *const comp_name[4] = {"Rs", "Rp", "Ts", "Tp"};
 
 /* ------------------------------------------------------------ utilities */
 
-/* splitmix64 (Steele, Lea & Flood 2014): a small deterministic generator. */
+/* splitmix64 (tests/ref/rng.h): a small deterministic generator. */
 typedef struct rng {
     uint64_t s;
 } rng;
 
-static double rng_unit(rng *r)
-{
-    uint64_t z = (r->s += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
-
+static double rng_unit(rng *r) { return ref_splitmix_unit(&r->s); }
 static double rng_range(rng *r, double a, double b) { return a + (b - a) * rng_unit(r); }
 static int rng_int(rng *r, int a, int b) { return a + (int)(rng_unit(r) * (b - a + 1)); }
 
@@ -128,28 +123,16 @@ static int rng_int(rng *r, int a, int b) { return a + (int)(rng_unit(r) * (b - a
 static double f32(double x) { return (double)(float)x; }
 
 /* An angle (radians) whose cosine is a float. */
-static double exact_angle(double theta) { return acos(f32(cos(theta))); }
+static double exact_angle(double theta) { return ref_film_exact_angle(theta); }
 
-/* Angles (radians, in the ambient) and wavelengths (nm) of one evaluation;
+/* Angles and wavelengths of one evaluation (tests/ref/film_cases.h);
  * results are laid out res[(p * nl + i) * 4 + c], c = Rs, Rp, Ts, Tp. */
-typedef struct grid {
-    int np, nl;
-    double theta[MAX_PTS];
-    double lam[MAX_LAM];
-} grid;
+typedef ref_film_grid grid;
 
-static void grid_angles(grid *g, int np, const double *deg)
-{
-    g->np = np;
-    for (int p = 0; p < np; p++)
-        g->theta[p] = exact_angle(deg[p] * DEG);
-}
-
+static void grid_angles(grid *g, int np, const double *deg) { ref_film_grid_angles(g, np, deg); }
 static void grid_lambda_step(grid *g, double l0, double l1, double step)
 {
-    g->nl = 0;
-    for (double l = l0; l <= l1 + 1e-9 && g->nl < MAX_LAM; l += step)
-        g->lam[g->nl++] = l;
+    ref_film_grid_lambda_step(g, l0, l1, step);
 }
 
 static double *res_alloc(const grid *g)
@@ -167,54 +150,6 @@ static double res_at(const double *r, const grid *g, int p, int i, int c)
     return r[((size_t)p * g->nl + i) * 4 + c];
 }
 
-/* The float kernel on stack s with options o. */
-static int eval_dev(irid_cl *cl, const irid_stack *s, const irid_film_options *o, const grid *g,
-                    double *out, irid_err *err)
-{
-    double lmin = g->lam[0], lmax = g->lam[0];
-    for (int i = 1; i < g->nl; i++) {
-        lmin = fmin(lmin, g->lam[i]);
-        lmax = fmax(lmax, g->lam[i]);
-    }
-    irid_film_device fd;
-    if (irid_film_device_init(&fd, cl, s, lmin, lmax, o, err) != 0)
-        return -1;
-    size_t n = (size_t)g->np * g->nl;
-    float *lf = malloc(sizeof(float) * n), *of = malloc(sizeof(float) * 4 * n);
-    float sc[2 * MAX_PTS];
-    int rc = -1;
-    if (!lf || !of) {
-        irid_fail(err, "out of memory");
-        goto done;
-    }
-    for (int p = 0; p < g->np; p++) {
-        sc[2 * p] = (float)sin(g->theta[p]);
-        sc[2 * p + 1] = (float)cos(g->theta[p]);
-        for (int i = 0; i < g->nl; i++)
-            lf[(size_t)p * g->nl + i] = (float)g->lam[i];
-    }
-    rc = irid_film_device_eval(&fd, g->np, g->nl, lf, sc, of, NULL, err);
-    for (int p = 0; rc == 0 && p < g->np; p++)
-        for (int c = 0; c < 4; c++)
-            for (int i = 0; i < g->nl; i++)
-                out[((size_t)p * g->nl + i) * 4 + c] = of[((size_t)p * 4 + c) * g->nl + i];
-done:
-    irid_film_device_free(&fd);
-    free(lf);
-    free(of);
-    return rc;
-}
-
-/* The host double reference on the same grid. */
-static int eval_ref(const irid_stack *s, const grid *g, double *out, irid_err *err)
-{
-    for (int p = 0; p < g->np; p++)
-        if (irid_film_reference(s, g->theta[p], g->lam, g->nl, out + (size_t)p * g->nl * 4, err) !=
-            0)
-            return -1;
-    return 0;
-}
-
 static irid_film_options opts_runtime(void)
 {
     irid_film_options o;
@@ -228,9 +163,9 @@ static int eval_both(irid_cl *cl, const irid_stack *s, const irid_film_options *
                      double *dev, double *ref, const char *what)
 {
     irid_err err;
-    if (!CHECK(eval_ref(s, g, ref, &err) == 0, "%s: reference: %s", what, err.msg))
+    if (!CHECK(ref_film_eval_reference(s, g, ref, &err) == 0, "%s: reference: %s", what, err.msg))
         return -1;
-    if (!CHECK(eval_dev(cl, s, o, g, dev, &err) == 0, "%s: kernel: %s", what, err.msg))
+    if (!CHECK(ref_film_eval_device(cl, s, o, g, dev, &err) == 0, "%s: kernel: %s", what, err.msg))
         return -1;
     return 0;
 }
@@ -513,66 +448,6 @@ static void random_grid(rng *r, grid *g, int np, int nl)
         g->lam[i] = floor(rng_range(r, 380.0, 780.0) * 16.0) / 16.0;
 }
 
-/* ------------------------------------------------- analytic (C99 complex) */
-
-typedef double complex dcx;
-
-/* N cos(theta) = sqrt(N^2 - (n0 sin theta0)^2) on the branch Im > 0, or
- * Re > 0 where it is real: the decaying or forward wave.  N^2 - n0^2 sin^2 is
- * written N^2 - n0^2 + (n0 cos theta0)^2: at 89.99 degrees 1 - sin^2 would
- * keep only half the digits of cos^2 even in double. */
-static dcx an_q(dcx N, double n0, double c0)
-{
-    dcx q = csqrt(N * N - n0 * n0 + (n0 * c0) * (n0 * c0));
-    if (cimag(q) < 0 || (cimag(q) == 0 && creal(q) < 0))
-        q = -q;
-    return q;
-}
-
-typedef struct an_iface {
-    dcx rs, ts, rp, tp;
-} an_iface;
-
-/* Fresnel coefficients from medium a to medium b, textbook form in the
- * cosines, tmm's convention for p. */
-static an_iface an_fresnel(dcx Na, dcx Nb, double n0, double c0)
-{
-    dcx ca = an_q(Na, n0, c0) / Na, cb = an_q(Nb, n0, c0) / Nb;
-    an_iface f;
-    f.rs = (Na * ca - Nb * cb) / (Na * ca + Nb * cb);
-    f.ts = 2 * Na * ca / (Na * ca + Nb * cb);
-    f.rp = (Nb * ca - Na * cb) / (Nb * ca + Na * cb);
-    f.tp = 2 * Na * ca / (Nb * ca + Na * cb);
-    return f;
-}
-
-/* Ambient n0, optional single film (N1, d; nfilms 0 or 1), substrate N2, at
- * theta0 and lambda: out = Rs, Rp, Ts, Tp. */
-static void an_airy(double n0, int nfilms, dcx N1, double d, dcx N2, double theta0, double lam,
-                    double out[4])
-{
-    double c0 = cos(theta0);
-    dcx c2 = an_q(N2, n0, c0) / N2;
-    dcx rs, rp, ts, tp;
-    if (nfilms == 0) {
-        an_iface f = an_fresnel(n0, N2, n0, c0);
-        rs = f.rs, ts = f.ts, rp = f.rp, tp = f.tp;
-    } else {
-        an_iface a = an_fresnel(n0, N1, n0, c0), b = an_fresnel(N1, N2, n0, c0);
-        dcx delta = 2 * PI * an_q(N1, n0, c0) * d / lam;
-        dcx e1 = cexp(I * delta), e2 = cexp(2 * I * delta);
-        rs = (a.rs + b.rs * e2) / (1 + a.rs * b.rs * e2);
-        rp = (a.rp + b.rp * e2) / (1 + a.rp * b.rp * e2);
-        ts = a.ts * b.ts * e1 / (1 + a.rs * b.rs * e2);
-        tp = a.tp * b.tp * e1 / (1 + a.rp * b.rp * e2);
-    }
-    double a2s = creal(ts * conj(ts)), a2p = creal(tp * conj(tp));
-    out[0] = creal(rs * conj(rs));
-    out[1] = creal(rp * conj(rp));
-    out[2] = a2s * creal(N2 * c2) / creal(n0 * c0);
-    out[3] = a2p * creal(N2 * conj(c2)) / creal(n0 * conj(c0));
-}
-
 /* --------------------------------------------------------------- sections */
 
 /* Print a stack as the JSON that `irid film` reads, so that a failure can be
@@ -710,7 +585,7 @@ static void test_invariants(irid_cl *cl)
                            f32(rng_range(&rz, 0.1, 3.0)), 0.0);
                 irid_stack s2;
                 if (arr_build(&b, &s2, "zero-thickness absorber") == 0) {
-                    if (eval_dev(cl, &s2, &o, &g, dev2, &err) == 0) {
+                    if (ref_film_eval_device(cl, &s2, &o, &g, dev2, &err) == 0) {
                         ref_spread(&a, &g, ref, &rs, 2, spread);
                         for (size_t j = 0; j < (size_t)g.np * g.nl * 4; j++)
                             spread[j] += 1e-5 / 2; /* cond_diff's base, for R + T */
@@ -828,7 +703,7 @@ static void analytic_case(irid_cl *cl, const arr_stack *a, const grid *g, int id
     int nf = a->nmedia - 2, sub = a->nmedia - 1;
     for (int p = 0; p < g->np; p++)
         for (int i = 0; i < g->nl; i++)
-            an_airy(a->n[0], nf, nf ? a->n[1] + I * a->k[1] : 0, nf ? a->d[1] : 0,
+            ref_film_airy(a->n[0], nf, nf ? a->n[1] + I * a->k[1] : 0, nf ? a->d[1] : 0,
                     a->n[sub] + I * a->k[sub], g->theta[p], g->lam[i],
                     an + ((size_t)p * g->nl + i) * 4);
     if (eval_both(cl, &s, &o, g, dev, ref, "analytic case") == 0) {
@@ -1002,7 +877,7 @@ static void test_tir(irid_cl *cl)
         if (eval_both(cl, &s, &o, &gf, dev, ref, "frustrated TIR") == 0) {
             for (int i = 0; i < gf.nl; i++) {
                 double an[4];
-                an_airy(1.5, 1, 1.0, gaps[id], 1.5, gf.theta[0], gf.lam[i], an);
+                ref_film_airy(1.5, 1, 1.0, gaps[id], 1.5, gf.theta[0], gf.lam[i], an);
                 for (int c = 0; c < 4; c++)
                     stat_add(&an_d, fabs(res_at(ref, &gf, 0, i, c) - an[c]), id, gf.theta[0],
                              gf.lam[i], c);
@@ -1196,7 +1071,7 @@ static int material_bare(const irid_stack *s, int medium, double n0, const grid 
         if (!CHECK(irid_stack_nk(s, medium, g->lam[i], &n, &k, &err) == 0, "%s", err.msg))
             return -1;
         for (int p = 0; p < g->np; p++)
-            an_airy(n0, 0, 0, 0, n + I * k, g->theta[p], g->lam[i],
+            ref_film_airy(n0, 0, 0, 0, n + I * k, g->theta[p], g->lam[i],
                     an + ((size_t)p * g->nl + i) * 4);
     }
     return 0;
@@ -1437,7 +1312,7 @@ static void test_specialisations(irid_cl *cl)
         int have[V_COUNT] = {0};
         for (int v = 0; v < V_COUNT; v++)
             res[v] = res_alloc(&g);
-        CHECK(eval_ref(&s, &g, ref, &err) == 0, "%s: reference: %s", sname[id], err.msg);
+        CHECK(ref_film_eval_reference(&s, &g, ref, &err) == 0, "%s: reference: %s", sname[id], err.msg);
         for (int v = 0; v < V_COUNT; v++) {
             if (!(vmask[id] & (1 << v)))
                 continue;
@@ -1448,7 +1323,7 @@ static void test_specialisations(irid_cl *cl)
             o.width = v == V_W1 ? 1 : v == V_W4 ? 4 : v == V_W8 ? 8 : v == V_W16 ? 16 : 0;
             o.transmit = v != V_NOT;
             o.fast_math = v == V_FAST;
-            have[v] = CHECK(eval_dev(cl, &s, &o, &g, res[v], &err) == 0, "%s, %s: %s", sname[id],
+            have[v] = CHECK(ref_film_eval_device(cl, &s, &o, &g, res[v], &err) == 0, "%s, %s: %s", sname[id],
                             vname[v], err.msg);
         }
         for (int v = 0; v < V_COUNT; v++) {

@@ -25,37 +25,13 @@
 
 #include "base/fileutil.h"
 #include "harness.h"
+#include "ref/scratch_files.h"
 #include "io/image_exr.h"
 #include "io/image_png.h"
 
 /* ------------------------------------------------------------ helpers */
 
 static char tmpdir[] = "/tmp/irid-test-images-XXXXXX";
-
-static void path_in(char *out, size_t cap, const char *name)
-{
-    snprintf(out, cap, "%s/%s", tmpdir, name);
-}
-
-static int file_exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-/* Number of entries in dir whose name contains ".tmp." (leftover temporaries). */
-static int count_temporaries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d)
-        return -1;
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)))
-        n += strstr(e->d_name, ".tmp.") != NULL;
-    closedir(d);
-    return n;
-}
 
 static int write_bytes(const char *path, const char *bytes, size_t n)
 {
@@ -236,7 +212,7 @@ static void test_png(void)
     rgb[1] = 255;
     for (int ch = 3; ch <= 4; ch++) {
         const uint8_t *src = ch == 3 ? rgb : rgba;
-        path_in(path, sizeof path, ch == 3 ? "rgb.png" : "rgba.png");
+        ref_path_in(path, sizeof path, tmpdir, ch == 3 ? "rgb.png" : "rgba.png");
         if (!CHECK(irid_png_write(path, src, w, h, ch, &err) == 0, "PNG write: %s", err.msg))
             continue;
         irid_png_image img;
@@ -252,14 +228,14 @@ static void test_png(void)
         irid_png_free(&img);
     }
     /* A 1 x 1 image. */
-    path_in(path, sizeof path, "one.png");
+    ref_path_in(path, sizeof path, tmpdir, "one.png");
     const uint8_t px[3] = {1, 128, 254};
     irid_png_image one;
     CHECK(irid_png_write(path, px, 1, 1, 3, &err) == 0 && irid_png_read(path, &one, &err) == 0 &&
               one.width == 1 && memcmp(one.pixels, px, 3) == 0,
           "1 x 1 PNG round trip");
     irid_png_free(&one);
-    CHECK(count_temporaries(tmpdir) == 0, "no temporary files left after PNG writes");
+    CHECK(ref_count_temporaries(tmpdir) == 0, "no temporary files left after PNG writes");
 
     /* Bad arguments. */
     CHECK(irid_png_write(path, px, 0, 1, 3, &err) == -1 && strstr(err.msg, path), "0 width refused");
@@ -268,16 +244,16 @@ static void test_png(void)
 
     /* A missing directory: an error naming the path, no file, no directory. */
     char missing[4096], missing_dir[4096];
-    path_in(missing_dir, sizeof missing_dir, "no-such-dir");
-    path_in(missing, sizeof missing, "no-such-dir/out.png");
+    ref_path_in(missing_dir, sizeof missing_dir, tmpdir, "no-such-dir");
+    ref_path_in(missing, sizeof missing, tmpdir, "no-such-dir/out.png");
     CHECK(irid_png_write(missing, rgb, w, h, 3, &err) == -1, "PNG write into a missing directory fails");
     CHECK(strstr(err.msg, missing) != NULL, "message names the path: %s", err.msg);
-    CHECK(!file_exists(missing) && !file_exists(missing_dir), "nothing created for the failed write");
+    CHECK(!ref_file_exists(missing) && !ref_file_exists(missing_dir), "nothing created for the failed write");
 
     /* A regular file in place of the directory (fails even for root). */
     const char keep[] = "precious bytes\n";
     char keepf[4096], under[4096];
-    path_in(keepf, sizeof keepf, "keep.txt");
+    ref_path_in(keepf, sizeof keepf, tmpdir, "keep.txt");
     write_bytes(keepf, keep, sizeof keep - 1);
     snprintf(under, sizeof under, "%s/out.png", keepf);
     CHECK(irid_png_write(under, rgb, w, h, 3, &err) == -1 && strstr(err.msg, under),
@@ -287,18 +263,18 @@ static void test_png(void)
     /* The target is a directory: the rename fails after the temporary file
      * was written; the temporary must be gone. */
     char dirtarget[4096], inside[4096];
-    path_in(dirtarget, sizeof dirtarget, "target.png");
+    ref_path_in(dirtarget, sizeof dirtarget, tmpdir, "target.png");
     mkdir(dirtarget, 0755);
     snprintf(inside, sizeof inside, "%s/x", dirtarget);
     write_bytes(inside, "x", 1);
     CHECK(irid_png_write(dirtarget, rgb, w, h, 3, &err) == -1 && strstr(err.msg, dirtarget),
           "PNG write over a directory fails: %s", err.msg);
-    CHECK(count_temporaries(tmpdir) == 0, "no temporary file left after a failed rename");
+    CHECK(ref_count_temporaries(tmpdir) == 0, "no temporary file left after a failed rename");
 
     /* A read-only directory leaves the existing target untouched. */
     if (permissions_apply()) {
         char rodir[4096], rofile[4096];
-        path_in(rodir, sizeof rodir, "ro");
+        ref_path_in(rodir, sizeof rodir, tmpdir, "ro");
         mkdir(rodir, 0755);
         snprintf(rofile, sizeof rofile, "%s/old.png", rodir);
         write_bytes(rofile, keep, sizeof keep - 1);
@@ -316,7 +292,7 @@ static void test_png(void)
     CHECK(irid_png_read(keepf, &bad, &err) == -1 && strstr(err.msg, keepf) &&
               strstr(err.msg, "not a PNG"),
           "a text file is not a PNG: %s", err.msg);
-    path_in(path, sizeof path, "trunc.png");
+    ref_path_in(path, sizeof path, tmpdir, "trunc.png");
     irid_png_write(path, rgb, w, h, 3, &err);
     truncate_file(path, 0.5);
     CHECK(irid_png_read(path, &bad, &err) == -1 && strstr(err.msg, path) && bad.pixels == NULL,
@@ -343,7 +319,7 @@ static void check_rgba_round_trip(const char *name, irid_exr_box display, irid_e
 {
     char path[4096];
     irid_err err;
-    path_in(path, sizeof path, name);
+    ref_path_in(path, sizeof path, tmpdir, name);
     size_t npix = (size_t)irid_exr_box_width(&data) * (size_t)irid_exr_box_height(&data);
     float *rgba = malloc(sizeof *rgba * npix * 4);
     fill_rgba(rgba, npix);
@@ -410,16 +386,16 @@ static void test_exr_rgba(void)
     irid_exr_box px = {7, 9, 7, 9};
     check_rgba_round_trip("pixel.exr", irid_exr_box_size(16, 16), px);
     char path[4096];
-    path_in(path, sizeof path, "full.exr");
+    ref_path_in(path, sizeof path, tmpdir, "full.exr");
     check_header_direct(path);
-    CHECK(count_temporaries(tmpdir) == 0, "no temporary files left after EXR writes");
+    CHECK(ref_count_temporaries(tmpdir) == 0, "no temporary files left after EXR writes");
 }
 
 static void test_exr_channels(void)
 {
     char path[4096];
     irid_err err;
-    path_in(path, sizeof path, "spectral.exr");
+    ref_path_in(path, sizeof path, tmpdir, "spectral.exr");
     const int w = 9, h = 19, nspec = 5;
     const int npix = w * h;
     irid_exr_box data = {3, 4, 3 + w - 1, 4 + h - 1};
@@ -508,7 +484,7 @@ static void test_exr_channels(void)
         }
     }
     /* An RGB file without alpha reads with A = 1; without R it is refused. */
-    path_in(path, sizeof path, "rgb.exr");
+    ref_path_in(path, sizeof path, tmpdir, "rgb.exr");
     irid_exr_header h2 = {irid_exr_box_size(w, h), irid_exr_box_size(w, h), 1, NULL, 0};
     irid_exr_channel rgb[3] = {{"R", IRID_EXR_FLOAT, planes[0]},
                                {"G", IRID_EXR_FLOAT, planes[1]},
@@ -522,17 +498,17 @@ static void test_exr_channels(void)
               "RGB read as RGBA with A = 1");
         free(back);
     }
-    path_in(path, sizeof path, "spectral.exr");
+    ref_path_in(path, sizeof path, tmpdir, "spectral.exr");
     CHECK(irid_exr_read_rgba(path, &back, NULL, NULL, &err) == -1 && strstr(err.msg, "'R'") &&
               strstr(err.msg, path) && back == NULL,
           "no R channel: %s", err.msg);
 
     /* Bad channel sets are refused before anything is written. */
     char bad_path[4096];
-    path_in(bad_path, sizeof bad_path, "bad.exr");
+    ref_path_in(bad_path, sizeof bad_path, tmpdir, "bad.exr");
     irid_exr_channel dup[2] = {{"R", IRID_EXR_HALF, planes[0]}, {"R", IRID_EXR_FLOAT, planes[1]}};
     CHECK(irid_exr_write(bad_path, &h2, dup, 2, &err) == -1 && strstr(err.msg, "twice") &&
-              !file_exists(bad_path),
+              !ref_file_exists(bad_path),
           "duplicate channel refused: %s", err.msg);
     irid_exr_channel uint_ch[1] = {{"R", IRID_EXR_UINT, planes[0]}};
     CHECK(irid_exr_write(bad_path, &h2, uint_ch, 1, &err) == -1, "uint channel refused");
@@ -622,7 +598,7 @@ static void test_exr_tiled(void)
 {
     char path[4096];
     irid_err err;
-    path_in(path, sizeof path, "tiled.exr");
+    ref_path_in(path, sizeof path, tmpdir, "tiled.exr");
     const int w = 27, h = 20;
     float plane[27 * 20];
     for (int i = 0; i < w * h; i++)
@@ -647,7 +623,7 @@ static void test_exr_uint(void)
 {
     char path[4096];
     irid_err err;
-    path_in(path, sizeof path, "uint.exr");
+    ref_path_in(path, sizeof path, tmpdir, "uint.exr");
     static const uint32_t ids[8] = {0, 1, 2, 3, 16777216u, 16777217u, 123456u, 4294967295u};
     exr_context_t ctx = NULL;
     int part = 0, ok = 1;
@@ -698,17 +674,17 @@ static void test_exr_failures(void)
     irid_exr_box b = irid_exr_box_size(4, 4);
 
     /* A missing directory. */
-    path_in(missing_dir, sizeof missing_dir, "absent");
-    path_in(missing, sizeof missing, "absent/out.exr");
+    ref_path_in(missing_dir, sizeof missing_dir, tmpdir, "absent");
+    ref_path_in(missing, sizeof missing, tmpdir, "absent/out.exr");
     CHECK(irid_exr_write_rgba_half(missing, &b, &b, rgba, &err) == -1 && strstr(err.msg, missing),
           "EXR write into a missing directory: %s", err.msg);
-    CHECK(!file_exists(missing) && !file_exists(missing_dir), "nothing created");
+    CHECK(!ref_file_exists(missing) && !ref_file_exists(missing_dir), "nothing created");
 
     /* OpenEXR itself fails after the temporary file exists (an attribute
      * that clashes with a standard one of another type): the error carries
      * OpenEXR's code name, the old file is untouched, no temporary remains. */
     const char old[] = "an older render\n";
-    path_in(path, sizeof path, "existing.exr");
+    ref_path_in(path, sizeof path, tmpdir, "existing.exr");
     write_bytes(path, old, sizeof old - 1);
     irid_exr_attr clash = {"compression", "none"};
     irid_exr_header hdr = {b, b, 0, &clash, 1};
@@ -717,7 +693,7 @@ static void test_exr_failures(void)
               strstr(err.msg, "EXR_ERR_"),
           "OpenEXR failure reported with its code: %s", err.msg);
     CHECK(file_is(path, old, sizeof old - 1), "existing EXR target untouched");
-    CHECK(count_temporaries(tmpdir) == 0, "no temporary file left after an OpenEXR failure");
+    CHECK(ref_count_temporaries(tmpdir) == 0, "no temporary file left after an OpenEXR failure");
 
     /* Below a regular file, and over a directory. */
     char under[4200];
@@ -726,19 +702,19 @@ static void test_exr_failures(void)
           "EXR below a regular file: %s", err.msg);
     CHECK(file_is(path, old, sizeof old - 1), "the regular file is untouched");
     char dirtarget[4096], inside[4200];
-    path_in(dirtarget, sizeof dirtarget, "dir.exr");
+    ref_path_in(dirtarget, sizeof dirtarget, tmpdir, "dir.exr");
     mkdir(dirtarget, 0755);
     snprintf(inside, sizeof inside, "%s/keep", dirtarget);
     write_bytes(inside, "k", 1);
     CHECK(irid_exr_write_rgba_half(dirtarget, &b, &b, rgba, &err) == -1 &&
               strstr(err.msg, dirtarget),
           "EXR over a directory: %s", err.msg);
-    CHECK(count_temporaries(tmpdir) == 0, "no temporary file left after a failed rename");
+    CHECK(ref_count_temporaries(tmpdir) == 0, "no temporary file left after a failed rename");
 
     /* A read-only directory. */
     if (permissions_apply()) {
         char rodir[4096], rofile[4200];
-        path_in(rodir, sizeof rodir, "ro-exr");
+        ref_path_in(rodir, sizeof rodir, tmpdir, "ro-exr");
         mkdir(rodir, 0755);
         snprintf(rofile, sizeof rofile, "%s/old.exr", rodir);
         write_bytes(rofile, old, sizeof old - 1);
@@ -756,7 +732,7 @@ static void test_exr_failures(void)
           "missing EXR: %s", err.msg);
     CHECK(irid_exr_read(path, &img, &err) == -1 && strstr(err.msg, path) && strstr(err.msg, "EXR_ERR_"),
           "a text file is not EXR: %s", err.msg);
-    path_in(path, sizeof path, "trunc.exr");
+    ref_path_in(path, sizeof path, tmpdir, "trunc.exr");
     size_t n = 64 * 64;
     float *big = malloc(sizeof *big * n * 4);
     fill_rgba(big, n);

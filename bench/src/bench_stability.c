@@ -16,6 +16,7 @@
 
 #include "bench_stability.h"
 #include "bench.h"
+#include "ref/data_dir.h"
 
 void stab_row_init(stab_row *r, const char *kernel, const char *name)
 {
@@ -106,7 +107,7 @@ static int usage(void)
     fprintf(stderr, "usage: irid-bench stability [--quick] [--data DIR]\n"
                     "  --quick  smaller sweeps (fewer angles, wavelengths and query points)\n"
                     "  --data   the test data directory (default $IRID_SOURCE_DIR/tests/data,\n"
-                    "           else tests/data below the current directory)\n");
+                    "           else the source tree's tests/data this binary was built from)\n");
     return 2;
 }
 
@@ -123,13 +124,10 @@ int irid_bench_stability(const irid_bench_opts *cli, int argc, char **argv)
             return usage();
     }
     char dir[1024];
-    if (data) {
+    if (data)
         snprintf(dir, sizeof dir, "%s", data);
-    } else {
-        const char *src = getenv("IRID_SOURCE_DIR");
-        snprintf(dir, sizeof dir, "%s%stests/data", src && src[0] ? src : "",
-                 src && src[0] ? "/" : "");
-    }
+    else
+        ref_data_dir(dir, sizeof dir);
 
     /* The data files first: a missing one stops the run before any work. */
     irid_err err;
@@ -176,8 +174,8 @@ int irid_bench_stability(const irid_bench_opts *cli, int argc, char **argv)
     goto done;
 
 data_fail:
-    fprintf(stderr, "irid-bench stability: %s\n  (the hard cases read the test data; run from the "
-                    "source tree, set IRID_SOURCE_DIR or pass --data DIR)\n",
+    fprintf(stderr, "irid-bench stability: %s\n  (the hard cases read the test data: set IRID_SOURCE_DIR "
+                    "or pass --data DIR)\n",
             err.msg);
 done:
     if (have_guided)

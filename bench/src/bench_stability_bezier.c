@@ -31,6 +31,8 @@
 #include "geom/bezier_device.h"
 #include "geom/bezier_ref.h"
 #include "kernels/patch_layout.h"
+#include "ref/bezier_models.h"
+#include "ref/rng.h"
 
 #define DIST "point-patch distance"
 #define RAY "ray-patch intersection"
@@ -101,13 +103,7 @@ typedef struct rng {
     uint64_t s;
 } rng;
 
-static double unit(rng *r)
-{
-    r->s ^= r->s >> 12;
-    r->s ^= r->s << 25;
-    r->s ^= r->s >> 27;
-    return (double)((r->s * 2685821657736338717ULL) >> 11) * 0x1.0p-53;
-}
+static double unit(rng *r) { return ref_xorshift_unit(&r->s); }
 
 static double sym(rng *r) { return 2.0 * unit(r) - 1.0; }
 
@@ -507,62 +503,7 @@ typedef struct racc {
     char broken[600];
 } racc;
 
-typedef struct hit {
-    double t, u, v;
-    int patch;
-} hit;
-
-static void ref_hit(const irid_patch_model *m, const float *r, const double off[3], hit *out)
-{
-    double o[3] = {(double)r[0] + off[0], (double)r[1] + off[1], (double)r[2] + off[2]};
-    double d[3] = {r[3], r[4], r[5]};
-    irid_ref_hit h;
-    irid_ref_intersect(m, o, d, 0.0, &h);
-    out->t = h.t, out->u = h.u, out->v = h.v, out->patch = h.patch;
-}
-
-static int same_hit(const hit *a, const hit *b, double tol)
-{
-    if (a->patch < 0 || b->patch < 0)
-        return a->patch < 0 && b->patch < 0;
-    return fabs(a->t - b->t) <= tol;
-}
-
-/* Within tol of a silhouette: the reference, for the ray moved by 1.5 tol in
- * eight directions across itself, changes its answer or gives the kernel's. */
-static int near_silhouette(const irid_patch_model *m, const float *r, double tol, const hit *ref,
-                           const hit *got)
-{
-    double d[3] = {r[3], r[4], r[5]}, a[3] = {0, 0, 0}, e1[3], e2[3];
-    a[fabs(d[0]) < 0.6 ? 0 : 1] = 1;
-    e1[0] = d[1] * a[2] - d[2] * a[1];
-    e1[1] = d[2] * a[0] - d[0] * a[2];
-    e1[2] = d[0] * a[1] - d[1] * a[0];
-    norm3(e1);
-    e2[0] = d[1] * e1[2] - d[2] * e1[1];
-    e2[1] = d[2] * e1[0] - d[0] * e1[2];
-    e2[2] = d[0] * e1[1] - d[1] * e1[0];
-    for (int k = 0; k < 8; k++) {
-        double ang = k * (3.14159265358979323846 / 4), c = 1.5 * tol * cos(ang),
-               s = 1.5 * tol * sin(ang);
-        double off[3] = {c * e1[0] + s * e2[0], c * e1[1] + s * e2[1], c * e1[2] + s * e2[2]};
-        hit h;
-        ref_hit(m, r, off, &h);
-        if (!same_hit(&h, ref, tol) || same_hit(&h, got, 2 * tol))
-            return 1;
-    }
-    return 0;
-}
-
-/* The 3-D distance from S(u, v) to its patch's boundary, to first order. */
-static double boundary_distance(const irid_patch_model *m, const hit *h)
-{
-    double s[3], su[3], sv[3];
-    irid_ref_eval(m, h->patch, h->u, h->v, s, su, sv);
-    double lu = sqrt(su[0] * su[0] + su[1] * su[1] + su[2] * su[2]);
-    double lv = sqrt(sv[0] * sv[0] + sv[1] * sv[1] + sv[2] * sv[2]);
-    return fmin(fmin(h->u, 1 - h->u) * lu, fmin(h->v, 1 - h->v) * lv);
-}
+typedef ref_bz_hit hit;
 
 static void ray_run(bz_model *b, const qlist *q, racc *a)
 {
@@ -592,7 +533,7 @@ static void ray_run(bz_model *b, const qlist *q, racc *a)
             if (got.patch >= 0)
                 for (int c = 1; c < IRID_RAY_OUT_FLOATS; c++)
                     finite &= isfinite(o[c]) != 0;
-            ref_hit(m, ray, zero, &ref);
+            ref_bz_ray_hit(m, ray, zero, 0.0, &ref);
             double ratio = 0, e = 0;
             int excused = 0;
             if (!finite) {
@@ -620,15 +561,15 @@ static void ray_run(bz_model *b, const qlist *q, racc *a)
                         a->bad_hit++;
                     got.t = tp; /* compared as the projection of S(u, v), as the test does */
                 }
-                if (same_hit(&got, &ref, tol)) {
+                if (ref_bz_same_hit(&got, &ref, tol)) {
                     e = got.patch >= 0 ? fabs(got.t - ref.t) : 0;
                     ratio = e / tol;
                 } else {
                     const hit *lone = got.patch < 0   ? &ref
                                       : ref.patch < 0 ? &got
                                       : (got.t < ref.t ? &got : &ref);
-                    if (boundary_distance(m, lone) <= tol ||
-                        near_silhouette(m, ray, tol, &ref, &got)) {
+                    if (ref_bz_boundary_distance(m, lone) <= tol ||
+                        ref_bz_near_silhouette(m, ray, 0.0, tol, &ref, &got)) {
                         excused = 1;
                         a->excused++;
                     } else {

@@ -3,8 +3,9 @@
  * limits of docs/physics.md), each run through the float OpenCL kernel
  * (irid_film_device_*) and the host double reference (irid_film_reference),
  * with the analytic value where one exists (R = 1 under total internal
- * reflection; the Fresnel and Airy formulas, written here in C99 complex in
- * the cos-theta form, independently of kernels/film.h's N^2 form).
+ * reflection; the Fresnel and Airy formulas of tests/ref/film_cases.c, in
+ * C99 complex in the cos-theta form, independently of kernels/film.h's N^2
+ * form).  The grids and both evaluations are film_cases.c's too.
  *
  * Angles are taken with cos(theta0) exact in float and wavelengths on exact
  * float values, so that both paths see the same input and float vs double
@@ -19,34 +20,24 @@
 
 #include "bench_stability.h"
 #include "film/film_eval.h"
+#include "ref/film_cases.h"
+#include "ref/rng.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
-#define MAXA 24
-#define MAXL 512
+#define MAXA REF_FILM_MAXA
 #define KERNEL "thin film"
 
 static const char *const comp_name[6] = {"Rs", "Rp", "Ts", "Tp", "Rs+Ts", "Rp+Tp"};
 
 /* ------------------------------------------------------------- the grid */
 
-typedef struct fgrid {
-    int np, nl;
-    double deg[MAXA], theta[MAXA]; /* nominal degrees; the angle used (cos exact in float) */
-    double lam[MAXL];
-    char text[160]; /* "45-89.99 deg (6), 380-780 nm step 25" */
-} fgrid;
+typedef ref_film_grid fgrid; /* with the report text filled in by grid_set */
 
 static void grid_set(fgrid *g, int np, const double *deg, double l0, double l1, double step)
 {
-    g->np = np;
-    for (int p = 0; p < np; p++) {
-        g->deg[p] = deg[p];
-        g->theta[p] = acos((double)(float)cos(deg[p] * DEG));
-    }
-    g->nl = 0;
-    for (double l = l0; l <= l1 + 1e-9 && g->nl < MAXL; l += step)
-        g->lam[g->nl++] = l;
+    ref_film_grid_angles(g, np, deg);
+    ref_film_grid_lambda_step(g, l0, l1, step);
     char a[96] = "";
     if (np == 1)
         snprintf(a, sizeof a, "%.10g deg", deg[0]);
@@ -74,39 +65,9 @@ static int film_eval(const stab_ctx *ctx, const irid_stack *s, const irid_film_o
     double lmin = g->lam[0], lmax = g->lam[g->nl - 1];
     if (irid_stack_validate(s, lmin, lmax, err) != 0)
         return -1;
-    if (ref)
-        for (int p = 0; p < g->np; p++)
-            if (irid_film_reference(s, g->theta[p], g->lam, g->nl, &AT(ref, g, p, 0, 0), err) != 0)
-                return -1;
-    if (!dev)
-        return 0;
-    irid_film_device fd;
-    if (irid_film_device_init(&fd, ctx->cl, s, lmin, lmax, o, err) != 0)
+    if (ref && ref_film_eval_reference(s, g, ref, err) != 0)
         return -1;
-    size_t n = (size_t)g->np * (size_t)g->nl;
-    float *lf = malloc(sizeof(float) * n), *of = malloc(sizeof(float) * 4 * n);
-    float sc[2 * MAXA];
-    int rc = -1;
-    if (!lf || !of) {
-        irid_fail(err, "out of memory");
-        goto done;
-    }
-    for (int p = 0; p < g->np; p++) {
-        sc[2 * p] = (float)sin(g->theta[p]);
-        sc[2 * p + 1] = (float)cos(g->theta[p]);
-        for (int i = 0; i < g->nl; i++)
-            lf[(size_t)p * g->nl + i] = (float)g->lam[i];
-    }
-    rc = irid_film_device_eval(&fd, g->np, g->nl, lf, sc, of, NULL, err);
-    for (int p = 0; rc == 0 && p < g->np; p++)
-        for (int c = 0; c < 4; c++)
-            for (int i = 0; i < g->nl; i++)
-                AT(dev, g, p, i, c) = of[((size_t)p * 4 + c) * g->nl + i];
-done:
-    irid_film_device_free(&fd);
-    free(lf);
-    free(of);
-    return rc;
+    return dev ? ref_film_eval_device(ctx->cl, s, o, g, dev, err) : 0;
 }
 
 static irid_film_options opts_default(void)
@@ -245,57 +206,6 @@ static void broken_row(const stab_ctx *ctx, stab_row *r, const char *msg)
 
 /* ----------------------------------------------------- analytic formulas */
 
-typedef double complex dcx;
-
-/* q = N cos(theta) = sqrt(N^2 - (n0 sin theta0)^2), on the decaying or
- * forward branch; N^2 - n0^2 + (n0 cos theta0)^2 keeps grazing digits. */
-static dcx an_q(dcx N, double n0, double c0)
-{
-    dcx q = csqrt(N * N - n0 * n0 + (n0 * c0) * (n0 * c0));
-    if (cimag(q) < 0 || (cimag(q) == 0 && creal(q) < 0))
-        q = -q;
-    return q;
-}
-
-/* Fresnel coefficients from a to b in the cos-theta form (tmm's t_p). */
-static void an_fresnel(dcx Na, dcx Nb, double n0, double c0, dcx f[4])
-{
-    dcx ca = an_q(Na, n0, c0) / Na, cb = an_q(Nb, n0, c0) / Nb;
-    f[0] = (Na * ca - Nb * cb) / (Na * ca + Nb * cb); /* r_s */
-    f[1] = (Nb * ca - Na * cb) / (Nb * ca + Na * cb); /* r_p */
-    f[2] = 2 * Na * ca / (Na * ca + Nb * cb);         /* t_s */
-    f[3] = 2 * Na * ca / (Nb * ca + Na * cb);         /* t_p */
-}
-
-/* Rs, Rp, Ts, Tp of ambient n0 over substrate N2, with one film (N1, d nm)
- * when nfilms is 1 (the Airy formula), at theta0 (radians) and lam (nm). */
-static void an_airy(double n0, int nfilms, dcx N1, double d, dcx N2, double theta0, double lam,
-                    double out[4])
-{
-    double c0 = cos(theta0);
-    dcx c2 = an_q(N2, n0, c0) / N2, r[2], t[2];
-    if (nfilms == 0) {
-        dcx f[4];
-        an_fresnel(n0, N2, n0, c0, f);
-        r[0] = f[0], r[1] = f[1], t[0] = f[2], t[1] = f[3];
-    } else {
-        dcx a[4], b[4];
-        an_fresnel(n0, N1, n0, c0, a);
-        an_fresnel(N1, N2, n0, c0, b);
-        dcx delta = 2 * PI * an_q(N1, n0, c0) * d / lam;
-        dcx e1 = cexp(I * delta), e2 = cexp(2 * I * delta);
-        for (int s = 0; s < 2; s++) {
-            dcx den = 1 + a[s] * b[s] * e2;
-            r[s] = (a[s] + b[s] * e2) / den;
-            t[s] = a[2 + s] * b[2 + s] * e1 / den;
-        }
-    }
-    out[0] = creal(r[0] * conj(r[0]));
-    out[1] = creal(r[1] * conj(r[1]));
-    out[2] = creal(t[0] * conj(t[0])) * creal(N2 * c2) / (n0 * c0);
-    out[3] = creal(t[1] * conj(t[1])) * creal(N2 * conj(c2)) / (n0 * c0);
-}
-
 /* The closed form of a bare interface, ambient n0 (lossless) onto medium
  * `medium` of stack s, at every point of g: an[(p nl + i) 4 + c]. */
 static int an_bare(const irid_stack *s, int medium, double n0, const fgrid *g, double *an,
@@ -306,7 +216,7 @@ static int an_bare(const irid_stack *s, int medium, double n0, const fgrid *g, d
         if (irid_stack_nk(s, medium, g->lam[i], &n, &k, err) != 0)
             return -1;
         for (int p = 0; p < g->np; p++)
-            an_airy(n0, 0, 0, 0, n + I * k, g->theta[p], g->lam[i], &AT(an, g, p, i, 0));
+            ref_film_airy(n0, 0, 0, 0, n + I * k, g->theta[p], g->lam[i], &AT(an, g, p, i, 0));
     }
     return 0;
 }
@@ -347,16 +257,8 @@ static void arr_text(const arr *a, char *out, size_t cap)
     }
 }
 
-/* splitmix64: deterministic random stacks. */
-static double rnd_unit(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
-
+/* splitmix64 (tests/ref/rng.h): deterministic random stacks. */
+static double rnd_unit(uint64_t *s) { return ref_splitmix_unit(s); }
 static double rnd_range(uint64_t *s, double a, double b) { return a + (b - a) * rnd_unit(s); }
 
 /* -------------------------------------------------------------- the cases */
@@ -482,7 +384,7 @@ static void case_ftir(const stab_ctx *ctx)
                                                 "gap 300 nm"};
         for (int i = 0; i < g.nl; i++) {
             double a[4];
-            an_airy(1.5, 1, 1.0, gaps[id], 1.5, g.theta[0], g.lam[i], a);
+            ref_film_airy(1.5, 1, 1.0, gaps[id], 1.5, g.theta[0], g.lam[i], a);
             for (int c = 0; c < 4; c++) {
                 check_add_alt(&fvd, AT(ref, &g, 0, i, c), AT(dev, &g, 0, i, c), 2e-5, a[c],
                               g.deg[0], g.lam[i], c, gap_name[id]);
