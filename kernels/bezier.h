@@ -59,6 +59,13 @@ IRID_FN irid_v3 irid_v3_cross(irid_v3 a, irid_v3 b)
     return irid_v3_make(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
 IRID_FN real irid_v3_len(irid_v3 a) { return sqrt(irid_v3_dot(a, a)); }
+/* a into three consecutive floats of an output buffer. */
+IRID_FN void irid_v3_store(IRID_GLOBAL float *f, irid_v3 a)
+{
+    f[0] = (float)a.x;
+    f[1] = (float)a.y;
+    f[2] = (float)a.z;
+}
 
 IRID_FN int irid_imin(int a, int b) { return a < b ? a : b; }
 IRID_FN int irid_imax(int a, int b) { return a > b ? a : b; }

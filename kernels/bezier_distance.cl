@@ -15,20 +15,7 @@
 
 static void irid_dist_store(irid_bz_dist r, int g, __global float *outf, __global int *outi)
 {
-    __global float *f = outf + IRID_DIST_OUT_FLOATS * g;
-    f[0] = r.dist;
-    f[1] = r.u;
-    f[2] = r.v;
-    f[3] = r.point.x;
-    f[4] = r.point.y;
-    f[5] = r.point.z;
-    f[6] = r.normal.x;
-    f[7] = r.normal.y;
-    f[8] = r.normal.z;
-    __global int *o = outi + IRID_DIST_OUT_INTS * g;
-    o[0] = r.patch;
-    o[1] = r.normal_undefined;
-    o[2] = r.side;
+    irid_bz_dist_store(&r, outf + IRID_DIST_OUT_FLOATS * g, outi + IRID_DIST_OUT_INTS * g);
 }
 
 __kernel void irid_distance_points(__global const float *ctrl, __global const int *table,

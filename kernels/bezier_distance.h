@@ -124,6 +124,20 @@ typedef struct irid_bz_dist {
     int side; /* sign of (Q - S).n: +1 on the normal's side, -1 behind, 0 on it */
 } irid_bz_dist;
 
+/* r as one query's slots of the output buffers (patch_layout.h:
+ * IRID_DIST_OUT_FLOATS at f, IRID_DIST_OUT_INTS at o). */
+IRID_FN void irid_bz_dist_store(const irid_bz_dist *r, IRID_GLOBAL float *f, IRID_GLOBAL int *o)
+{
+    f[0] = (float)r->dist;
+    f[1] = (float)r->u;
+    f[2] = (float)r->v;
+    irid_v3_store(f + 3, r->point);
+    irid_v3_store(f + 6, r->normal);
+    o[0] = r->patch;
+    o[1] = r->normal_undefined;
+    o[2] = r->side;
+}
+
 /* The best candidate over the patches tried so far. */
 typedef struct irid_bz_best {
     irid_v3 q; /* the query point */
@@ -502,6 +516,12 @@ IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0,
     }
 }
 
+typedef struct irid_bz_edge_item {
+    real t0, t1;
+    irid_bz_sub f;
+    real e[IRID_BZ_HCOLS];
+} irid_bz_edge_item;
+
 IRID_FN void irid_bz_edge_candidate(irid_bz_dctx *c, int edge, real t)
 {
     if (edge < 2)
@@ -512,42 +532,40 @@ IRID_FN void irid_bz_edge_candidate(irid_bz_dctx *c, int edge, real t)
 
 /* Minima of h along one edge: 0 is v = 0, 1 is v = 1, 2 is u = 0, 3 is
  * u = 1.  The edge's net is the matching boundary row of H; its
- * differences are the corrected eq. 13 for the edge curve.  The same
- * search in one variable (t = the region's u), halving at once when a clip
- * removes less than 20%, the first half first. */
-IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0, int edge, irid_clip_search *s)
+ * differences are the corrected eq. 13 for the edge curve.  A search in one
+ * variable with a stack of short rows, kept apart from bezier_clip.h's
+ * two-dimensional irid_clip_search: run through that one (as a curve of
+ * degree n x 0) it took 28% more instructions on the teapot (bench/README.md,
+ * "One clipping search"). */
+IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0, int edge)
 {
     const int nu = 2 * c->p.du, nv = 2 * c->p.dv;
     const int n = edge < 2 ? nu : nv;
     const real tol = IRID_R(IRID_BZ_TOL_UV);
-    real g[IRID_BZ_HCOLS];
-    irid_clip_begin(s, n, 0, 1, -1, 1);
+    real e[IRID_BZ_HCOLS], g[IRID_BZ_HCOLS], other[IRID_BZ_HCOLS];
     for (int i = 0; i <= n; i++) {
         int at = edge == 0 ? i * (nv + 1) : edge == 1 ? i * (nv + 1) + nv : edge == 2 ? i : nu * (nv + 1) + i;
-        s->cur.net[i] = H[at];
+        e[i] = H[at];
     }
-    irid_bz_sub_put(s->cur.aux, f0);
-    int steps = 0;
+    irid_bz_edge_item stack[IRID_BZ_STACK];
+    irid_bz_sub f = f0;
+    int top = 0, steps = 0;
+    real t0 = IRID_R(0), t1 = IRID_R(1);
     for (;;) {
-        irid_clip_region *r = &s->cur;
-        const real *e = r->net;
-        irid_bz_sub f = irid_bz_sub_get(r->aux);
         int done = 0;
         real emin, emax;
         irid_clip_minmax(e, n + 1, &emin, &emax);
         irid_bz_level l = irid_bz_level_of(c, f);
         int flat = irid_bz_flatness(c, &l, emin, emax);
         if (flat == 2 && steps < IRID_BZ_MAX_EDGE_STEPS &&
-            irid_bz_recentre(c, edge, r->u0, r->u1, IRID_R(0), IRID_R(1), r->net, &f)) {
+            irid_bz_recentre(c, edge, t0, t1, IRID_R(0), IRID_R(1), e, &f)) {
             steps++;
-            irid_bz_sub_put(r->aux, f);
-            irid_clip_restart(s);
             continue;
         }
         if (emin >= l.thr + l.slack) {
             done = 1;
-        } else if (flat || steps >= IRID_BZ_MAX_EDGE_STEPS || r->u1 - r->u0 <= tol) {
-            irid_bz_edge_candidate(c, edge, IRID_R(0.5) * (r->u0 + r->u1));
+        } else if (flat || steps >= IRID_BZ_MAX_EDGE_STEPS || t1 - t0 <= tol) {
+            irid_bz_edge_candidate(c, edge, IRID_R(0.5) * (t0 + t1));
             done = 1;
         } else {
             steps++;
@@ -556,13 +574,45 @@ IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0,
                 g[i] = e[i + 1] - e[i];
             int ok = irid_clip_below(e, n, l.thr + l.slack, &a, &b) &&
                      irid_clip_band(g, g, n - 1, -l.slack, l.slack, &a, &b);
-            if (!ok)
+            if (!ok) {
                 done = 1;
-            else if (irid_clip_keep(s, a, b))
-                irid_bz_edge_candidate(c, edge, s->pu);
+            } else {
+                if (a > IRID_R(0) || b < IRID_R(1)) {
+                    irid_bz_segment(e, n, 1, a, b);
+                    real w = t1 - t0;
+                    t1 = t0 + b * w;
+                    t0 = t0 + a * w;
+                }
+                if (b - a > IRID_R(0.8)) {
+                    for (int i = 0; i <= n; i++)
+                        other[i] = e[i];
+                    irid_bz_keep_left(e, n, 1, IRID_R(0.5));
+                    irid_bz_keep_right(other, n, 1, IRID_R(0.5));
+                    real tm = IRID_R(0.5) * (t0 + t1);
+                    if (top < IRID_BZ_STACK) {
+                        irid_bz_edge_item *s = &stack[top++];
+                        s->t0 = tm;
+                        s->t1 = t1;
+                        s->f = f;
+                        for (int i = 0; i <= n; i++)
+                            s->e[i] = other[i];
+                    } else {
+                        irid_bz_edge_candidate(c, edge, IRID_R(0.5) * (tm + t1));
+                    }
+                    t1 = tm;
+                }
+            }
         }
-        if (done && !irid_clip_next(s))
-            break;
+        if (done) {
+            if (top == 0)
+                break;
+            irid_bz_edge_item *s = &stack[--top];
+            t0 = s->t0;
+            t1 = s->t1;
+            f = s->f;
+            for (int i = 0; i <= n; i++)
+                e[i] = s->e[i];
+        }
     }
 }
 
@@ -616,10 +666,10 @@ IRID_FN void irid_bz_solve_clip(irid_bz_dctx *c, real rad)
     irid_bz_level l = irid_bz_level_of(c, f0);
     if (hmin >= l.thr + l.slack)
         return; /* the whole patch is farther than the best so far */
-    irid_clip_search s; /* one search state serves the face and the edges */
+    irid_clip_search s;
     irid_bz_face_search(c, H, f0, &s);
     for (int e = 0; e < 4; e++)
-        irid_bz_edge_search(c, H, f0, e, &s);
+        irid_bz_edge_search(c, H, f0, e);
 }
 
 /* Method 1: Newton from the nearest control point's parameters only. */

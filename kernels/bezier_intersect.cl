@@ -23,14 +23,5 @@ __kernel void irid_intersect_rays(__global const float *ctrl, __global const int
     irid_v3 o = irid_v3_make(r[0], r[1], r[2]);
     irid_v3 d = irid_v3_make(r[3], r[4], r[5]);
     irid_bz_hit h = irid_bz_intersect(&s, &b, o, d, tmin);
-    __global float *f = outf + IRID_RAY_OUT_FLOATS * g;
-    f[0] = h.t;
-    f[1] = h.u;
-    f[2] = h.v;
-    f[3] = h.normal.x;
-    f[4] = h.normal.y;
-    f[5] = h.normal.z;
-    __global int *o2 = outi + IRID_RAY_OUT_INTS * g;
-    o2[0] = h.patch;
-    o2[1] = h.normal_undefined;
+    irid_bz_hit_store(&h, outf + IRID_RAY_OUT_FLOATS * g, outi + IRID_RAY_OUT_INTS * g);
 }

@@ -50,6 +50,18 @@ typedef struct irid_bz_hit {
     int normal_undefined;
 } irid_bz_hit;
 
+/* h as one ray's slots of the output buffers (patch_layout.h:
+ * IRID_RAY_OUT_FLOATS at f, IRID_RAY_OUT_INTS at o). */
+IRID_FN void irid_bz_hit_store(const irid_bz_hit *h, IRID_GLOBAL float *f, IRID_GLOBAL int *o)
+{
+    f[0] = (float)h->t;
+    f[1] = (float)h->u;
+    f[2] = (float)h->v;
+    irid_v3_store(f + 3, h->normal);
+    o[0] = h->patch;
+    o[1] = h->normal_undefined;
+}
+
 typedef struct irid_bz_rctx {
     irid_bz_patch p; /* the whole patch in ray coordinates: x = a, y = b, z = c */
     real tlo, thi;   /* the c range a hit must fall in */

@@ -78,6 +78,48 @@ int irid_bench_run_option(const char *a, const char *v, irid_bench_run *r, int *
     return 1;
 }
 
+int irid_bench_distance_parse(const char *cmd, int argc, char **argv, void (*usage)(FILE *),
+                              irid_bench_own_option own_option, void *own, const char **path, int *brute,
+                              irid_bench_run *run)
+{
+    *path = NULL;
+    *brute = 0;
+    *run = irid_bench_run_default();
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int bad = 0;
+        if (strcmp(a, "--brute") == 0) {
+            *brute = 1;
+            continue;
+        }
+        if (a[0] != '-') {
+            if (*path) {
+                usage(stderr);
+                return 2;
+            }
+            *path = a;
+            continue;
+        }
+        if (!irid_bench_run_option(a, v, run, &bad)) {
+            int k = own_option(a, v, own, &bad);
+            if (k == 2)
+                return 2;
+            bad |= k == 0;
+        }
+        if (bad) {
+            fprintf(stderr, "irid-bench %s: bad option '%s%s%s'\n", cmd, a, v ? " " : "", v ? v : "");
+            usage(stderr);
+            return 2;
+        }
+        i++;
+    }
+    if (!*path) {
+        usage(stderr);
+        return 2;
+    }
+    return -1;
+}
+
 /* xorshift64* (Vigna 2016), the top 53 bits as a double in [0, 1); the state
  * starts from the seed by one step of a Weyl sequence. */
 typedef struct point_rng {

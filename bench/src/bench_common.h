@@ -4,6 +4,8 @@
 #ifndef IRID_BENCH_COMMON_H
 #define IRID_BENCH_COMMON_H
 
+#include <stdio.h>
+
 #include "geom/patches.h"
 
 /* Monotonic wall-clock seconds. */
@@ -29,6 +31,20 @@ typedef struct irid_bench_run {
 } irid_bench_run;
 
 irid_bench_run irid_bench_run_default(void);
+
+/* A command's own options for irid_bench_distance_parse: given option a
+ * and the next argument v (NULL at the end), returns 1 when a is one of
+ * them (its value v is then consumed; *bad set when it is missing or
+ * wrong), 0 when it is not, 2 to stop with exit status 2 (it printed why). */
+typedef int (*irid_bench_own_option)(const char *a, const char *v, void *own, int *bad);
+
+/* The command line of the distance benchmarks: `PATCHES [--brute]`, the
+ * run options above, and the command's own (own_option with own).  Returns
+ * -1 when the command should go on, else its exit status 2 (the message
+ * "irid-bench CMD: bad option ..." and usage on stderr). */
+int irid_bench_distance_parse(const char *cmd, int argc, char **argv, void (*usage)(FILE *),
+                              irid_bench_own_option own_option, void *own, const char **path, int *brute,
+                              irid_bench_run *run);
 
 /* 1 when option a (with value v, NULL when there is none) is one of the
  * above, with *bad set when its value is missing or out of range; else 0. */

@@ -56,73 +56,63 @@ static void usage(FILE *f)
                "  --check   points compared with the double reference (default 200)\n");
 }
 
+/* The options of `irid-bench distance` beyond the shared ones. */
+typedef struct distance_own {
+    irid_bz_options *opt;
+    double *hint_radius;
+} distance_own;
+
+static int distance_option(const char *a, const char *v, void *own, int *bad)
+{
+    irid_bz_options *opt = ((distance_own *)own)->opt;
+    if (strcmp(a, "--newton") != 0 && strcmp(a, "--iters") != 0 && strcmp(a, "--rays") != 0 &&
+        strcmp(a, "--samples") != 0 && strcmp(a, "--hint-radius") != 0 && strcmp(a, "--tol-uv") != 0 &&
+        strcmp(a, "--method") != 0)
+        return 0;
+    if (!v) {
+        *bad = 1;
+    } else if (strcmp(a, "--newton") == 0) {
+        *bad = irid_bench_parse_int(v, 0, 64, &opt->newton);
+    } else if (strcmp(a, "--iters") == 0) {
+        *bad = irid_bench_parse_int(v, 1, 256, &opt->seed_iters);
+    } else if (strcmp(a, "--rays") == 0) {
+        *bad = irid_bench_parse_int(v, 1, 1024, &opt->seqlen);
+    } else if (strcmp(a, "--samples") == 0) {
+        *bad = irid_bench_parse_int(v, 2, 256, &opt->samples);
+    } else if (strcmp(a, "--hint-radius") == 0 || strcmp(a, "--tol-uv") == 0) {
+        char *end;
+        double x = strtod(v, &end);
+        *bad = *end || end == v || !(x > 0) || x > (a[2] == 'h' ? 100 : 1e6);
+        if (!*bad && a[2] == 'h')
+            *((distance_own *)own)->hint_radius = x;
+        else if (!*bad)
+            opt->tol_uv = x;
+    } else if (strcmp(v, "clip") == 0) {
+        opt->method = 0;
+    } else if (strcmp(v, "newton") == 0) {
+        opt->method = 1;
+    } else if (strcmp(v, "sample") == 0) {
+        opt->method = 2;
+    } else if (strcmp(v, "seeded") == 0) {
+        opt->hint = 1;
+    } else if (strcmp(v, "verified") == 0) {
+        opt->hint = 2;
+    } else {
+        *bad = 1;
+    }
+    return 1;
+}
+
 int irid_bench_distance(const irid_bench_opts *cli, int argc, char **argv)
 {
-    const char *path = NULL;
-    irid_bench_run run = irid_bench_run_default();
+    const char *path;
+    irid_bench_run run;
     double hint_radius = 0.02;
     irid_bz_options opt = irid_bz_options_default();
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int bad = 0;
-        if (strcmp(a, "--brute") == 0) {
-            opt.brute = 1;
-            continue;
-        }
-        if (a[0] != '-') {
-            if (path) {
-                usage(stderr);
-                return 2;
-            }
-            path = a;
-            continue;
-        }
-        if (irid_bench_run_option(a, v, &run, &bad)) {
-        } else if (!v) {
-            bad = 1;
-        } else if (strcmp(a, "--newton") == 0) {
-            bad = irid_bench_parse_int(v, 0, 64, &opt.newton);
-        } else if (strcmp(a, "--iters") == 0) {
-            bad = irid_bench_parse_int(v, 1, 256, &opt.seed_iters);
-        } else if (strcmp(a, "--rays") == 0) {
-            bad = irid_bench_parse_int(v, 1, 1024, &opt.seqlen);
-        } else if (strcmp(a, "--samples") == 0) {
-            bad = irid_bench_parse_int(v, 2, 256, &opt.samples);
-        } else if (strcmp(a, "--hint-radius") == 0 || strcmp(a, "--tol-uv") == 0) {
-            char *end;
-            double x = strtod(v, &end);
-            bad = *end || end == v || !(x > 0) || x > (a[2] == 'h' ? 100 : 1e6);
-            if (!bad && a[2] == 'h')
-                hint_radius = x;
-            else if (!bad)
-                opt.tol_uv = x;
-        } else if (strcmp(a, "--method") == 0) {
-            if (strcmp(v, "clip") == 0)
-                opt.method = 0;
-            else if (strcmp(v, "newton") == 0)
-                opt.method = 1;
-            else if (strcmp(v, "sample") == 0)
-                opt.method = 2;
-            else if (strcmp(v, "seeded") == 0)
-                opt.hint = 1;
-            else if (strcmp(v, "verified") == 0)
-                opt.hint = 2;
-            else
-                bad = 1;
-        } else {
-            bad = 1;
-        }
-        if (bad) {
-            fprintf(stderr, "irid-bench distance: bad option '%s%s%s'\n", a, v ? " " : "", v ? v : "");
-            usage(stderr);
-            return 2;
-        }
-        i++;
-    }
-    if (!path) {
-        usage(stderr);
-        return 2;
-    }
+    distance_own own = {&opt, &hint_radius};
+    int rc = irid_bench_distance_parse("distance", argc, argv, usage, distance_option, &own, &path, &opt.brute, &run);
+    if (rc >= 0)
+        return rc;
     if (opt.hint && opt.seqlen == 0)
         opt.seqlen = 32;
     if (opt.hint && opt.method != 0) {

@@ -50,47 +50,31 @@ static void usage(FILE *f)
             irid_bz_native_tol_uv(), irid_bz_native_newton());
 }
 
-int irid_bench_distance_native(const irid_bench_opts *cli, int argc, char **argv)
+/* The settings the OpenCL benchmark takes at run time are compile-time ones
+ * here: named, they stop the run with why. */
+static int native_option(const char *a, const char *v, void *own, int *bad)
 {
-    const char *path = NULL;
-    irid_bench_run run = irid_bench_run_default();
-    int brute = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int bad = 0;
-        if (strcmp(a, "--brute") == 0) {
-            brute = 1;
-            continue;
-        }
-        if (a[0] != '-') {
-            if (path) {
-                usage(stderr);
-                return 2;
-            }
-            path = a;
-            continue;
-        }
-        if (irid_bench_run_option(a, v, &run, &bad)) {
-        } else if (strcmp(a, "--method") == 0 || strcmp(a, "--tol-uv") == 0 || strcmp(a, "--newton") == 0 ||
-                   strcmp(a, "--iters") == 0 || strcmp(a, "--samples") == 0) {
-            fprintf(stderr, "irid-bench distance-native: %s is a compile-time setting of the search; the native "
-                            "build has the header's defaults (Bezier clipping, tol_uv %g, newton %d)\n",
-                    a, irid_bz_native_tol_uv(), irid_bz_native_newton());
-            return 2;
-        } else {
-            bad = 1;
-        }
-        if (bad) {
-            fprintf(stderr, "irid-bench distance-native: bad option '%s%s%s'\n", a, v ? " " : "", v ? v : "");
-            usage(stderr);
-            return 2;
-        }
-        i++;
-    }
-    if (!path) {
-        usage(stderr);
+    (void)v;
+    (void)own;
+    (void)bad;
+    if (strcmp(a, "--method") == 0 || strcmp(a, "--tol-uv") == 0 || strcmp(a, "--newton") == 0 ||
+        strcmp(a, "--iters") == 0 || strcmp(a, "--samples") == 0) {
+        fprintf(stderr, "irid-bench distance-native: %s is a compile-time setting of the search; the native "
+                        "build has the header's defaults (Bezier clipping, tol_uv %g, newton %d)\n",
+                a, irid_bz_native_tol_uv(), irid_bz_native_newton());
         return 2;
     }
+    return 0;
+}
+
+int irid_bench_distance_native(const irid_bench_opts *cli, int argc, char **argv)
+{
+    const char *path;
+    irid_bench_run run;
+    int brute;
+    int rc = irid_bench_distance_parse("distance-native", argc, argv, usage, native_option, NULL, &path, &brute, &run);
+    if (rc >= 0)
+        return rc;
     irid_err err;
     irid_patch_model m;
     if (irid_patches_load(path, &m, &err) != 0) {

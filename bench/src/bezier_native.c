@@ -62,20 +62,7 @@ int irid_bz_native_distance(const irid_patch_buffers *pb, const irid_bvh_data *b
     for (int g = 0; g < n; g++) {
         irid_v3 q = irid_v3_make(points[3 * g], points[3 * g + 1], points[3 * g + 2]);
         irid_bz_dist r = irid_bz_distance(&s, &b, q);
-        float *f = outf + IRID_DIST_OUT_FLOATS * (long)g;
-        f[0] = r.dist;
-        f[1] = r.u;
-        f[2] = r.v;
-        f[3] = r.point.x;
-        f[4] = r.point.y;
-        f[5] = r.point.z;
-        f[6] = r.normal.x;
-        f[7] = r.normal.y;
-        f[8] = r.normal.z;
-        int *o = outi + IRID_DIST_OUT_INTS * (long)g;
-        o[0] = r.patch;
-        o[1] = r.normal_undefined;
-        o[2] = r.side;
+        irid_bz_dist_store(&r, outf + IRID_DIST_OUT_FLOATS * (long)g, outi + IRID_DIST_OUT_INTS * (long)g);
     }
     return 0;
 }

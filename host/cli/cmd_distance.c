@@ -34,109 +34,33 @@ static void usage(FILE *f)
 
 int irid_cmd_distance(const irid_cli *cli, int argc, char **argv)
 {
-    const char *paths[2] = {NULL, NULL}, *output = NULL;
-    int npaths = 0, reference = 0;
-    irid_bz_options opt = irid_bz_options_default();
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--reference") == 0) {
-            reference = 1;
-        } else if (strcmp(argv[i], "--brute") == 0) {
-            opt.brute = 1;
-        } else if (strcmp(argv[i], "--output") == 0 && i + 1 < argc) {
-            output = argv[++i];
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            usage(stdout);
-            return 0;
-        } else if (argv[i][0] == '-' && argv[i][1] == '-') {
-            fprintf(stderr, "irid distance: unknown option '%s'\n", argv[i]);
-            usage(stderr);
-            return 2;
-        } else if (npaths < 2) {
-            paths[npaths++] = argv[i];
-        } else {
-            usage(stderr);
-            return 2;
-        }
-    }
-    if (npaths != 2) {
-        usage(stderr);
-        return 2;
-    }
-    irid_err err;
-    irid_patch_model m;
-    if (irid_patches_load(paths[0], &m, &err) != 0) {
-        fprintf(stderr, "irid distance: %s\n", err.msg);
-        return 1;
-    }
-    double *q = NULL;
-    int n = 0, status = 1;
-    float *pts = NULL, *outf = NULL;
-    int *outi = NULL;
-    irid_bz_scene scene;
-    int have_scene = 0;
-    irid_cl cl;
-    int have_cl = 0;
-    irid_strbuf sb;
-    irid_sb_init(&sb);
-    if (irid_read_csv_rows(paths[1], 3, &q, &n, &err) != 0) {
-        fprintf(stderr, "irid distance: %s\n", err.msg);
-        goto done;
-    }
-    irid_sb_puts(&sb, "x,y,z,distance,patch,u,v\n");
-    if (reference) {
+    irid_cli_csv_job j;
+    int rc = irid_cli_csv_start(&j, "distance", cli, argc, argv, 0, usage, 3, "x,y,z,distance,patch,u,v\n",
+                                IRID_DIST_OUT_FLOATS, IRID_DIST_OUT_INTS);
+    if (rc >= 0)
+        return rc;
+    const double *q = j.rows;
+    const int n = j.n;
+    if (j.args.reference) {
         for (int k = 0; k < n; k++) {
             irid_ref_dist r;
-            irid_ref_distance(&m, q + 3 * k, &r);
-            irid_sb_printf(&sb, "%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g\n", q[3 * k], q[3 * k + 1], q[3 * k + 2],
+            irid_ref_distance(&j.m, q + 3 * k, &r);
+            irid_sb_printf(&j.sb, "%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g\n", q[3 * k], q[3 * k + 1], q[3 * k + 2],
                            r.dist, r.patch, r.u, r.v);
         }
-    } else {
-        if (irid_cl_open(&cl, cli->device, &err) != 0) {
-            fprintf(stderr, "irid distance: %s\n", err.msg);
-            goto done;
-        }
-        have_cl = 1;
-        cl.verbose = cli->verbose;
-        if (irid_bz_scene_open(&cl, &m, &opt, &scene, &err) != 0) {
-            fprintf(stderr, "irid distance: %s: %s\n", paths[0], err.msg);
-            goto done;
-        }
-        have_scene = 1;
-        pts = malloc(sizeof(float) * 3 * (size_t)(n ? n : 1));
-        outf = malloc(sizeof(float) * IRID_DIST_OUT_FLOATS * (size_t)(n ? n : 1));
-        outi = malloc(sizeof(int) * IRID_DIST_OUT_INTS * (size_t)(n ? n : 1));
-        if (!pts || !outf || !outi) {
-            fprintf(stderr, "irid distance: out of memory for %d points\n", n);
-            goto done;
-        }
-        for (int k = 0; k < 3 * n; k++)
-            pts[k] = (float)q[k];
-        if (irid_bz_device_distance(&scene.dev, pts, n, outf, outi, NULL, &err) != 0) {
-            fprintf(stderr, "irid distance: %s\n", err.msg);
-            goto done;
-        }
-        for (int k = 0; k < n; k++) {
-            const float *f = outf + IRID_DIST_OUT_FLOATS * k;
-            double dx = (double)f[3] - q[3 * k], dy = (double)f[4] - q[3 * k + 1],
-                   dz = (double)f[5] - q[3 * k + 2];
-            irid_sb_printf(&sb, "%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g\n", q[3 * k], q[3 * k + 1], q[3 * k + 2],
-                           sqrt(dx * dx + dy * dy + dz * dz), outi[IRID_DIST_OUT_INTS * k], (double)f[1],
-                           (double)f[2]);
-        }
+        return irid_cli_csv_finish(&j, 1);
     }
-    if (irid_cli_write_output("distance", &sb, output) != 0)
-        goto done;
-    status = 0;
-done:
-    if (have_scene)
-        irid_bz_scene_close(&scene);
-    if (have_cl)
-        irid_cl_close(&cl);
-    irid_sb_free(&sb);
-    free(pts);
-    free(outf);
-    free(outi);
-    free(q);
-    irid_patches_free(&m);
-    return status;
+    irid_err err;
+    if (irid_bz_device_distance(&j.scene.dev, j.in, n, j.outf, j.outi, NULL, &err) != 0) {
+        fprintf(stderr, "irid distance: %s\n", err.msg);
+        return irid_cli_csv_finish(&j, 0);
+    }
+    for (int k = 0; k < n; k++) {
+        const float *f = j.outf + IRID_DIST_OUT_FLOATS * k;
+        double dx = (double)f[3] - q[3 * k], dy = (double)f[4] - q[3 * k + 1], dz = (double)f[5] - q[3 * k + 2];
+        irid_sb_printf(&j.sb, "%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g\n", q[3 * k], q[3 * k + 1], q[3 * k + 2],
+                       sqrt(dx * dx + dy * dy + dz * dz), j.outi[IRID_DIST_OUT_INTS * k], (double)f[1],
+                       (double)f[2]);
+    }
+    return irid_cli_csv_finish(&j, 1);
 }

@@ -33,129 +33,46 @@ static void usage(FILE *f)
 
 int irid_cmd_intersect(const irid_cli *cli, int argc, char **argv)
 {
-    const char *paths[2] = {NULL, NULL}, *output = NULL;
-    int npaths = 0, reference = 0;
-    double tmin = 0.0;
-    irid_bz_options opt = irid_bz_options_default();
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--reference") == 0) {
-            reference = 1;
-        } else if (strcmp(argv[i], "--brute") == 0) {
-            opt.brute = 1;
-        } else if (strcmp(argv[i], "--tmin") == 0 && i + 1 < argc) {
-            char *end;
-            tmin = strtod(argv[++i], &end);
-            if (*end || !(tmin >= 0) || tmin > 1e30) {
-                fprintf(stderr, "irid intersect: --tmin '%s' is not a number >= 0\n", argv[i]);
-                return 2;
-            }
-        } else if (strcmp(argv[i], "--output") == 0 && i + 1 < argc) {
-            output = argv[++i];
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            usage(stdout);
-            return 0;
-        } else if (argv[i][0] == '-' && argv[i][1] == '-') {
-            fprintf(stderr, "irid intersect: unknown option '%s'\n", argv[i]);
-            usage(stderr);
-            return 2;
-        } else if (npaths < 2) {
-            paths[npaths++] = argv[i];
-        } else {
-            usage(stderr);
-            return 2;
-        }
-    }
-    if (npaths != 2) {
-        usage(stderr);
-        return 2;
-    }
-    irid_err err;
-    irid_patch_model m;
-    if (irid_patches_load(paths[0], &m, &err) != 0) {
-        fprintf(stderr, "irid intersect: %s\n", err.msg);
-        return 1;
-    }
-    double *r = NULL;
-    int n = 0, status = 1;
-    float *rays = NULL, *outf = NULL;
-    int *outi = NULL;
-    irid_bz_scene scene;
-    int have_scene = 0;
-    irid_cl cl;
-    int have_cl = 0;
-    irid_strbuf sb;
-    irid_sb_init(&sb);
-    if (irid_read_csv_rows(paths[1], 6, &r, &n, &err) != 0) {
-        fprintf(stderr, "irid intersect: %s\n", err.msg);
-        goto done;
-    }
+    irid_cli_csv_job j;
+    int rc = irid_cli_csv_start(&j, "intersect", cli, argc, argv, 1, usage, 6, "t,patch,u,v\n",
+                                IRID_RAY_OUT_FLOATS, IRID_RAY_OUT_INTS);
+    if (rc >= 0)
+        return rc;
+    const double *r = j.rows, tmin = j.args.tmin;
+    const int n = j.n;
     for (int k = 0; k < n; k++)
         if (r[6 * k + 3] == 0 && r[6 * k + 4] == 0 && r[6 * k + 5] == 0)
-            fprintf(stderr, "irid intersect: %s: ray %d has a zero direction (reported as a miss)\n", paths[1],
+            fprintf(stderr, "irid intersect: %s: ray %d has a zero direction (reported as a miss)\n", j.args.paths[1],
                     k + 1);
-    irid_sb_puts(&sb, "t,patch,u,v\n");
-    if (reference) {
+    if (j.args.reference) {
         for (int k = 0; k < n; k++) {
             irid_ref_hit h;
-            irid_ref_intersect(&m, r + 6 * k, r + 6 * k + 3, tmin, &h);
+            irid_ref_intersect(&j.m, r + 6 * k, r + 6 * k + 3, tmin, &h);
             if (h.patch < 0)
-                irid_sb_puts(&sb, "-1,-1,-1,-1\n");
+                irid_sb_puts(&j.sb, "-1,-1,-1,-1\n");
             else
-                irid_sb_printf(&sb, "%.9g,%d,%.9g,%.9g\n", h.t, h.patch, h.u, h.v);
+                irid_sb_printf(&j.sb, "%.9g,%d,%.9g,%.9g\n", h.t, h.patch, h.u, h.v);
         }
-    } else {
-        if (irid_cl_open(&cl, cli->device, &err) != 0) {
-            fprintf(stderr, "irid intersect: %s\n", err.msg);
-            goto done;
-        }
-        have_cl = 1;
-        cl.verbose = cli->verbose;
-        if (irid_bz_scene_open(&cl, &m, &opt, &scene, &err) != 0) {
-            fprintf(stderr, "irid intersect: %s: %s\n", paths[0], err.msg);
-            goto done;
-        }
-        have_scene = 1;
-        rays = malloc(sizeof(float) * 6 * (size_t)(n ? n : 1));
-        outf = malloc(sizeof(float) * IRID_RAY_OUT_FLOATS * (size_t)(n ? n : 1));
-        outi = malloc(sizeof(int) * IRID_RAY_OUT_INTS * (size_t)(n ? n : 1));
-        if (!rays || !outf || !outi) {
-            fprintf(stderr, "irid intersect: out of memory for %d rays\n", n);
-            goto done;
-        }
-        for (int k = 0; k < 6 * n; k++)
-            rays[k] = (float)r[k];
-        if (irid_bz_device_intersect(&scene.dev, rays, n, (float)tmin, outf, outi, NULL, &err) != 0) {
-            fprintf(stderr, "irid intersect: %s\n", err.msg);
-            goto done;
-        }
-        for (int k = 0; k < n; k++) {
-            int p = outi[IRID_RAY_OUT_INTS * k];
-            const float *f = outf + IRID_RAY_OUT_FLOATS * k;
-            if (p < 0) {
-                irid_sb_puts(&sb, "-1,-1,-1,-1\n");
-                continue;
-            }
-            const double *o = r + 6 * k, *d = r + 6 * k + 3;
-            double s[3];
-            irid_ref_eval(&m, p, f[1], f[2], s, NULL, NULL);
-            double t = ((s[0] - o[0]) * d[0] + (s[1] - o[1]) * d[1] + (s[2] - o[2]) * d[2]) /
-                       (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-            irid_sb_printf(&sb, "%.9g,%d,%.9g,%.9g\n", t, p, (double)f[1], (double)f[2]);
-        }
+        return irid_cli_csv_finish(&j, 1);
     }
-    if (irid_cli_write_output("intersect", &sb, output) != 0)
-        goto done;
-    status = 0;
-done:
-    if (have_scene)
-        irid_bz_scene_close(&scene);
-    if (have_cl)
-        irid_cl_close(&cl);
-    irid_sb_free(&sb);
-    free(rays);
-    free(outf);
-    free(outi);
-    free(r);
-    irid_patches_free(&m);
-    return status;
+    irid_err err;
+    if (irid_bz_device_intersect(&j.scene.dev, j.in, n, (float)tmin, j.outf, j.outi, NULL, &err) != 0) {
+        fprintf(stderr, "irid intersect: %s\n", err.msg);
+        return irid_cli_csv_finish(&j, 0);
+    }
+    for (int k = 0; k < n; k++) {
+        int p = j.outi[IRID_RAY_OUT_INTS * k];
+        const float *f = j.outf + IRID_RAY_OUT_FLOATS * k;
+        if (p < 0) {
+            irid_sb_puts(&j.sb, "-1,-1,-1,-1\n");
+            continue;
+        }
+        const double *o = r + 6 * k, *d = r + 6 * k + 3;
+        double s[3];
+        irid_ref_eval(&j.m, p, f[1], f[2], s, NULL, NULL);
+        double t = ((s[0] - o[0]) * d[0] + (s[1] - o[1]) * d[1] + (s[2] - o[2]) * d[2]) /
+                   (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        irid_sb_printf(&j.sb, "%.9g,%d,%.9g,%.9g\n", t, p, (double)f[1], (double)f[2]);
+    }
+    return irid_cli_csv_finish(&j, 1);
 }
