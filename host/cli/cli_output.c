@@ -7,6 +7,16 @@
 
 #include "base/fileutil.h"
 
+void irid_cli_csv_usage(FILE *f, const char *head, const char *extra)
+{
+    fprintf(f, "%s"
+               "  --reference  host double reference instead of the float kernel\n"
+               "  --brute      test every patch instead of traversing the BVH\n"
+               "%s"
+               "  --output F   write the CSV to F (atomically) instead of stdout\n",
+            head, extra);
+}
+
 int irid_cli_csv_parse(const char *cmd, int argc, char **argv, int with_tmin, void (*usage)(FILE *),
                        irid_cli_csv_args *a)
 {

@@ -21,6 +21,11 @@ typedef struct irid_cli_csv_args {
     double tmin;          /* --tmin (0 unless given; accepted only with_tmin) */
 } irid_cli_csv_args;
 
+/* The usage text: head (the synopsis and the PATCHES and CSV lines), the
+ * shared options, extra (a command's own option lines, or "") before
+ * --output. */
+void irid_cli_csv_usage(FILE *f, const char *head, const char *extra);
+
 /* Parse argv[1..argc-1] into a.  Returns -1 when the command should go on,
  * else its exit status: 0 after --help / -h (usage on stdout), 2 on a usage
  * error (the message and usage on stderr). */

@@ -24,12 +24,11 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: irid distance PATCHES POINTS.csv [--reference] [--brute] [--output FILE]\n"
-               "  PATCHES      a .bpt or .json patch file, or synth:NAME\n"
-               "  POINTS.csv   lines x,y,z (a header line is allowed)\n"
-               "  --reference  host double reference instead of the float kernel\n"
-               "  --brute      test every patch instead of traversing the BVH\n"
-               "  --output F   write the CSV to F (atomically) instead of stdout\n");
+    irid_cli_csv_usage(f,
+                       "usage: irid distance PATCHES POINTS.csv [--reference] [--brute] [--output FILE]\n"
+                       "  PATCHES      a .bpt or .json patch file, or synth:NAME\n"
+                       "  POINTS.csv   lines x,y,z (a header line is allowed)\n",
+                       "");
 }
 
 int irid_cmd_distance(const irid_cli *cli, int argc, char **argv)

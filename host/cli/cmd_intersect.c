@@ -21,14 +21,12 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: irid intersect PATCHES RAYS.csv [--reference] [--brute] [--tmin T] [--output FILE]\n"
-               "  PATCHES      a .bpt or .json patch file, or synth:NAME\n"
-               "  RAYS.csv     lines ox,oy,oz,dx,dy,dz (a header line is allowed)\n"
-               "  --reference  host double reference instead of the float kernel\n"
-               "  --brute      test every patch instead of traversing the BVH\n"
-               "  --tmin T     report hits with t > T only (default 0; a small T skips a\n"
-               "               hit at the ray's own origin)\n"
-               "  --output F   write the CSV to F (atomically) instead of stdout\n");
+    irid_cli_csv_usage(f,
+                       "usage: irid intersect PATCHES RAYS.csv [--reference] [--brute] [--tmin T] [--output FILE]\n"
+                       "  PATCHES      a .bpt or .json patch file, or synth:NAME\n"
+                       "  RAYS.csv     lines ox,oy,oz,dx,dy,dz (a header line is allowed)\n",
+                       "  --tmin T     report hits with t > T only (default 0; a small T skips a\n"
+                       "               hit at the ray's own origin)\n");
 }
 
 int irid_cmd_intersect(const irid_cli *cli, int argc, char **argv)
