@@ -1,7 +1,9 @@
 /* irid: bezier_distance.h -- the distance from a point Q to a set of Bezier
  * patches (Hirayama et al. 2000, section 3.2.3, eqs. 10-19, with the
- * corrections of shared/paper-notes.md), per query and per patch, as plain
- * functions over the global buffers so that a renderer can call them.
+ * corrections of eqs. 13 and 18 stated below where they are used;
+ * docs/physics.md, which records irid's other readings of the paper, has
+ * no section on 3.2.3), per query and per patch, as plain functions over
+ * the global buffers so that a renderer can call them.
  *
  * Per patch (method 0, Bezier clipping):
  *   1. the four corners are candidates, and so is a quick Newton descent
@@ -88,9 +90,6 @@
 #ifndef IRID_BZ_MAX_EDGE_STEPS /* clips per edge */
 #define IRID_BZ_MAX_EDGE_STEPS 24
 #endif
-#ifndef IRID_BZ_STACK /* pending sub-regions per face or edge */
-#define IRID_BZ_STACK 8
-#endif
 #ifndef IRID_BZ_SEED_ITERS /* method 1: Newton steps per patch */
 #define IRID_BZ_SEED_ITERS 6
 #endif
@@ -124,6 +123,20 @@ typedef struct irid_bz_dist {
     int normal_undefined;
     int side; /* sign of (Q - S).n: +1 on the normal's side, -1 behind, 0 on it */
 } irid_bz_dist;
+
+/* r as one query's slots of the output buffers (patch_layout.h:
+ * IRID_DIST_OUT_FLOATS at f, IRID_DIST_OUT_INTS at o). */
+IRID_FN void irid_bz_dist_store(const irid_bz_dist *r, IRID_GLOBAL float *f, IRID_GLOBAL int *o)
+{
+    f[0] = (float)r->dist;
+    f[1] = (float)r->u;
+    f[2] = (float)r->v;
+    irid_v3_store(f + 3, r->point);
+    irid_v3_store(f + 6, r->normal);
+    o[0] = r->patch;
+    o[1] = r->normal_undefined;
+    o[2] = r->side;
+}
 
 /* The best candidate over the patches tried so far. */
 typedef struct irid_bz_best {
@@ -441,126 +454,65 @@ IRID_FN int irid_bz_clip_face(const irid_bz_level *l, const real *net, int nu, i
     return irid_clip_band(lo, hi, dir == 0 ? nu : nv - 1, -l->slack, l->slack, a, b);
 }
 
-typedef struct irid_bz_face_item {
-    real u0, u1, v0, v1;
-    irid_bz_sub f;
-    real net[IRID_BZ_HN];
-} irid_bz_face_item;
+/* A region's frame travels with it in the search's aux values. */
+IRID_FN void irid_bz_sub_put(real *aux, irid_bz_sub f)
+{
+    aux[0] = f.off.x;
+    aux[1] = f.off.y;
+    aux[2] = f.off.z;
+    aux[3] = f.rad;
+}
 
-/* Critical points of h on the face, by alternate clipping (see the top).
+IRID_FN irid_bz_sub irid_bz_sub_get(const real *aux)
+{
+    irid_bz_sub f;
+    f.off = irid_v3_make(aux[0], aux[1], aux[2]);
+    f.rad = aux[3];
+    return f;
+}
+
+/* Critical points of h on the face, by alternate clipping (see the top;
+ * the loop is bezier_clip.h's, halving toward the lower bound of h first).
  * f0 is the frame of H (the patch's own). */
-IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0)
+IRID_FN void irid_bz_face_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0, irid_clip_search *s)
 {
     const int nu = 2 * c->p.du, nv = 2 * c->p.dv, nh = (nu + 1) * (nv + 1);
     const real tol = IRID_R(IRID_BZ_TOL_UV);
-    irid_bz_face_item stack[IRID_BZ_STACK];
-    int top = 0;
-    real net[IRID_BZ_HN], other[IRID_BZ_HN];
+    irid_clip_begin(s, nu, nv, 1, 0, 2);
     for (int k = 0; k < nh; k++)
-        net[k] = H[k];
-    irid_bz_sub f = f0;
-    real u0 = IRID_R(0), u1 = IRID_R(1), v0 = IRID_R(0), v1 = IRID_R(1);
-    int dir = 0, stall = 0, steps = 0;
+        s->cur.net[k] = H[k];
+    irid_bz_sub_put(s->cur.aux, f0);
+    int steps = 0;
     for (;;) {
+        irid_clip_region *r = &s->cur;
+        irid_bz_sub f = irid_bz_sub_get(r->aux);
         int done = 0;
         real hmin, hmax;
-        irid_clip_minmax(net, nh, &hmin, &hmax);
+        irid_clip_minmax(r->net, nh, &hmin, &hmax);
         irid_bz_level l = irid_bz_level_of(c, f);
         int flat = irid_bz_flatness(c, &l, hmin, hmax);
-        if (flat == 2 && steps < IRID_BZ_MAX_STEPS && irid_bz_recentre(c, -1, u0, u1, v0, v1, net, &f)) {
+        if (flat == 2 && steps < IRID_BZ_MAX_STEPS &&
+            irid_bz_recentre(c, -1, r->u0, r->u1, r->v0, r->v1, r->net, &f)) {
             steps++;
-            dir = 0;
-            stall = 0;
+            irid_bz_sub_put(r->aux, f);
+            irid_clip_restart(s);
             continue;
         }
         if (hmin >= l.thr + l.slack) {
             done = 1;
-        } else if (flat || steps >= IRID_BZ_MAX_STEPS || (u1 - u0 <= tol && v1 - v0 <= tol)) {
-            irid_bz_candidate(c, IRID_R(0.5) * (u0 + u1), IRID_R(0.5) * (v0 + v1), 1, 1);
+        } else if (flat || steps >= IRID_BZ_MAX_STEPS || (r->u1 - r->u0 <= tol && r->v1 - r->v0 <= tol)) {
+            irid_bz_candidate(c, IRID_R(0.5) * (r->u0 + r->u1), IRID_R(0.5) * (r->v0 + r->v1), 1, 1);
             done = 1;
         } else {
             steps++;
             real a, b;
-            if (!irid_bz_clip_face(&l, net, nu, nv, dir, &a, &b)) {
+            if (!irid_bz_clip_face(&l, r->net, nu, nv, s->dir, &a, &b))
                 done = 1;
-            } else {
-                if (a > IRID_R(0) || b < IRID_R(1)) {
-                    irid_bz_net_restrict(net, nu, nv, dir, a, b);
-                    if (dir == 0) {
-                        real w = u1 - u0;
-                        u1 = u0 + b * w;
-                        u0 = u0 + a * w;
-                    } else {
-                        real w = v1 - v0;
-                        v1 = v0 + b * w;
-                        v0 = v0 + a * w;
-                    }
-                }
-                stall = b - a > IRID_R(0.8) ? stall + 1 : 0;
-                if (stall >= 2) {
-                    /* Two clips in a row removed less than 20%: halve the
-                     * wider side, search the half with the lower bound
-                     * first. */
-                    int sd = (u1 - u0 >= v1 - v0) ? 0 : 1;
-                    irid_bz_net_halve(net, other, nu, nv, sd);
-                    real m0, m1, x0, x1;
-                    irid_clip_minmax(net, nh, &m0, &x0);
-                    irid_clip_minmax(other, nh, &m1, &x1);
-                    real su0 = u0, su1 = u1, sv0 = v0, sv1 = v1; /* the pushed half */
-                    real um = IRID_R(0.5) * (u0 + u1), vm = IRID_R(0.5) * (v0 + v1);
-                    int keep_first = m0 <= m1;
-                    if (sd == 0) {
-                        if (keep_first) {
-                            su0 = um;
-                            u1 = um;
-                        } else {
-                            su1 = um;
-                            u0 = um;
-                        }
-                    } else {
-                        if (keep_first) {
-                            sv0 = vm;
-                            v1 = vm;
-                        } else {
-                            sv1 = vm;
-                            v0 = vm;
-                        }
-                    }
-                    const real *pushed = keep_first ? other : net;
-                    if (top < IRID_BZ_STACK) {
-                        irid_bz_face_item *s = &stack[top++];
-                        s->u0 = su0;
-                        s->u1 = su1;
-                        s->v0 = sv0;
-                        s->v1 = sv1;
-                        s->f = f;
-                        for (int k = 0; k < nh; k++)
-                            s->net[k] = pushed[k];
-                    } else {
-                        irid_bz_candidate(c, IRID_R(0.5) * (su0 + su1), IRID_R(0.5) * (sv0 + sv1), 1, 1);
-                    }
-                    if (!keep_first)
-                        for (int k = 0; k < nh; k++)
-                            net[k] = other[k];
-                    stall = 0;
-                }
-                dir ^= 1;
-            }
+            else if (irid_clip_keep(s, a, b))
+                irid_bz_candidate(c, s->pu, s->pv, 1, 1);
         }
-        if (done) {
-            if (top == 0)
-                break;
-            irid_bz_face_item *s = &stack[--top];
-            u0 = s->u0;
-            u1 = s->u1;
-            v0 = s->v0;
-            v1 = s->v1;
-            f = s->f;
-            for (int k = 0; k < nh; k++)
-                net[k] = s->net[k];
-            dir = 0;
-            stall = 0;
-        }
+        if (done && !irid_clip_next(s))
+            break;
     }
 }
 
@@ -580,7 +532,11 @@ IRID_FN void irid_bz_edge_candidate(irid_bz_dctx *c, int edge, real t)
 
 /* Minima of h along one edge: 0 is v = 0, 1 is v = 1, 2 is u = 0, 3 is
  * u = 1.  The edge's net is the matching boundary row of H; its
- * differences are the corrected eq. 13 for the edge curve. */
+ * differences are the corrected eq. 13 for the edge curve.  A search in one
+ * variable with a stack of short rows, kept apart from bezier_clip.h's
+ * two-dimensional irid_clip_search: run through that one (as a curve of
+ * degree n x 0) it took 28% more instructions on the teapot (bench/README.md,
+ * "One clipping search"). */
 IRID_FN void irid_bz_edge_search(irid_bz_dctx *c, const real *H, irid_bz_sub f0, int edge)
 {
     const int nu = 2 * c->p.du, nv = 2 * c->p.dv;
@@ -697,7 +653,7 @@ IRID_FN void irid_bz_seed(irid_bz_dctx *c, int iters)
 /* Method 0: corners, face, edges. */
 IRID_FN void irid_bz_solve_clip(irid_bz_dctx *c, real rad)
 {
-    real H[IRID_BZ_HN];
+    real H[IRID_BZ_HN] = {IRID_R(0)}; /* all written by irid_bz_hnet; set so that GCC sees it */
     irid_bz_sub f0;
     f0.off = irid_v3_make(IRID_R(0), IRID_R(0), IRID_R(0));
     f0.rad = rad;
@@ -710,7 +666,8 @@ IRID_FN void irid_bz_solve_clip(irid_bz_dctx *c, real rad)
     irid_bz_level l = irid_bz_level_of(c, f0);
     if (hmin >= l.thr + l.slack)
         return; /* the whole patch is farther than the best so far */
-    irid_bz_face_search(c, H, f0);
+    irid_clip_search s;
+    irid_bz_face_search(c, H, f0, &s);
     for (int e = 0; e < 4; e++)
         irid_bz_edge_search(c, H, f0, e);
 }
