@@ -322,6 +322,44 @@ IRID_FN void piece_uv(const rscene *s, int piece, float pu, float pv, float *u, 
     *v = m.z + pv * m.w;
 }
 
+/* A lower bound of the distance from p to the marched patches other than
+ * `exclude` (-1: none): the distance to the nearest such patch's own
+ * (tight) box, found through the BVH (its leaf boxes are inflated, which
+ * only weakens the pruning); *nearest is that patch (-1: none).  It stops
+ * once the bound is below cap, where the caller needs a distance query. */
+IRID_FN float march_lower_bound(const rscene *s, irid_v3 p, float cap, int exclude, int *nearest)
+{
+    irid_bvh_iter it;
+    irid_bvh_point_begin(&it, &s->mbvh, p);
+    float best2 = 3.0e38f, cap2 = cap * cap;
+    int q;
+    *nearest = -1;
+    while ((q = irid_bvh_point_next(&it, &s->mbvh, p, best2)) >= 0) {
+        if (q == exclude)
+            continue;
+        float d2 = irid_box_dist2(s->mps.pbox + IRID_BOX_FLOATS * q, p);
+        if (d2 < best2) {
+            best2 = d2;
+            *nearest = q;
+        }
+        if (best2 < cap2)
+            break;
+    }
+    return sqrt(best2);
+}
+
+/* how far out of its object's shell a seeded answer is trusted, in
+ * softness radii (bezier_distance.h, "seeded queries"; outside the shell
+ * the other patches' boxes must lie farther than the answer) */
+#ifndef IRID_RENDER_HINT_REACH
+#define IRID_RENDER_HINT_REACH 4.0f
+#endif
+
+IRID_FN float object_soft(const rscene *s, int patch)
+{
+    return s->objects[IRID_OBJ_FLOATS * s->mpatch_object[patch] + IRID_OBJ_SOFT];
+}
+
 /* The hypertexture at p (paper eqs. 5-6): the distance to the nearest
  * marched patch, the density D (falling from 1 on the surface to 0 at the
  * softness s), then the object's shape chain. */
@@ -329,13 +367,39 @@ IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid
 {
     s->st->queries++;
 #if IRID_RENDER_MARCH_HINT
-    int accepted0 = hint->accepted;
-    /* the hint is trusted within its object's shell only */
-    float rmax = hint->patch >= 0
-                     ? s->objects[IRID_OBJ_FLOATS * s->mpatch_object[hint->patch] + IRID_OBJ_SOFT]
-                     : 0.0f;
+    int accepted0 = hint->accepted, first = hint->patch < 0;
+    if (first) { /* a ray's first query: Newton from the centre of the nearest box's patch */
+        int near;
+        march_lower_bound(s, p, 0.0f, -1, &near);
+        hint->patch = near;
+        hint->u = hint->v = 0.5f;
+    }
+    float rmax = hint->patch >= 0 ? IRID_RENDER_HINT_REACH * object_soft(s, hint->patch) : 0.0f;
     *dq = irid_bz_distance_hinted(&s->mps, &s->mbvh, p, rmax, hint);
-    s->st->clipped += hint->accepted == accepted0;
+    int hinted = hint->accepted != accepted0;
+#if !IRID_BZ_HINT_VERIFY
+    /* A seeded answer outside the shell, or a first one, is a local minimum
+     * of one patch: it stands only where every other patch's box is farther
+     * than it (then the distance is at least the smaller of the two, which
+     * is what an outside step may skip), else clipping answers. */
+    if (hinted && dq->patch >= 0) {
+        float so = object_soft(s, dq->patch);
+        if (first || dq->dist >= so) {
+            int nn;
+            float lbo = march_lower_bound(s, p, fmin(so, dq->dist), dq->patch, &nn);
+            if (lbo < fmin(so, dq->dist) || (first && lbo < dq->dist)) {
+                *dq = irid_bz_distance(&s->mps, &s->mbvh, p);
+                hint->patch = dq->patch;
+                hint->u = dq->u;
+                hint->v = dq->v;
+                hinted = 0;
+            } else {
+                dq->dist = fmin(dq->dist, lbo);
+            }
+        }
+    }
+#endif
+    s->st->clipped += !hinted;
 #else
     (void)hint;
     *dq = irid_bz_distance(&s->mps, &s->mbvh, p);
@@ -481,6 +545,20 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             return 0;
         s->st->steps++;
         irid_v3 p = irid_v3_add(o, irid_v3_scale(d, t));
+        /* outside every shell by the patches' boxes: skip without a distance query */
+        float mshell = s->objects[IRID_OBJ_MSHELL];
+        int nearest;
+        float lb = march_lower_bound(s, p, mshell, -1, &nearest);
+        if (lb >= mshell) {
+            leaving = 0;
+            float tn = t + (lb - mshell) + ulp_floor(t) + 1e-3f * mshell;
+            float te;
+            if (!irid_bvh_ray_enter(&s->mbvh, &ray, tn, tmax, &te))
+                return 0;
+            t_prev = t;
+            t = fmax(tn, te);
+            continue;
+        }
         float H = hyper(s, p, &dq, &obj, &hint);
         __global const float *ob = s->objects + IRID_OBJ_FLOATS * obj;
         float soft = ob[IRID_OBJ_SOFT], thr = ob[IRID_OBJ_THRESHOLD], tol = ob[IRID_OBJ_TOL];

@@ -259,6 +259,8 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
         irid_patches_free(&split[o]);
         free(maps[o]);
     }
+    for (int o = 0; o < job->nobjects && rc_split == 0; o++)
+        d->objects[IRID_OBJ_FLOATS * o + IRID_OBJ_MSHELL] = (float)shell;
     free(split);
     free(maps);
     if (rc_split != 0) {
