@@ -4,7 +4,7 @@
 find_package(OpenMP COMPONENTS C)
 add_executable(irid_bench
   main.c bench_common.c bench_film.c film_native.c bench_distance.c bench_distance_native.c
-  bezier_native.c bench_render.c bench_stability.c bench_stability_film.c bench_stability_bezier.c)
+  bezier_native.c bench_render.c bench_march.c bench_stability.c bench_stability_film.c bench_stability_bezier.c)
 set_target_properties(irid_bench PROPERTIES OUTPUT_NAME irid-bench RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(irid_bench PRIVATE irid::irid irid_testref)
 set_source_files_properties(film_native.c PROPERTIES

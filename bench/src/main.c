@@ -26,6 +26,7 @@ static const family families[] = {
     {"distance", irid_bench_distance, "distance PATCHES [--method clip|newton|sample|seeded|verified] [--points N] [--rays K] [--seconds S]"},
     {"distance-native", irid_bench_distance_native, "distance-native PATCHES [--points N] [--seconds S]"},
     {"render", irid_bench_render, "render SCENE.json [--width W] [--height H] [--ref-spp N] [--quick]"},
+    {"march", irid_bench_march, "march SCENE.json [--width W] [--height H] [--ref-spp N] [--spps A,B,...] [--force-march]"},
     {"stability", irid_bench_stability, "stability [--quick]"},
 };
 #define NFAMILIES ((int)(sizeof families / sizeof families[0]))
