@@ -177,6 +177,25 @@ IRID_FN real lanes_mean(rvec v)
 #endif
 }
 
+/* The index shift of material m of a stack (its first at mfirst): kept in
+ * dn for the first IRID_RENDER_MAX_MAT, else evaluated here. */
+IRID_FN float mat_dn(const rscene *s, int mfirst, int m, const float *dn, irid_v3 x, float u, float v)
+{
+    if (m < IRID_RENDER_MAX_MAT)
+        return dn[m];
+    float n550 = s->mat_n550[mfirst + m];
+    return irid_mod_n(mfirst + m, n550, x, u, v) - n550;
+}
+
+/* A = N^2 - n0^2 of material mat (shifted by dn) at wavelengths lam. */
+IRID_FN cplx mat_A(const rscene *s, int mat, float dn, rvec lam, rvec n0v)
+{
+    __global const float *tab = (__global const float *)(s->mat_nk + mat * IRID_SPEC_COUNT);
+    rvec n = table_at(tab, 2, 0, lam) + RV(dn);
+    rvec k = table_at(tab, 2, 1, lam);
+    return cplx_make(n * n - k * k - n0v * n0v, RV(2) * n * k);
+}
+
 /* The film of stack `stack` at incidence cos_i: unpolarised R and T per
  * wavelength, modulated at (x, u, v).  Index modulation (eqs. 9, 21) is a
  * shift of each material's whole curve: the scene's chain maps the
@@ -193,13 +212,18 @@ IRID_FN void film_rt(const rscene *s, int stack, float cos_i, float beta, irid_v
     int inc = sd[5] - 1;
     float n0 = s->stack_n0[stack];
     rvec q0 = RV(n0 * fmax(cos_i, 1e-6f));
+    /* the modulated thicknesses and index shifts of the first
+     * IRID_RENDER_MAX_LAYERS films and IRID_RENDER_MAX_MAT materials are
+     * kept; deeper films and further materials are evaluated as they are
+     * met (any number of films, as irid film allows) */
     float dmod[IRID_RENDER_MAX_LAYERS], dn[IRID_RENDER_MAX_MAT];
     int nl = nm - 2 < IRID_RENDER_MAX_LAYERS ? nm - 2 : IRID_RENDER_MAX_LAYERS;
     for (int j = 1; j <= nl; j++) {
         float4 md = s->media[first + j];
         dmod[j - 1] = fmax(irid_mod_d((int)md.z, md.y, x, u, v), 0.0f);
     }
-    for (int m = 0; m < nmat && m < IRID_RENDER_MAX_MAT; m++) {
+    int nk = nmat < IRID_RENDER_MAX_MAT ? nmat : IRID_RENDER_MAX_MAT;
+    for (int m = 0; m < nk; m++) {
         float n550 = s->mat_n550[mfirst + m];
         dn[m] = irid_mod_n(mfirst + m, n550, x, u, v) - n550;
     }
@@ -208,26 +232,29 @@ IRID_FN void film_rt(const rscene *s, int stack, float cos_i, float beta, irid_v
         ivec evanescent = (ivec)(0);
         if (inc >= 0) {
             __global const float *tab = (__global const float *)(s->mat_nk + (mfirst + inc) * IRID_SPEC_COUNT);
-            n0v = table_at(tab, 2, 0, lam[g]) + RV(dn[inc]);
+            n0v = table_at(tab, 2, 0, lam[g]) + RV(mat_dn(s, mfirst, inc, dn, x, u, v));
             rvec q2 = n0v * n0v - RV(beta * beta);
             /* light that cannot propagate in the substrate never reaches the film:
              * total internal reflection at the base (R = 1, T = 0 below) */
             evanescent = q2 <= RV(1e-12f);
             q0v = sqrt(fmax(q2, RV(1e-12f)));
         }
-        /* A = N^2 - n0^2 of each of the stack's materials at these wavelengths */
+        /* A = N^2 - n0^2 of each of the stack's first materials at these wavelengths */
         cplx am[IRID_RENDER_MAX_MAT];
-        for (int m = 0; m < nmat && m < IRID_RENDER_MAX_MAT; m++) {
-            __global const float *tab = (__global const float *)(s->mat_nk + (mfirst + m) * IRID_SPEC_COUNT);
-            rvec n = table_at(tab, 2, 0, lam[g]) + RV(dn[m]);
-            rvec k = table_at(tab, 2, 1, lam[g]);
-            am[m] = cplx_make(n * n - k * k - n0v * n0v, RV(2) * n * k);
-        }
+        for (int m = 0; m < nk; m++)
+            am[m] = mat_A(s, mfirst + m, dn[m], lam[g], n0v);
         irid_film_state st;
-        irid_film_begin(&st, am[(int)s->media[first + nm - 1].x], n0v, q0v, lam[g]);
+        int ms = (int)s->media[first + nm - 1].x;
+        irid_film_begin(&st, ms < nk ? am[ms] : mat_A(s, mfirst + ms, mat_dn(s, mfirst, ms, dn, x, u, v), lam[g], n0v),
+                        n0v, q0v, lam[g]);
         for (int j = nm - 2; j >= 0; j--) {
             float4 md = s->media[first + j];
-            irid_film_push(&st, am[(int)md.x], RV(j >= 1 ? dmod[j - 1] : 0.0f));
+            int mj = (int)md.x;
+            cplx a = mj < nk ? am[mj] : mat_A(s, mfirst + mj, mat_dn(s, mfirst, mj, dn, x, u, v), lam[g], n0v);
+            float dj = j < 1 ? 0.0f
+                       : j - 1 < IRID_RENDER_MAX_LAYERS ? dmod[j - 1]
+                                                        : fmax(irid_mod_d((int)md.z, md.y, x, u, v), 0.0f);
+            irid_film_push(&st, a, RV(dj));
         }
         irid_film_rt rt = irid_film_finish(&st, lossless);
         R[g] = IRID_SEL(evanescent, RV(1), RV(0.5f) * (rt.Rs + rt.Rp));

@@ -166,6 +166,55 @@ static void back_side(irid_cl *cl)
     irid_stack_free(&rev);
 }
 
+/* Deep stacks: 140 and 1000 films (more than the kernel keeps in its
+ * per-film arrays, IRID_RENDER_MAX_LAYERS = 128) render the colour of the
+ * stack's host-double reflectance, as shallow ones do; and so does a stack
+ * of more materials than it caches (IRID_RENDER_MAX_MAT = 8). */
+static void deep_stacks(irid_cl *cl)
+{
+    static const int nfilms[] = {140, 1000, 12};
+    for (int c = 0; c < 3; c++) {
+        int nm = nfilms[c] + 2;
+        double *n = malloc(sizeof(double) * nm), *k = calloc(nm, sizeof(double)),
+               *d = calloc(nm, sizeof(double));
+        n[0] = 1.0;
+        for (int j = 1; j <= nfilms[c]; j++) {
+            if (c == 2) { /* twelve distinct indices */
+                n[j] = 1.30 + 0.07 * j;
+                d[j] = 40.0 + 7.0 * j;
+            } else { /* a chirped quarter-wave-ish mirror: alternating 1.45 / 2.1 */
+                n[j] = j % 2 ? 1.45 : 2.1;
+                d[j] = (j % 2 ? 95.0 : 66.0) * (1.0 + 0.3 * (double)j / nfilms[c]);
+            }
+        }
+        n[nm - 1] = 1.8;
+        k[nm - 1] = 0.4; /* an absorbing substrate */
+        irid_err err;
+        irid_stack st;
+        if (!CHECK(irid_stack_from_arrays(nm, n, k, d, &st, &err) == 0, "stack of %d films: %s", nfilms[c],
+                   err.msg)) {
+            free(n), free(k), free(d);
+            continue;
+        }
+        const double theta = 30.0 * (3.14159265358979323846 / 180.0);
+        irid_render_job job;
+        irid_render_object ob;
+        job_init(&job, &ob, &st, theta);
+        double rgb[3], want[3];
+        if (render_rgb(cl, &job, rgb, "deep stack")) {
+            film_rgb(&st, theta, want);
+            double e = rgb_diff(rgb, want);
+            printf("%d films (%d materials) at 30 deg: rendered rgb %.5f %.5f %.5f, film colour %.5f %.5f %.5f "
+                   "(diff %.2e)\n",
+                   nfilms[c], st.nmaterials, rgb[0], rgb[1], rgb[2], want[0], want[1], want[2], e);
+            CHECK(e <= 1e-3, "%d films: the colour of irid film's reflectance within 1e-3 (%.2e)", nfilms[c], e);
+        }
+        irid_patches_free(&ob.patches);
+        irid_stack_free(&st);
+        free(n), free(k), free(d);
+    }
+}
+
 int main(void)
 {
     irid_cl cl;
@@ -233,6 +282,7 @@ int main(void)
     }
     irid_stack_free(&st);
     back_side(&cl);
+    deep_stacks(&cl);
     irid_cl_close(&cl);
     return th_finish("test_render_plate");
 }

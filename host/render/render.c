@@ -22,7 +22,6 @@
 /* Kernel time aimed at per launch: long enough to amortise the launch, short
  * enough that no launch runs for long (GPU watchdogs, responsiveness). */
 #define TARGET_LAUNCH_MS 150.0
-#define MAX_MATERIALS_PER_STACK 8
 
 static double now_s(void)
 {
@@ -294,10 +293,6 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     for (int s = 0; s < job->nstacks; s++) {
         nmedia += job->stacks[s]->nmedia;
         nmat += job->stacks[s]->nmaterials;
-        if (job->stacks[s]->nmaterials > MAX_MATERIALS_PER_STACK)
-            return irid_fail(err, "%s: %d materials; a rendered stack may have %d",
-                             job->stacks[s]->name, job->stacks[s]->nmaterials,
-                             MAX_MATERIALS_PER_STACK);
     }
     /* stack s seen from the front at index s, its reversed copy (seen from the
      * back) at nstacks + s: the same materials, the media in reverse order */
