@@ -884,10 +884,13 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
             if (!front)
                 n = irid_v3_scale(n, -1.0f);
             float cos_i = fmax(-irid_v3_dot(n, d), 1e-6f);
-            /* the back shows the reversed film, or only the base when the material is
-             * one-sided or its substrate is opaque */
-            int film = front || (ob[IRID_OBJ_ONESIDED] == 0.0f && ob[IRID_OBJ_STACK_BACK] >= 0.0f);
+            /* the back shows the reversed film only through a clear (dielectric)
+             * base; an opaque base (black, diffuse), a one-sided material or an
+             * opaque substrate shows only the base's own back: black, or the
+             * diffuse base's Lambertian albedo */
             int base = (int)ob[IRID_OBJ_BASE];
+            int film = front || (ob[IRID_OBJ_ONESIDED] == 0.0f && ob[IRID_OBJ_STACK_BACK] >= 0.0f &&
+                                 base == IRID_RBASE_DIELECTRIC);
             float alpha = ob[IRID_OBJ_ROUGH], a2 = alpha * alpha;
             rvec R[IRID_RENDER_GROUPS], T[IRID_RENDER_GROUPS];
             if (film) {

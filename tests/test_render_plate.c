@@ -6,7 +6,9 @@
  *    (irid_film_reference -> irid_reflectance_to_xyz -> linear sRGB), within
  *    1e-3 in linear sRGB (a narrow field of view keeps every pixel's angle
  *    within 0.1 degree of theta);
- *  - the back of the plate (camera below it) shows the reversed stack: an
+ *  - the back of the plate (camera below it), through a clear base of index
+ *    1, shows the reversed stack (R + T of it under the uniform sky); over a
+ *    black base it is black, over a diffuse one the base's albedo; and: an
  *    asymmetric absorbing stack on glass, seen from below at theta, has the
  *    colour of the reversed stack's reflectance (incident from the glass at
  *    the angle Snell's law gives, the host double reference), within 1e-3,
@@ -112,6 +114,20 @@ static void film_rgb(const irid_stack *st, double theta, double rgb[3])
     irid_xyz_to_linear_srgb(xyz, rgb);
 }
 
+/* The colour of a stack's unpolarised R + T at theta (radians). */
+static void film_rt_rgb(const irid_stack *st, double theta, double rgb[3])
+{
+    irid_err err;
+    double lam[401], RT[401], out[4 * 401], xyz[3];
+    for (int i = 0; i < 401; i++)
+        lam[i] = 380.0 + i;
+    irid_film_reference(st, theta, lam, 401, out, &err);
+    for (int i = 0; i < 401; i++)
+        RT[i] = 0.5 * (out[4 * i] + out[4 * i + 1] + out[4 * i + 2] + out[4 * i + 3]);
+    irid_reflectance_to_xyz(lam, RT, 401, xyz);
+    irid_xyz_to_linear_srgb(xyz, rgb);
+}
+
 static double rgb_diff(const double *a, const double *b)
 {
     return fmax(fabs(a[0] - b[0]), fmax(fabs(a[1] - b[1]), fabs(a[2] - b[2])));
@@ -139,17 +155,49 @@ static void back_side(irid_cl *cl)
     job_init(&job, &ob, &st, theta);
     job.from[2] = -job.from[2]; /* below the plate: its normal is +z */
     double back[3], front[3], want[3], want_front[3];
-    if (render_rgb(cl, &job, back, "from the back")) {
-        film_rgb(&rev, asin(sin(theta) / 1.52), want);
+    /* through a clear base (index 1: no reflection at its faces) the back
+     * shows the reversed stack: its reflectance, plus what it transmits from
+     * the sky above, R_rev + T_rev under the uniform D65 sky */
+    ob.base = IRID_RBASE_DIELECTRIC;
+    ob.base_n = 1.0;
+    /* each sample follows R or T (chosen by their means), so the colour
+     * converges more slowly than a mirror's (6e-3 off at 64, 1.2e-3 at 1024): 4096
+     * samples per pixel */
+    job.spp = 4096;
+    if (render_rgb(cl, &job, back, "from the back, clear base")) {
+        film_rt_rgb(&rev, asin(sin(theta) / 1.52), want);
         film_rgb(&st, theta, want_front);
         double e = rgb_diff(back, want), ef = rgb_diff(want, want_front);
-        printf("back of the plate at 30 deg: rendered rgb %.5f %.5f %.5f, reversed-stack colour %.5f %.5f %.5f "
-               "(diff %.2e); the front film's colour %.5f %.5f %.5f differs by %.2e\n",
+        printf("back of the plate at 30 deg, clear base: rendered rgb %.5f %.5f %.5f, reversed stack's R + T "
+               "colour %.5f %.5f %.5f (diff %.2e); the front film's colour %.5f %.5f %.5f differs by %.2e\n",
                back[0], back[1], back[2], want[0], want[1], want[2], e, want_front[0], want_front[1],
                want_front[2], ef);
-        CHECK(e <= 1e-3, "back of the plate: the reversed stack's colour within 1e-3 (%.2e)", e);
+        CHECK(e <= 1e-3, "back of the plate, clear base: the reversed stack's R + T colour within 1e-3 (%.2e)", e);
         CHECK(ef > 1e-2, "the test can tell the two sides apart (%.2e)", ef);
     }
+    /* an opaque base shows no film from behind: black, or the diffuse base's
+     * own albedo (0.5 of the uniform sky) */
+    job.spp = 64;
+    ob.base = IRID_RBASE_BLACK;
+    if (render_rgb(cl, &job, back, "from the back, black base")) {
+        double m = fmax(fabs(back[0]), fmax(fabs(back[1]), fabs(back[2])));
+        CHECK(m <= 1e-6, "a film over a black base is black from the back (%.2e)", m);
+    }
+    ob.base = IRID_RBASE_DIFFUSE;
+    ob.albedo.kind = IRID_RSPEC_CONSTANT;
+    ob.albedo.value = 0.5;
+    if (render_rgb(cl, &job, back, "from the back, diffuse base")) {
+        double lam[401], R[401], xyz[3], grey[3];
+        for (int i = 0; i < 401; i++)
+            lam[i] = 380.0 + i, R[i] = 0.5;
+        irid_reflectance_to_xyz(lam, R, 401, xyz);
+        irid_xyz_to_linear_srgb(xyz, grey);
+        double e = rgb_diff(back, grey);
+        printf("back of the plate, diffuse base of albedo 0.5: rendered rgb %.5f %.5f %.5f, the albedo's %.5f "
+               "(diff %.2e)\n", back[0], back[1], back[2], grey[0], e);
+        CHECK(e <= 1e-3, "a film over a diffuse base shows the base's albedo from the back, no film (%.2e)", e);
+    }
+    ob.base = IRID_RBASE_BLACK;
     job.from[2] = -job.from[2];
     if (render_rgb(cl, &job, front, "from the front")) {
         double e = rgb_diff(front, want_front);
