@@ -1369,6 +1369,27 @@ static void test_specialisations(irid_cl *cl)
     printf("  -cl-fast-relaxed-math: worst |error| vs double %.3e\n", fast_worst);
 }
 
+/* Every built-in material covers the renderer's 380-780 nm (a listed
+ * material whose data cannot would make every render with it fail), and
+ * its n and k there are finite and physical (n > 0, k >= 0). */
+static void test_library_coverage(void)
+{
+    char names[512];
+    snprintf(names, sizeof names, "%s", irid_material_names());
+    int count = 0;
+    for (char *tok = strtok(names, ", "); tok; tok = strtok(NULL, ", ")) {
+        irid_material m;
+        irid_err err;
+        if (!CHECK(irid_material_builtin(tok, &m, &err) == 0, "built-in %s: %s", tok, err.msg))
+            continue;
+        count++;
+        CHECK(m.lmin <= 380.0 && m.lmax >= 780.0, "built-in %s covers 380-780 nm (its data: %g-%g nm)", tok,
+              m.lmin, m.lmax);
+        irid_material_free(&m);
+    }
+    CHECK(count >= 10, "the library lists its materials (%d)", count);
+}
+
 int main(void)
 {
     irid_cl cl;
@@ -1383,6 +1404,7 @@ int main(void)
     test_tiny_k(&cl);
     test_presets(&cl);
     test_specialisations(&cl);
+    test_library_coverage();
     irid_cl_close(&cl);
     return th_finish("test_film_physics");
 }

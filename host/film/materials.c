@@ -112,21 +112,11 @@ static int builtin(int i, irid_material *m)
         m->lmin = 210.0;
         m->lmax = 2000.0;
         return 1;
-    case 8: /* rutile, ordinary ray: n^2 = 5.913 + 0.2441/(l^2 - 0.0803), rewritten
-             * as 2.8731 + 3.0399 l^2/(l^2 - 0.0803) */
-        *m = constant("TiO2", 0, 0, "DeVore 1951, J. Opt. Soc. Am. 41:416 (rutile, ordinary)");
-        m->kind = IRID_MAT_SELLMEIER;
-        m->s_A = 5.913 - 0.2441 / 0.0803;
-        m->s_B[0] = 0.2441 / 0.0803;
-        m->s_C[0] = 0.0803;
-        m->lmin = 430.0;
-        m->lmax = 1530.0;
-        return 1;
-    case 9:
+    case 8:
         *m = table("silver", silver_jc, (int)(sizeof silver_jc / sizeof silver_jc[0] / 3),
                    "Johnson & Christy 1972, Phys. Rev. B 6:4370");
         return 1;
-    case 10:
+    case 9:
         *m = table("gold", gold_jc, (int)(sizeof gold_jc / sizeof gold_jc[0] / 3),
                    "Johnson & Christy 1972, Phys. Rev. B 6:4370");
         return 1;
@@ -137,7 +127,7 @@ static int builtin(int i, irid_material *m)
 
 const char *irid_material_names(void)
 {
-    return "air, water, aragonite, conchiolin, keratin, melanin, chitin, SiO2, TiO2, silver, gold";
+    return "air, water, aragonite, conchiolin, keratin, melanin, chitin, SiO2, silver, gold";
 }
 
 int irid_material_builtin(const char *name, irid_material *out, irid_err *err)
