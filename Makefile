@@ -7,7 +7,7 @@ ifneq ($(CI),)
 CMAKE_FLAGS += -DIRID_WERROR=ON
 endif
 
-.PHONY: all deps configure build demo test test-asan gallery bench bench-quick clean
+.PHONY: all deps configure build demo test test-asan fuzz-build fuzz fuzz-replay gallery bench bench-quick clean
 
 all: build
 
@@ -37,6 +37,22 @@ test-asan: deps
 	cd build-asan && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 		ctest --output-on-failure -j $(JOBS)
 
+# The libFuzzer targets (tests/fuzz/README.md), built with clang, ASan and
+# UBSan in build-fuzz/.  `make fuzz` runs each for FUZZ_SECONDS (one at a
+# time), new crashes going to tests/fuzz/regress/TARGET/; `make fuzz-replay`
+# replays every target's corpus and regression inputs once.
+FUZZ_SECONDS ?= 60
+fuzz-build: deps
+	@cmake -S . -B build-fuzz -DIRID_FUZZ=ON -DCMAKE_C_COMPILER=clang -DIRID_BUILD_TESTS=OFF \
+		-DIRID_BUILD_BENCH=OFF -DCMAKE_C_FLAGS=-Wno-unknown-warning-option $(CMAKE_FLAGS)
+	@cmake --build build-fuzz -j $(JOBS)
+
+fuzz: fuzz-build
+	FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_BUILD=$(CURDIR)/build-fuzz bash tests/fuzz/run.sh fuzz
+
+fuzz-replay: fuzz-build
+	FUZZ_BUILD=$(CURDIR)/build-fuzz bash tests/fuzz/run.sh replay
+
 # Every scene at its documented size: docs/gallery/*.png and times.md.
 gallery: build
 	sh tools/gallery.sh ./$(BUILD)/irid
@@ -50,4 +66,4 @@ bench-quick: build
 	sh bench/run.sh --quick $(BUILD)
 
 clean:
-	rm -rf $(BUILD) build-asan
+	rm -rf $(BUILD) build-asan build-fuzz

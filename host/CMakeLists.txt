@@ -61,7 +61,7 @@ set_target_properties(irid PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # --- the CLI: main.c and one file per subcommand --------------------------------
 add_executable(irid_cli
   cli/main.c cli/cli_output.c cli/cmd_devices.c cli/cmd_selftest.c cli/cmd_film.c
-  cli/cmd_distance.c cli/cmd_intersect.c cli/cmd_render.c)
+  cli/cmd_distance.c cli/cmd_intersect.c cli/cmd_render.c cli/render_options.c)
 set_target_properties(irid_cli PROPERTIES OUTPUT_NAME irid RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(irid_cli PRIVATE irid::irid)
 

@@ -15,7 +15,8 @@ packages=(
   libimath-dev
   libjansson-dev      # JSON scene and stack files
   libpng-dev          # PNG previews
-  clang               # the spir64 portability check of the kernels
+  clang               # the spir64 portability check of the kernels; the fuzz build
+  libclang-rt-14-dev  # make fuzz, fuzz-replay: libFuzzer, ASan and UBSan runtimes of clang 14
   python3             # scenes/tools/gen_patches.py (the scene patch generator)
   python3-venv        # make bench: a venv for the tmm peer when python3 lacks it
   gnuplot-nox         # make bench: the plots (pngcairo terminal)

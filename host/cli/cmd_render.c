@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "render_options.h"
 #include "render/render.h"
 #include "render/render_scene.h"
 #include "scene/scene.h"
@@ -40,54 +41,19 @@ static int usage(void)
     return 2;
 }
 
-static int parse_int(const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || end == s || *end || v < lo || v > hi)
-        return 0;
-    *out = v;
-    return 1;
-}
-
 int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
 {
-    const char *scene_path = NULL, *exr = NULL, *png = NULL, *spectral_exr = NULL;
-    long width = 0, height = 0, spp = 0, wl = 0, seed = -1;
-    double exposure = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int more = i + 1 < argc;
-        if ((strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) && more)
-            exr = argv[++i];
-        else if (strcmp(a, "--png") == 0 && more)
-            png = argv[++i];
-        else if (strcmp(a, "--spectral-exr") == 0 && more)
-            spectral_exr = argv[++i];
-        else if (strcmp(a, "--width") == 0 && more && parse_int(argv[i + 1], 1, 16384, &width))
-            i++;
-        else if (strcmp(a, "--height") == 0 && more && parse_int(argv[i + 1], 1, 16384, &height))
-            i++;
-        else if (strcmp(a, "--spp") == 0 && more && parse_int(argv[i + 1], 1, 1048576, &spp))
-            i++;
-        else if (strcmp(a, "--wavelengths") == 0 && more && parse_int(argv[i + 1], 4, 64, &wl))
-            i++;
-        else if (strcmp(a, "--seed") == 0 && more && parse_int(argv[i + 1], 0, 4294967295L, &seed))
-            i++;
-        else if (strcmp(a, "--exposure") == 0 && more)
-            exposure = atof(argv[++i]);
-        else if (a[0] != '-' && !scene_path)
-            scene_path = a;
-        else {
-            fprintf(stderr, "irid render: bad or incomplete option '%s'\n", a);
-            return usage();
-        }
-    }
-    if (!scene_path || !exr) {
-        fprintf(stderr, "irid render: give a SCENE.json and -o OUT.exr\n");
+    irid_render_options opt;
+    char msg[4096];
+    if (irid_cli_parse_render_options(argc, argv, &opt, msg, sizeof msg) != 0) {
+        fprintf(stderr, "irid render: %s\n", msg);
         return usage();
     }
+    const char *scene_path = opt.scene_path, *exr = opt.exr, *png = opt.png,
+               *spectral_exr = opt.spectral_exr;
+    long width = opt.width, height = opt.height, spp = opt.spp, wl = opt.wavelengths,
+         seed = opt.seed;
+    double exposure = opt.exposure;
     irid_err err;
     irid_scene sc;
     if (irid_scene_load(scene_path, &sc, &err) != 0) {

@@ -1,0 +1,26 @@
+/* irid: render_options.h -- the command line of `irid render`, parsed apart
+ * from running it (so that tests and the fuzz target reach it). */
+#ifndef IRID_RENDER_OPTIONS_H
+#define IRID_RENDER_OPTIONS_H
+
+#include <stddef.h>
+
+typedef struct irid_render_options {
+    const char *scene_path;   /* SCENE.json (required) */
+    const char *exr;          /* -o / --output OUT.exr (required) */
+    const char *png;          /* --png, or NULL */
+    const char *spectral_exr; /* --spectral-exr, or NULL */
+    long width, height;       /* 0: the scene's */
+    long spp, wavelengths;    /* 0: the scene's */
+    long seed;                /* -1: the scene's */
+    double exposure;          /* --exposure EV; default 0 */
+} irid_render_options;
+
+/* Parse argv[1..argc-1] (argv[0] is the subcommand's name) into *out, which
+ * keeps pointers into argv.  Returns 0, or -1 with a one-line message in
+ * err (cap bytes) for a bad or incomplete option or a missing scene or
+ * output; the caller then prints the usage. */
+int irid_cli_parse_render_options(int argc, char **argv, irid_render_options *out, char *err,
+                                  size_t cap);
+
+#endif
