@@ -6,16 +6,22 @@
 
 #include "base/irid_error.h"
 
-/* Read a whole file into a NUL-terminated malloc'd buffer. */
+/* The largest file irid_read_file reads: 256 MiB. */
+#define IRID_READ_FILE_MAX (256ull << 20)
+
+/* Read a whole file into a NUL-terminated malloc'd buffer.  Only regular
+ * files are read (a FIFO, a device or a directory is refused without
+ * blocking), and none over IRID_READ_FILE_MAX bytes. */
 int irid_read_file(const char *path, char **out, size_t *len, irid_err *err);
 
 /* Write bytes to path atomically: a temporary file in the same directory,
  * flushed, then renamed over path.  A failure leaves any old file intact. */
 int irid_write_file_atomic(const char *path, const void *data, size_t len, irid_err *err);
 
-/* Make a temporary path next to `path` (path.tmp.PID.N) for atomic writers
- * that produce the file through a library (EXR, PNG). */
-void irid_temp_path(const char *path, char *out, size_t cap);
+/* Create a new temporary file next to `path` (path.tmp.<16 random hex
+ * digits>, O_CREAT | O_EXCL, mode 0644 before the umask) for atomic
+ * writers; its name goes to out.  Returns the open fd, or -1 with err. */
+int irid_temp_open(const char *path, char *out, size_t cap, irid_err *err);
 
 /* Rename tmp over path; on failure remove tmp and report. */
 int irid_commit_temp(const char *tmp, const char *path, irid_err *err);

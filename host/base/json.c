@@ -460,14 +460,39 @@ int irid_json_path_index(char *out, size_t cap, const char *base, size_t index)
 
 /* ---------------------------------------------------------- documents */
 
+void irid_json_error_text(const char *text, int quote, char *out, size_t cap)
+{
+    if (cap == 0)
+        return;
+    const char *near = strstr(text, " near '");
+    size_t keep = near ? (size_t)(near - text) : strlen(text);
+    size_t w = (size_t)snprintf(out, cap, "%.*s", (int)keep, text);
+    if (!near || !quote || w >= cap)
+        return;
+    const char *q = near + 7, *end = strrchr(q, '\'');
+    size_t n = end && end >= q ? (size_t)(end - q) : strlen(q);
+    w += (size_t)snprintf(out + w, cap - w, " near '");
+    for (size_t i = 0; i < n && i < 16 && w < cap; i++) {
+        unsigned char ch = (unsigned char)q[i];
+        if (ch >= 0x20 && ch < 0x7f && ch != '\\' && ch != '\'')
+            w += (size_t)snprintf(out + w, cap - w, "%c", ch);
+        else
+            w += (size_t)snprintf(out + w, cap - w, "\\x%02x", ch);
+    }
+    if (w < cap)
+        snprintf(out + w, cap - w, "%s'", n > 16 ? "..." : "");
+}
+
 int irid_json_parse(const irid_json_doc *doc, const char *prefix, json_t **root, irid_err *err)
 {
     json_error_t je;
     *root = json_loadb(doc->text, doc->len, JSON_REJECT_DUPLICATES, &je);
     if (*root)
         return 0;
+    char text[256];
+    irid_json_error_text(je.text, doc->quote, text, sizeof text);
     return irid_fail_at(err, IRID_E_PARSE, doc->name, je.line, je.column, "%s:%d:%d: %s%s",
-                        doc->name, je.line, je.column, prefix ? prefix : "", je.text);
+                        doc->name, je.line, je.column, prefix ? prefix : "", text);
 }
 
 /* The position of path, or 0 (none known). */

@@ -75,10 +75,19 @@ typedef struct irid_json_doc {
     const char *name; /* the file, as messages name it */
     const char *text; /* its text, for positions; NULL: no positions known */
     size_t len;
+    int quote; /* 1: syntax errors may quote a short escaped excerpt of the
+                  text (the scene's own file); 0: never quote its content
+                  (a file the scene names may be any file on the machine) */
 } irid_json_doc;
+
+/* jansson's error text made safe to show: the " near '...'" token it
+ * quotes is dropped, or with quote set cut to 16 characters with anything
+ * unprintable escaped (\xNN). */
+void irid_json_error_text(const char *text, int quote, char *out, size_t cap);
 
 /* Parse doc->text (doc->len bytes) with jansson, duplicate keys rejected.
  * A syntax error fails with "name:LINE:COL: <prefix><jansson's text>"
+ * (passed through irid_json_error_text with doc->quote)
  * (IRID_E_PARSE, file and position set).  On success *root is a new
  * reference. */
 int irid_json_parse(const irid_json_doc *doc, const char *prefix, struct json_t **root,

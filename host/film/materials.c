@@ -1,4 +1,5 @@
 /* irid: materials.c -- material models and the built-in library. */
+#define _DEFAULT_SOURCE /* realpath */
 #define _POSIX_C_SOURCE 200809L
 #include "film/materials.h"
 
@@ -198,6 +199,12 @@ int irid_material_nk(const irid_material *m, double l, double *n, double *k, iri
     return 0;
 }
 
+/* Where the first character of s lies in line (1-based). */
+static int column_of(const char *line, const char *s)
+{
+    return (int)(s - line) + 1;
+}
+
 int irid_material_load_csv(const char *path, irid_material *out, irid_err *err)
 {
     char *text = NULL;
@@ -207,12 +214,17 @@ int irid_material_load_csv(const char *path, irid_material *out, irid_err *err)
     double *rows = malloc(sizeof(double) * 3 * cap);
     if (!rows) {
         free(text);
-        return irid_fail(err, "out of memory");
+        return irid_fail_code(err, IRID_E_NOMEM, "out of memory");
     }
+    static const char *const names[3] = {"wavelength", "n", "k"};
     int lineno = 0;
     char *save = NULL;
+    /* Every failure below formats its message while text (which line points
+     * into) is alive, then frees; no message quotes the file's content (a
+     * table may be any file on the machine). */
     for (char *line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
         lineno++;
+        char *start = line;
         while (*line == ' ' || *line == '\t')
             line++;
         size_t len = strlen(line);
@@ -222,50 +234,82 @@ int irid_material_load_csv(const char *path, irid_material *out, irid_err *err)
             continue;
         double v[3];
         char *p = line, *end;
-        int ok = 1;
+        int ok = 1, bad_col = 0;
         for (int c = 0; c < 3 && ok; c++) {
             errno = 0;
             v[c] = strtod(p, &end);
-            if (end == p || errno)
+            if (end == p || errno) {
                 ok = 0;
+                bad_col = column_of(start, p);
+                break;
+            }
             p = end;
             while (*p == ' ' || *p == '\t')
                 p++;
             if (c < 2) {
-                if (*p != ',')
+                if (*p != ',') {
                     ok = 0;
-                else
+                    bad_col = column_of(start, p);
+                } else {
                     p++;
+                }
             }
         }
-        if (ok && *p != '\0')
+        if (ok && *p != '\0') {
             ok = 0;
+            bad_col = column_of(start, p);
+        }
         if (!ok) {
             if (n == 0 && strstr(line, "n") != NULL && strchr(line, ',')) /* header */
                 continue;
-            free(rows);
-            free(text);
-            return irid_fail(err, "%s:%d: expected 'wavelength_nm,n,k', got '%s'", path, lineno,
-                             line);
+            irid_fail_at(err, IRID_E_PARSE, path, lineno, bad_col,
+                         "%s:%d:%d: expected a row 'wavelength_nm,n,k' (three numbers separated "
+                         "by commas)",
+                         path, lineno, bad_col);
+            goto fail;
         }
+        for (int c = 0; c < 3; c++)
+            if (!isfinite(v[c])) {
+                irid_fail_at(err, IRID_E_RANGE, path, lineno, 0,
+                             "%s:%d: %s is %g: table values must be finite numbers", path, lineno,
+                             names[c], v[c]);
+                goto fail;
+            }
         if (v[2] < 0) {
-            free(rows);
-            free(text);
-            return irid_fail(err, "%s:%d: k = %g < 0 describes a gain medium; irid needs k >= 0",
-                             path, lineno, v[2]);
+            irid_fail_at(err, IRID_E_PHYSICS, path, lineno, 0,
+                         "%s:%d: k = %g < 0 describes a gain medium; irid needs k in [0, %g]",
+                         path, lineno, v[2], IRID_MAT_K_MAX);
+            goto fail;
+        }
+        if (!(v[0] > 0 && v[0] <= IRID_MAT_LAMBDA_MAX)) {
+            irid_fail_at(err, IRID_E_RANGE, path, lineno, 0,
+                         "%s:%d: wavelength %g nm is outside (0, %g] nm", path, lineno, v[0],
+                         IRID_MAT_LAMBDA_MAX);
+            goto fail;
+        }
+        if (!(v[1] > 0 && v[1] <= IRID_MAT_N_MAX)) {
+            irid_fail_at(err, IRID_E_RANGE, path, lineno, 0,
+                         "%s:%d: n = %g is outside the allowed range (0, %g]", path, lineno, v[1],
+                         IRID_MAT_N_MAX);
+            goto fail;
+        }
+        if (v[2] > IRID_MAT_K_MAX) {
+            irid_fail_at(err, IRID_E_RANGE, path, lineno, 0,
+                         "%s:%d: k = %g is outside the allowed range [0, %g]", path, lineno, v[2],
+                         IRID_MAT_K_MAX);
+            goto fail;
         }
         if (n > 0 && !(v[0] > rows[3 * (n - 1)])) {
-            free(rows);
-            free(text);
-            return irid_fail(err, "%s:%d: wavelengths must increase", path, lineno);
+            irid_fail_at(err, IRID_E_PARSE, path, lineno, 0, "%s:%d: wavelengths must increase",
+                         path, lineno);
+            goto fail;
         }
         if (n == cap) {
             cap *= 2;
             double *nr = realloc(rows, sizeof(double) * 3 * cap);
             if (!nr) {
-                free(rows);
-                free(text);
-                return irid_fail(err, "out of memory");
+                irid_fail_code(err, IRID_E_NOMEM, "out of memory");
+                goto fail;
             }
             rows = nr;
         }
@@ -273,20 +317,41 @@ int irid_material_load_csv(const char *path, irid_material *out, irid_err *err)
         n++;
     }
     free(text);
+    text = NULL;
     if (n < 2) {
         free(rows);
-        return irid_fail(err, "%s: a table needs at least two rows", path);
+        return irid_fail_at(err, IRID_E_PARSE, path, 0, 0, "%s: a table needs at least two rows",
+                            path);
+    }
+    /* Materials are told apart by the resolved path of their table, not by
+     * its file name: two tables called n.csv in different folders are two
+     * materials. */
+    char *key = realpath(path, NULL);
+    if (!key)
+        key = strdup(path);
+    if (!key) {
+        free(rows);
+        return irid_fail_code(err, IRID_E_NOMEM, "out of memory");
     }
     const char *base = strrchr(path, '/');
     *out = table(base ? base + 1 : path, rows, n, "user table");
     out->tab_owned = 1;
+    out->table_path = key;
     return 0;
+
+fail:
+    free(rows);
+    free(text);
+    return -1;
 }
 
 void irid_material_free(irid_material *m)
 {
-    if (m->tab_owned)
+    if (m->tab_owned) {
         free((void *)m->tab);
+        free(m->table_path);
+    }
     m->tab = NULL;
+    m->table_path = NULL;
     m->tab_owned = 0;
 }

@@ -16,6 +16,14 @@ typedef enum irid_material_kind {
 #define IRID_MAT_NAME 64
 #define IRID_MAT_MAX_TERMS 3
 
+/* The physical ranges a table row or a stack's constant medium must lie in
+ * (docs/stack-format.md): n in (0, 100], k in [0, 100], wavelengths in
+ * (0, 1e5] nm, film thickness in [0, 1e6] nm. */
+#define IRID_MAT_N_MAX 100.0
+#define IRID_MAT_K_MAX 100.0
+#define IRID_MAT_LAMBDA_MAX 1e5
+#define IRID_MAT_THICKNESS_MAX 1e6
+
 typedef struct irid_material {
     char name[IRID_MAT_NAME];
     irid_material_kind kind;
@@ -26,6 +34,7 @@ typedef struct irid_material {
     int ntab;
     const double *tab;              /* ntab rows of (l_nm, n, k); owned when tab_owned */
     int tab_owned;
+    char *table_path;               /* a loaded table: its resolved path (owned with tab), else NULL */
     double lmin, lmax;              /* valid wavelength range, nm */
     const char *source;             /* citation */
 } irid_material;
@@ -43,8 +52,10 @@ int irid_material_builtin(const char *name, irid_material *out, irid_err *err);
 const char *irid_material_names(void);
 
 /* Load a tabulated material from a CSV file: optional '#' comment lines, an
- * optional header, then rows "wavelength_nm,n,k" in increasing wavelength.
- * Errors name the file and line. */
+ * optional header, then rows "wavelength_nm,n,k" in increasing wavelength,
+ * every value finite and in range (n in (0, 100], k in [0, 100]).  Errors
+ * name the file and line (and column for a syntax error) but never quote
+ * the file's text. */
 int irid_material_load_csv(const char *path, irid_material *out, irid_err *err);
 
 void irid_material_free(irid_material *m);

@@ -65,6 +65,9 @@ static int add_material(parse_ctx *c, const irid_material *m, irid_err *err)
     irid_stack *s = c->s;
     for (int i = 0; i < s->nmaterials; i++) {
         const irid_material *o = &s->materials[i];
+        if ((o->table_path != NULL) != (m->table_path != NULL) ||
+            (o->table_path && strcmp(o->table_path, m->table_path) != 0))
+            continue; /* tables are the same material only when the same file */
         if (strcmp(o->name, m->name) == 0 && o->kind == m->kind && o->n == m->n &&
             o->k == m->k && o->A == m->A && o->B == m->B && o->C == m->C)
             return i;
@@ -150,8 +153,12 @@ static int parse_medium(parse_ctx *c, json_t *o, const char *path, int is_layer,
             irid_json_path_key(kp, sizeof kp, path, "n");
             if (!number(jn, &n))
                 return sfail(c, err, kp, "%s must be a number", kp);
-            if (!(n > 0))
-                return sfail(c, err, kp, "%s = %g: the real index must be positive", kp, n);
+            if (!(n > 0) || n > IRID_MAT_N_MAX) {
+                sfail(c, err, kp, "%s = %g is outside the allowed range (0, %g]", kp, n,
+                      IRID_MAT_N_MAX);
+                err->code = IRID_E_RANGE;
+                return -1;
+            }
             m.kind = IRID_MAT_CONSTANT;
             m.n = n;
             snprintf(m.name, sizeof m.name, "n=%.9g k=%.9g", n, k);
@@ -180,6 +187,13 @@ static int parse_medium(parse_ctx *c, json_t *o, const char *path, int is_layer,
             err->code = IRID_E_PHYSICS;
             return -1;
         }
+        if (k > IRID_MAT_K_MAX) {
+            irid_json_path_key(kp, sizeof kp, path, "k");
+            sfail(c, err, kp, "%s = %g is outside the allowed range [0, %g]", kp, k,
+                  IRID_MAT_K_MAX);
+            err->code = IRID_E_RANGE;
+            return -1;
+        }
         m.k = k;
         m.lmin = m.kind == IRID_MAT_CONSTANT ? 1.0 : 300.0;
         m.lmax = m.kind == IRID_MAT_CONSTANT ? 1e6 : 1000.0;
@@ -189,8 +203,9 @@ static int parse_medium(parse_ctx *c, json_t *o, const char *path, int is_layer,
         irid_json_path_key(kp, sizeof kp, path, "thickness_nm");
         if (!jd || !number(jd, d))
             return sfail(c, err, jd ? kp : path, "%s needs \"thickness_nm\" (a number)", path);
-        if (*d < 0) {
-            sfail(c, err, kp, "%s = %g: a thickness cannot be negative", kp, *d);
+        if (*d < 0 || *d > IRID_MAT_THICKNESS_MAX) {
+            sfail(c, err, kp, "%s = %g is outside the allowed range [0, %g] nm", kp, *d,
+                  IRID_MAT_THICKNESS_MAX);
             err->code = IRID_E_RANGE;
             return -1;
         }
@@ -225,6 +240,38 @@ static int push_medium(parse_ctx *c, int mat, double d, irid_err *err)
     return 0;
 }
 
+/* The number of layers `arr` expands to, its repeat groups multiplied
+ * out, counted without expanding anything and capped at limit + 1 (so
+ * that nested repeats of empty or huge groups cannot overflow or take
+ * repeat^depth steps).  Malformed entries count as one layer; the parser
+ * reports them. */
+static long long count_layers(json_t *arr, int depth, long long limit)
+{
+    if (!json_is_array(arr) || depth > MAX_GROUP_DEPTH)
+        return 0;
+    long long total = 0;
+    size_t i;
+    json_t *e;
+    json_array_foreach(arr, i, e)
+    {
+        json_t *rep = json_is_object(e) ? json_object_get(e, "repeat") : NULL;
+        if (rep && json_is_integer(rep) && json_integer_value(rep) >= 0) {
+            long long r = json_integer_value(rep);
+            if (r == 0)
+                continue;
+            long long inner = count_layers(json_object_get(e, "layers"), depth + 1, limit);
+            if (inner > 0 && r > (limit + 1) / inner)
+                return limit + 1;
+            total += r * inner; /* r * inner <= limit + 1, total <= limit: no overflow */
+        } else {
+            total++;
+        }
+        if (total > limit)
+            return limit + 1;
+    }
+    return total;
+}
+
 static int parse_layers(parse_ctx *c, json_t *arr, const char *path, int depth, irid_err *err)
 {
     if (!json_is_array(arr))
@@ -253,9 +300,22 @@ static int parse_layers(parse_ctx *c, json_t *arr, const char *path, int depth, 
                              "%s: a repeat group has exactly \"repeat\" and \"layers\"", sub);
             char in[IRID_JSON_PATH_CAP];
             irid_json_path_key(in, sizeof in, sub, "layers");
-            for (json_int_t r = 0; r < json_integer_value(rep); r++)
-                if (parse_layers(c, inner, in, depth + 1, err) != 0)
-                    return -1;
+            /* Parse the group once and copy its layers: the work is the
+             * number of layers made, whatever the nesting (an empty group
+             * repeated 4098 times inside another is no work at all). */
+            json_int_t reps = json_integer_value(rep);
+            if (reps == 0)
+                continue;
+            int first = c->s->nmedia;
+            if (parse_layers(c, inner, in, depth + 1, err) != 0)
+                return -1;
+            int made = c->s->nmedia - first;
+            for (json_int_t r = 1; r < reps && made > 0; r++)
+                for (int k = 0; k < made; k++) {
+                    irid_medium md = c->s->media[first + k];
+                    if (push_medium(c, md.material, md.d_nm, err) != 0)
+                        return -1;
+                }
             continue;
         }
         double d = 0;
@@ -292,6 +352,15 @@ static int parse_root(parse_ctx *c, json_t *root, irid_err *err)
     int m = parse_medium(c, amb, ap, 0, &d, err);
     if (m < 0 || push_medium(c, m, 0, err) != 0)
         return -1;
+    if (lay) {
+        const long long limit = IRID_STACK_MAX_MEDIA - 2;
+        long long total = count_layers(lay, 0, limit);
+        if (total > limit)
+            return rfail(c, err, lp, IRID_JSON_AT_VALUE,
+                         "%s expands to more than %lld layers (repeat groups multiplied out); "
+                         "the limit is %lld",
+                         lp, limit, limit);
+    }
     if (lay && parse_layers(c, lay, lp, 0, err) != 0)
         return -1;
     m = parse_medium(c, sub, sp, 0, &d, err);
@@ -337,15 +406,21 @@ int irid_stack_load(const char *path, irid_stack *out, irid_err *err)
 {
     json_error_t je;
     memset(out, 0, sizeof *out);
-    json_t *root = json_load_file(path, JSON_REJECT_DUPLICATES, &je);
-    if (!root && je.line < 1) /* the file could not be read: no position */
-        return irid_fail_at(err, IRID_E_IO, path, 0, 0, "%s: %s", path, je.text);
-    if (!root)
+    char *text = NULL;
+    size_t len = 0;
+    if (irid_read_file(path, &text, &len, err) != 0) /* regular files only, size capped */
+        return -1;
+    json_t *root = json_loadb(text, len, JSON_REJECT_DUPLICATES, &je);
+    free(text);
+    if (!root) {
+        char jt[256];
+        irid_json_error_text(je.text, 0, jt, sizeof jt);
         return irid_fail_at(err, IRID_E_PARSE, path, je.line, je.column, "%s:%d:%d: %s", path,
-                            je.line, je.column, je.text);
+                            je.line, je.column, jt);
+    }
     char dir[1024];
     dir_of(path, dir, sizeof dir);
-    irid_json_doc doc = {path, NULL, 0}; /* schema messages as "file: path: ..." */
+    irid_json_doc doc = {path, NULL, 0, 0}; /* schema messages as "file: path: ..." */
     int rc = parse_json(root, &doc, "", dir, path, out, err);
     json_decref(root);
     return rc;
@@ -358,7 +433,7 @@ int irid_stack_load_located(const char *path, irid_stack *out, irid_err *err)
     memset(out, 0, sizeof *out);
     if (irid_read_file(path, &text, &len, err) != 0)
         return -1;
-    irid_json_doc doc = {path, text, len};
+    irid_json_doc doc = {path, text, len, 0};
     json_t *root;
     int rc = irid_json_parse(&doc, "", &root, err);
     if (rc == 0) {
@@ -373,7 +448,7 @@ int irid_stack_load_located(const char *path, irid_stack *out, irid_err *err)
 
 int irid_stack_parse(const char *text, const char *what, irid_stack *out, irid_err *err)
 {
-    irid_json_doc doc = {what, text, strlen(text)};
+    irid_json_doc doc = {what, text, strlen(text), 1};
     json_t *root;
     memset(out, 0, sizeof *out);
     if (irid_json_parse(&doc, "", &root, err) != 0)

@@ -13,14 +13,17 @@
 
 
 
+#define BPT_LINE_MAX 511
+
 typedef struct line_reader {
     const char *p;
     int line;     /* number of the line last returned */
-    char buf[512];
+    char buf[BPT_LINE_MAX + 1];
 } line_reader;
 
-/* Next non-blank line (trimmed copy in r->buf, cut at 511 characters);
- * returns 0 at end of input. */
+/* Next non-blank line (trimmed copy in r->buf; no line is longer than
+ * BPT_LINE_MAX, which check_line_lengths made sure of); returns 0 at end
+ * of input. */
 static int next_line(line_reader *r)
 {
     while (*r->p) {
@@ -83,16 +86,43 @@ static int parse_int_token(const char *p, const char **end, long *v)
     return 0;
 }
 
+/* Fail on the first line whose trimmed text is over BPT_LINE_MAX
+ * characters (it would otherwise be cut and misread). */
+static int check_line_lengths(const char *text, const char *name, irid_err *err)
+{
+    int line = 0;
+    for (const char *s = text; *s;) {
+        const char *e = strchr(s, '\n');
+        if (!e)
+            e = s + strlen(s);
+        line++;
+        const char *a = s, *b = e;
+        while (a < b && isspace((unsigned char)*a))
+            a++;
+        while (b > a && isspace((unsigned char)b[-1]))
+            b--;
+        if ((size_t)(b - a) > BPT_LINE_MAX)
+            return irid_fail_at(err, IRID_E_PARSE, name, line, 0,
+                                "%s:%d: the line is %zu characters long; .bpt lines are at most %d",
+                                name, line, (size_t)(b - a), BPT_LINE_MAX);
+        s = *e ? e + 1 : e;
+    }
+    return 0;
+}
+
+/* No message quotes the file's text: a .bpt a scene names may be any file. */
 int irid_patches_parse_bpt(const char *text, const char *name, irid_patch_model *m, irid_err *err)
 {
     line_reader r = {text, 0, {0}};
+    if (check_line_lengths(text, name, err) != 0)
+        return -1;
     if (!next_line(&r))
         return irid_fail(err, "%s:%d: empty file: expected the patch count", name, r.line + 1);
     long count;
     const char *end;
     if (parse_int_token(r.buf, &end, &count) != 0 || *end || count < 1 || count > IRID_PATCH_MAX_COUNT)
-        return irid_fail(err, "%s:%d:1: expected the patch count (an integer in 1..%d), found '%s'",
-                         name, r.line, IRID_PATCH_MAX_COUNT, r.buf);
+        return irid_fail(err, "%s:%d:1: expected the patch count (an integer in 1..%d)",
+                         name, r.line, IRID_PATCH_MAX_COUNT);
     double pts[3 * (IRID_PATCH_MAX_DEGREE + 1) * (IRID_PATCH_MAX_DEGREE + 1)];
     for (long p = 0; p < count; p++) {
         if (!next_line(&r))
@@ -113,8 +143,8 @@ int irid_patches_parse_bpt(const char *text, const char *name, irid_patch_model 
             }
         }
         if (bad)
-            return irid_fail(err, "%s:%d:1: patch %ld: expected 'du dv' (two integer degrees), found '%s'",
-                             name, r.line, p + 1, r.buf);
+            return irid_fail(err, "%s:%d:1: patch %ld: expected 'du dv' (two integer degrees)",
+                             name, r.line, p + 1);
         if (du < 1 || du > IRID_PATCH_MAX_DEGREE || dv < 1 || dv > IRID_PATCH_MAX_DEGREE)
             return irid_fail(err, "%s:%d:1: patch %ld: degree %ld x %ld is outside 1..%d", name, r.line,
                              p + 1, du, dv, IRID_PATCH_MAX_DEGREE);
@@ -128,15 +158,15 @@ int irid_patches_parse_bpt(const char *text, const char *name, irid_patch_model 
             if (parse_numbers(r.buf, 3, pts + 3 * k, &col) != 0)
                 return irid_fail(err,
                                  "%s:%d:%d: patch %ld, control point %d of %d: expected 'x y z' "
-                                 "(three finite numbers), found '%s'",
-                                 name, r.line, col, p + 1, k + 1, n, r.buf);
+                                 "(three finite numbers)",
+                                 name, r.line, col, p + 1, k + 1, n);
         }
         if (irid_patches_add(m, (int)du, (int)dv, pts, err) != 0)
             return irid_fail_context(err, "%s:%d: patch %ld", name, r.line, p + 1);
     }
     if (next_line(&r))
-        return irid_fail(err, "%s:%d:1: unexpected content after the last of %ld patches: '%s'", name,
-                         r.line, count, r.buf);
+        return irid_fail(err, "%s:%d:1: unexpected content after the last of %ld patches", name,
+                         r.line, count);
     return 0;
 }
 

@@ -125,7 +125,7 @@ int irid_patches_from_json(const json_t *root, const irid_json_doc *doc, const c
 
 int irid_patches_parse_json(const char *text, const char *name, irid_patch_model *m, irid_err *err)
 {
-    irid_json_doc doc = {name, text, strlen(text)};
+    irid_json_doc doc = {name, text, strlen(text), 0};
     json_t *root;
     if (irid_json_parse(&doc, "JSON syntax error: ", &root, err) != 0)
         return -1;

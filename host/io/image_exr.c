@@ -48,12 +48,23 @@ typedef struct exr_stream {
     char msg[1024];   /* latest message from OpenEXR's error handler */
 } exr_stream;
 
+static int64_t stream_size(exr_const_context_t ctxt, void *ud);
+
+/* The stream of the read or write in progress on this thread.  The error
+ * handler finds it here, not through exr_get_user_data: OpenEXRCore calls
+ * the handler from inside calls that hold the context's lock (a failed
+ * write callback during exr_write_header or exr_encoding_run), and
+ * exr_get_user_data takes that lock again, which deadlocked. */
+static _Thread_local exr_stream *current_stream;
+
+long long irid_exr_test_fail_after_bytes = -1;
+
 static void on_exr_error(exr_const_context_t ctxt, exr_result_t code, const char *msg)
 {
-    void *ud = NULL;
-    if (exr_get_user_data(ctxt, &ud) != EXR_ERR_SUCCESS || !ud)
+    (void)ctxt;
+    exr_stream *s = current_stream;
+    if (!s)
         return;
-    exr_stream *s = ud;
     snprintf(s->msg, sizeof s->msg, "%s", msg ? msg : exr_get_default_error_message(code));
 }
 
@@ -96,6 +107,12 @@ static int64_t stream_write(exr_const_context_t ctxt, void *ud, const void *buff
     const uint8_t *p = buffer;
     uint64_t done = 0;
     while (done < sz) {
+        if (irid_exr_test_fail_after_bytes >= 0 &&
+            (long long)(offset + done) >= irid_exr_test_fail_after_bytes) {
+            error_cb(ctxt, EXR_ERR_WRITE_IO, "write of %llu bytes at offset %llu failed: %s",
+                     (unsigned long long)sz, (unsigned long long)offset, strerror(ENOSPC));
+            return -1;
+        }
         ssize_t n = pwrite(s->fd, p + done, (size_t)(sz - done), (off_t)(offset + done));
         if (n < 0) {
             if (errno == EINTR)
@@ -214,14 +231,14 @@ int irid_exr_write(const char *path, const irid_exr_header *hdr, const irid_exr_
 
     const int width = irid_exr_box_width(&hdr->data);
     char tmp[4096];
-    irid_temp_path(path, tmp, sizeof tmp);
     exr_stream s = {-1, path, {0}};
-    s.fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
+    s.fd = irid_temp_open(path, tmp, sizeof tmp, err);
     if (s.fd < 0)
-        return irid_fail(err, "%s: cannot create temporary file %s: %s", path, tmp,
-                         strerror(errno));
+        return -1;
 
     exr_context_initializer_t init = stream_initializer(&s);
+    exr_stream *outer = current_stream;
+    current_stream = &s;
     exr_context_t ctx = NULL;
     exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
     int have_enc = 0, part = 0;
@@ -313,6 +330,7 @@ int irid_exr_write(const char *path, const irid_exr_header *hdr, const irid_exr_
     if (close(s.fd) != 0 && !io_errno)
         io_errno = errno;
     s.fd = -1;
+    current_stream = outer;
     if (io_errno) {
         unlink(tmp);
         return irid_fail(err, "%s: write failed: %s", path, strerror(io_errno));
@@ -328,6 +346,7 @@ fail:
     if (s.fd >= 0)
         close(s.fd);
     unlink(tmp);
+    current_stream = outer;
     return -1;
 }
 
@@ -403,11 +422,20 @@ int irid_exr_read(const char *path, irid_exr_image *img, irid_err *err)
 {
     memset(img, 0, sizeof *img);
     exr_stream s = {-1, path, {0}};
-    s.fd = open(path, O_RDONLY);
+    s.fd = open(path, O_RDONLY | O_NONBLOCK);
     if (s.fd < 0)
         return irid_fail(err, "%s: cannot open: %s", path, strerror(errno));
+    {
+        struct stat st;
+        if (fstat(s.fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+            close(s.fd);
+            return irid_fail_code(err, IRID_E_IO, "%s: not a regular file", path);
+        }
+    }
 
     exr_context_initializer_t init = stream_initializer(&s);
+    exr_stream *outer = current_stream;
+    current_stream = &s;
     exr_context_t ctx = NULL;
     exr_decode_pipeline_t dec = EXR_DECODE_PIPELINE_INITIALIZER;
     int have_dec = 0;
@@ -429,7 +457,55 @@ int irid_exr_read(const char *path, irid_exr_image *img, irid_err *err)
         goto fail;
     img->width = irid_exr_box_width(&img->data);
     img->height = irid_exr_box_height(&img->data);
+    if (img->width > IRID_EXR_READ_MAX_SIDE || img->height > IRID_EXR_READ_MAX_SIDE) {
+        irid_fail_code(err, IRID_E_RANGE,
+                       "%s: data window (%d,%d)-(%d,%d) is %d x %d pixels; irid reads EXR images "
+                       "of at most %d x %d",
+                       path, dw.min.x, dw.min.y, dw.max.x, dw.max.y, img->width, img->height,
+                       IRID_EXR_READ_MAX_SIDE, IRID_EXR_READ_MAX_SIDE);
+        goto fail;
+    }
     const size_t npix = (size_t)img->width * (size_t)img->height;
+
+    /* The block size and the chunk table, checked before any allocation:
+     * a block of 0 rows or columns (whatever the library let through)
+     * would divide by zero below, and a table that cannot fit in the file
+     * means the header lies about the image. */
+    int32_t bw = img->width, bh = 1;
+    if (storage == EXR_STORAGE_SCANLINE) {
+        EXR_TRY(&s, exr_get_scanlines_per_chunk(ctx, 0, &bh), "cannot query the chunk size");
+    } else {
+        uint32_t tx = 0, ty = 0;
+        exr_tile_level_mode_t lm;
+        exr_tile_round_mode_t rm;
+        EXR_TRY(&s, exr_get_tile_descriptor(ctx, 0, &tx, &ty, &lm, &rm),
+                "cannot read the tile description");
+        if (tx < 1 || ty < 1 || tx > (uint32_t)IRID_EXR_READ_MAX_SIDE ||
+            ty > (uint32_t)IRID_EXR_READ_MAX_SIDE) {
+            irid_fail_code(err, IRID_E_PARSE, "%s: tile size %u x %u is outside 1..%d", path,
+                           (unsigned)tx, (unsigned)ty, IRID_EXR_READ_MAX_SIDE);
+            goto fail;
+        }
+        EXR_TRY(&s, exr_get_tile_sizes(ctx, 0, 0, 0, &bw, &bh), "cannot query the tile size");
+    }
+    if (bw < 1 || bh < 1) {
+        irid_fail_code(err, IRID_E_PARSE, "%s: blocks of %d x %d pixels (must be at least 1 x 1)",
+                       path, (int)bw, (int)bh);
+        goto fail;
+    }
+    {
+        int32_t chunks = 0;
+        EXR_TRY(&s, exr_get_chunk_count(ctx, 0, &chunks), "cannot count the chunks");
+        long long need = ((long long)img->width + bw - 1) / bw * (((long long)img->height + bh - 1) / bh);
+        int64_t fsize = stream_size(ctx, &s);
+        if (chunks < need || (fsize >= 0 && (long long)chunks * 8 > fsize)) {
+            irid_fail_code(err, IRID_E_PARSE,
+                           "%s: the chunk table has %d entries for %lld blocks of %d x %d in a "
+                           "file of %lld bytes: a damaged or truncated file",
+                           path, (int)chunks, need, (int)bw, (int)bh, (long long)fsize);
+            goto fail;
+        }
+    }
 
     const exr_attr_chlist_t *chl = NULL;
     EXR_TRY(&s, exr_get_channels(ctx, 0, &chl), "cannot read the channel list");
@@ -459,12 +535,6 @@ int irid_exr_read(const char *path, irid_exr_image *img, irid_err *err)
 
     /* Walk the blocks: scanline chunks of `lines` rows, or the tiles of the
      * first level. */
-    int32_t bw = img->width, bh = 1;
-    if (storage == EXR_STORAGE_SCANLINE) {
-        EXR_TRY(&s, exr_get_scanlines_per_chunk(ctx, 0, &bh), "cannot query the chunk size");
-    } else {
-        EXR_TRY(&s, exr_get_tile_sizes(ctx, 0, 0, 0, &bw, &bh), "cannot query the tile size");
-    }
     const int nbx = (img->width + bw - 1) / bw, nby = (img->height + bh - 1) / bh;
     for (int by = 0; by < nby; by++) {
         for (int bx = 0; bx < nbx; bx++) {
@@ -512,6 +582,7 @@ int irid_exr_read(const char *path, irid_exr_image *img, irid_err *err)
     }
     free(target);
     close(s.fd);
+    current_stream = outer;
     return 0;
 
 oom:
@@ -524,6 +595,7 @@ fail:
     free(target);
     close(s.fd);
     irid_exr_image_free(img);
+    current_stream = outer;
     return -1;
 }
 

@@ -80,8 +80,14 @@ typedef struct irid_exr_image {
     float **planes;        /* width * height floats each */
 } irid_exr_image;
 
+/* The widest and tallest image irid_exr_read accepts: 16384 x 16384 (the
+ * header is checked before any pixel memory is allocated). */
+#define IRID_EXR_READ_MAX_SIDE 16384
+
 /* Read a scanline or tiled (first level) EXR file.  Subsampled channels and
- * deep images are refused with an error. */
+ * deep images are refused with an error, and so are data windows over
+ * IRID_EXR_READ_MAX_SIDE on a side, blocks (tiles) of 0 rows or columns and
+ * chunk tables that cannot fit in the file. */
 int irid_exr_read(const char *path, irid_exr_image *img, irid_err *err);
 void irid_exr_image_free(irid_exr_image *img);
 
@@ -106,5 +112,9 @@ int irid_exr_spectral_channel_name(int stokes, double lambda_nm, char *out, size
 /* Parse such a name: returns 1 and fills stokes and lambda_nm when `name`
  * is a spectral channel in nm, 0 otherwise. */
 int irid_exr_parse_spectral_channel(const char *name, int *stokes, double *lambda_nm);
+
+/* Test hook: when >= 0, the writer's file callback fails (as on a full
+ * disk, ENOSPC) for any byte at or past this offset.  -1 (the default): off. */
+extern long long irid_exr_test_fail_after_bytes;
 
 #endif

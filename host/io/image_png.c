@@ -81,11 +81,16 @@ int irid_png_write(const char *path, const uint8_t *pixels, int width, int heigh
         return irid_fail(err, "%s: no pixel data", path);
 
     char tmp[4096];
-    irid_temp_path(path, tmp, sizeof tmp);
-    FILE *f = fopen(tmp, "wb");
-    if (!f)
-        return irid_fail(err, "%s: cannot create temporary file %s: %s", path, tmp,
-                         strerror(errno));
+    int fd = irid_temp_open(path, tmp, sizeof tmp, err);
+    if (fd < 0)
+        return -1;
+    FILE *f = fdopen(fd, "wb");
+    if (!f) {
+        int e = errno;
+        close(fd);
+        unlink(tmp);
+        return irid_fail(err, "%s: cannot open temporary file %s: %s", path, tmp, strerror(e));
+    }
     png_failure fail = {{0}};
     int rc = png_encode(f, pixels, width, height, channels, &fail);
     int io_errno = 0;

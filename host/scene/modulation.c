@@ -483,7 +483,7 @@ int irid_mod_parse_in(const struct json_t *chain, const irid_json_doc *doc, cons
                       irid_mod_chain **out, irid_err *err)
 {
     *out = NULL;
-    irid_json_doc nameless = {"(modulation chain)", NULL, 0};
+    irid_json_doc nameless = {"(modulation chain)", NULL, 0, 0};
     if (!doc || !doc->name || !doc->name[0])
         doc = &nameless;
     if (!json_path || !json_path[0])
@@ -529,7 +529,7 @@ int irid_mod_parse_in(const struct json_t *chain, const irid_json_doc *doc, cons
 int irid_mod_parse(const struct json_t *chain, const char *file, const char *json_path,
                    irid_mod_chain **out, irid_err *err)
 {
-    irid_json_doc doc = {file, NULL, 0};
+    irid_json_doc doc = {file, NULL, 0, 0};
     return irid_mod_parse_in(chain, &doc, json_path, out, err);
 }
 

@@ -15,6 +15,8 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
+#include <unistd.h>
 #include <jansson.h>
 #include <limits.h>
 #include <math.h>
@@ -280,12 +282,16 @@ static int readable(const char *file, const char **why)
         *why = "it is a directory";
         return 0;
     }
-    FILE *f = fopen(file, "rb");
-    if (!f) {
+    if (!S_ISREG(st.st_mode)) { /* a FIFO or a device would block or never end */
+        *why = "it is not a regular file";
+        return 0;
+    }
+    int fd = open(file, O_RDONLY | O_NONBLOCK);
+    if (fd < 0) {
         *why = strerror(errno);
         return 0;
     }
-    fclose(f);
+    close(fd);
     return 1;
 }
 
@@ -1234,7 +1240,7 @@ int irid_scene_parse(const char *text, const char *name, const char *dir, irid_s
         return irid_fail_code(err, IRID_E_NOMEM, "%s: out of memory", name);
     memcpy(out->text, text, len + 1);
     out->text_len = len;
-    ctx c = {{out->file, out->text, out->text_len}, out->dir, err};
+    ctx c = {{out->file, out->text, out->text_len, 1}, out->dir, err};
     json_t *root;
     if (irid_json_parse(&c.doc, "JSON syntax error: ", &root, err) != 0) {
         irid_scene_free(out);
@@ -1367,7 +1373,7 @@ int irid_scene_fail_at(const irid_scene *s, irid_err *err, const char *json_path
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    irid_json_doc doc = {s->file, s->text, s->text_len};
+    irid_json_doc doc = {s->file, s->text, s->text_len, 1};
     return irid_json_fail_at(&doc, err, json_path, IRID_JSON_AT_VALUE, "%s", msg);
 }
 
@@ -1385,7 +1391,7 @@ int irid_scene_object_patches(const irid_scene *s, int i, irid_patch_model *m, i
     } else {
         rc = irid_patches_load(o->patches_file, m, err);
         if (rc != 0) {
-            irid_json_doc doc = {s->file, s->text, s->text_len};
+            irid_json_doc doc = {s->file, s->text, s->text_len, 1};
             irid_json_context_at(&doc, err, path);
         }
     }
