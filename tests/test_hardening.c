@@ -353,6 +353,8 @@ static void t_bpt_long_line(void)
 
 int main(void)
 {
+    setvbuf(stdout, NULL, _IONBF, 0); /* a watchdog kill keeps what was printed */
+    setvbuf(stderr, NULL, _IONBF, 0);
     const char *s = getenv("IRID_SOURCE_DIR");
     snprintf(srcdir, sizeof srcdir, "%s", s ? s : ".");
     snprintf(tmpdir, sizeof tmpdir, "/tmp/irid-hardening-XXXXXX");

@@ -3,14 +3,74 @@
 #include "cl/cl_runtime.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "base/log.h"
 #include "cl/cl_errors.h"
 #include "cl/kernel_cache.h"
 #include "cl/kernel_source.h"
+
+/* What the OpenCL implementation writes to the process's stderr during a
+ * build (PoCL prints clang's "87 warnings generated."), captured: fd 2
+ * goes to an unnamed temporary file around the call and comes back after.
+ * The library never prints; the text goes to the log or the error. */
+typedef struct stderr_capture {
+    int saved; /* the original fd 2, or -1 when not redirected */
+    FILE *tmp;
+} stderr_capture;
+
+static void capture_begin(stderr_capture *c)
+{
+    c->saved = -1;
+    c->tmp = tmpfile();
+    if (!c->tmp)
+        return;
+    fflush(stderr);
+    c->saved = dup(2);
+    if (c->saved < 0 || dup2(fileno(c->tmp), 2) < 0) {
+        if (c->saved >= 0)
+            close(c->saved);
+        c->saved = -1;
+        fclose(c->tmp);
+        c->tmp = NULL;
+    }
+}
+
+/* Restore fd 2; returns the captured text (malloc'd, trailing newlines
+ * cut; NULL when there was none). */
+static char *capture_end(stderr_capture *c)
+{
+    if (c->saved < 0)
+        return NULL;
+    fflush(stderr);
+    dup2(c->saved, 2);
+    close(c->saved);
+    c->saved = -1;
+    char *text = NULL;
+    long n = ftell(c->tmp);
+    if (n > 0) {
+        size_t cap = n > 65536 ? 65536 : (size_t)n;
+        text = malloc(cap + 1);
+        rewind(c->tmp);
+        if (text) {
+            size_t got = fread(text, 1, cap, c->tmp);
+            while (got > 0 && (text[got - 1] == '\n' || text[got - 1] == '\r'))
+                got--;
+            text[got] = '\0';
+            if (got == 0) {
+                free(text);
+                text = NULL;
+            }
+        }
+    }
+    fclose(c->tmp);
+    c->tmp = NULL;
+    return text;
+}
 
 #define MAX_PLATFORMS 16
 #define MAX_DEVICES 64
@@ -332,18 +392,26 @@ int irid_program_build_ex(irid_cl *cl, const char *entry, const char *generated,
         free(src);
         return irid_cl_fail(err, "clCreateProgramWithSource", rc);
     }
+    stderr_capture cap;
+    capture_begin(&cap);
     rc = clBuildProgram(p, 1, &cl->device, opts, NULL, NULL);
+    char *said = capture_end(&cap);
     if (rc != CL_SUCCESS) {
         char *log = build_log(cl, p);
-        irid_fail(err, "clBuildProgram failed: %s (%d) for kernel %s with options '%s'%s\n%s",
+        irid_fail(err, "clBuildProgram failed: %s (%d) for kernel %s with options '%s'%s\n%s%s%s",
                   irid_cl_error_name(rc), (int)rc, entry, opts,
                   cl->kernel_dir[0] ? " (sources from IRID_KERNEL_DIR)" : "",
-                  log ? log : "(no build log)");
+                  log ? log : "(no build log)", said ? "\ncompiler output:\n" : "",
+                  said ? said : "");
         free(log);
+        free(said);
         free(src);
         clReleaseProgram(p);
         return -1;
     }
+    if (said)
+        irid_logf(IRID_LOG_VERBOSE, "%s: compiler output: %s", entry, said);
+    free(said);
     free(src);
     if (cl->cache_dir[0])
         store_binary(cl, p, key);

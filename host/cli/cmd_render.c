@@ -1,13 +1,21 @@
 /* irid: cmd_render.c -- `irid render SCENE.json -o OUT.exr ...`: load the
  * scene, resolve it into a render job, render it in tiles and write the EXR
  * and the PNG preview; end with a one-line summary. */
+#define _DEFAULT_SOURCE /* realpath */
+#define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <fcntl.h>
+#include <libgen.h>
+#include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "base/fileutil.h"
 #include "cli.h"
 #include "render/render.h"
 #include "render/render_scene.h"
@@ -35,20 +43,127 @@ static int usage(void)
     fprintf(stderr,
             "usage: irid render SCENE.json -o OUT.exr [--png OUT.png] [--width W --height H]\n"
             "                   [--spp N] [--wavelengths K] [--seed S] [--exposure EV]\n"
-            "                   [--spectral-exr OUT.exr]\n"
-            "                   [--device N] [--verbose]\n");
+            "                   [--spectral-exr OUT.exr] [--force-memory]\n"
+            "                   [--device N] [--verbose]\n"
+            "  --force-memory  render even when the output buffers' estimate exceeds the\n"
+            "                  physical memory (IRID_MEMORY_MB overrides that figure)\n");
     return 2;
 }
 
-static int parse_int(const char *s, long lo, long hi, long *out)
+/* The signal that cancelled the render (0: none); set by the handler only. */
+static volatile sig_atomic_t cancelled;
+
+static void on_signal(int sig)
+{
+    cancelled = sig;
+}
+
+static void catch_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+/* An integer option: the whole text, in [lo, hi]; else a message naming the
+ * option and the range, and 0. */
+static int int_option(const char *opt, const char *s, long lo, long hi, long *out)
 {
     char *end;
     errno = 0;
     long v = strtol(s, &end, 10);
-    if (errno || end == s || *end || v < lo || v > hi)
+    if (errno || end == s || *end || v < lo || v > hi) {
+        fprintf(stderr, "irid render: %s '%s' is not an integer in %ld..%ld\n", opt, s, lo, hi);
         return 0;
+    }
     *out = v;
     return 1;
+}
+
+static int real_option(const char *opt, const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || *end || !isfinite(v) || v < lo || v > hi) {
+        fprintf(stderr, "irid render: %s '%s' is not a number in [%g, %g]\n", opt, s, lo, hi);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+/* 1 when a and b name the same file: the same device and inode where both
+ * exist, else the same resolved folder and file name. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    int ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
+    if (ea && eb)
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    if (ea != eb)
+        return 0;
+    char ca[PATH_MAX], cb[PATH_MAX], da[PATH_MAX], db[PATH_MAX];
+    snprintf(ca, sizeof ca, "%s", a);
+    snprintf(cb, sizeof cb, "%s", b);
+    char *ra = realpath(dirname(ca), da), *rb = realpath(dirname(cb), db);
+    snprintf(ca, sizeof ca, "%s", a);
+    snprintf(cb, sizeof cb, "%s", b);
+    if (!ra || !rb)
+        return strcmp(a, b) == 0;
+    return strcmp(da, db) == 0 && strcmp(basename(ca), basename(cb)) == 0;
+}
+
+/* The output's folder exists and a file can be created there (access and
+ * an O_EXCL temporary file, removed at once). */
+static int check_output(const char *path, irid_err *err)
+{
+    char buf[PATH_MAX];
+    snprintf(buf, sizeof buf, "%s", path);
+    const char *dir = dirname(buf);
+    struct stat st;
+    if (stat(dir, &st) != 0)
+        return irid_fail(err, "%s: output folder '%s' does not exist (%s)", path, dir,
+                         strerror(errno));
+    if (!S_ISDIR(st.st_mode))
+        return irid_fail(err, "%s: '%s' is not a folder", path, dir);
+    if (access(dir, W_OK) != 0)
+        return irid_fail(err, "%s: output folder '%s' is not writable (%s)", path, dir,
+                         strerror(errno));
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return irid_fail(err, "%s: is a folder, not a file", path);
+    char tmp[PATH_MAX + 64];
+    int fd = irid_temp_open(path, tmp, sizeof tmp, err);
+    if (fd < 0)
+        return irid_fail_context(err, "%s: cannot create files in '%s'", path, dir);
+    close(fd);
+    unlink(tmp);
+    return 0;
+}
+
+/* Bytes of memory the outputs need at once: the XYZ image, the EXR
+ * writer's RGBA and planes, the PNG, the spectral image and its writer's
+ * planes. */
+static double output_bytes(long w, long h, int spectral)
+{
+    double px = (double)w * (double)h;
+    return px * (12.0 + 16.0 + 16.0 + 4.0 + (spectral ? 2.0 * 41 * 4 : 0.0));
+}
+
+static double memory_bytes(void)
+{
+    const char *e = getenv("IRID_MEMORY_MB");
+    if (e && *e) {
+        char *end;
+        double mb = strtod(e, &end);
+        if (!*end && mb > 0)
+            return mb * 1048576.0;
+    }
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+    return pages > 0 && size > 0 ? (double)pages * (double)size : 0.0;
 }
 
 int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
@@ -56,6 +171,7 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
     const char *scene_path = NULL, *exr = NULL, *png = NULL, *spectral_exr = NULL;
     long width = 0, height = 0, spp = 0, wl = 0, seed = -1;
     double exposure = 0;
+    int force_memory = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int more = i + 1 < argc;
@@ -65,19 +181,27 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
             png = argv[++i];
         else if (strcmp(a, "--spectral-exr") == 0 && more)
             spectral_exr = argv[++i];
-        else if (strcmp(a, "--width") == 0 && more && parse_int(argv[i + 1], 1, 16384, &width))
-            i++;
-        else if (strcmp(a, "--height") == 0 && more && parse_int(argv[i + 1], 1, 16384, &height))
-            i++;
-        else if (strcmp(a, "--spp") == 0 && more && parse_int(argv[i + 1], 1, 1048576, &spp))
-            i++;
-        else if (strcmp(a, "--wavelengths") == 0 && more && parse_int(argv[i + 1], 4, 64, &wl))
-            i++;
-        else if (strcmp(a, "--seed") == 0 && more && parse_int(argv[i + 1], 0, 4294967295L, &seed))
-            i++;
-        else if (strcmp(a, "--exposure") == 0 && more)
-            exposure = atof(argv[++i]);
-        else if (a[0] != '-' && !scene_path)
+        else if (strcmp(a, "--force-memory") == 0)
+            force_memory = 1;
+        else if (strcmp(a, "--width") == 0 && more) {
+            if (!int_option(a, argv[++i], 1, 16384, &width))
+                return 2;
+        } else if (strcmp(a, "--height") == 0 && more) {
+            if (!int_option(a, argv[++i], 1, 16384, &height))
+                return 2;
+        } else if (strcmp(a, "--spp") == 0 && more) {
+            if (!int_option(a, argv[++i], 1, 1048576, &spp))
+                return 2;
+        } else if (strcmp(a, "--wavelengths") == 0 && more) {
+            if (!int_option(a, argv[++i], 4, 64, &wl))
+                return 2;
+        } else if (strcmp(a, "--seed") == 0 && more) {
+            if (!int_option(a, argv[++i], 0, 4294967295L, &seed))
+                return 2;
+        } else if (strcmp(a, "--exposure") == 0 && more) {
+            if (!real_option(a, argv[++i], -64, 64, &exposure))
+                return 2;
+        } else if (a[0] != '-' && !scene_path)
             scene_path = a;
         else {
             fprintf(stderr, "irid render: bad or incomplete option '%s'\n", a);
@@ -88,6 +212,19 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
         fprintf(stderr, "irid render: give a SCENE.json and -o OUT.exr\n");
         return usage();
     }
+    /* No file may be two of the scene and the outputs. */
+    {
+        const char *files[4] = {scene_path, exr, png, spectral_exr};
+        static const char *const roles[4] = {"the scene", "-o", "--png", "--spectral-exr"};
+        for (int i = 0; i < 4; i++)
+            for (int j = i + 1; j < 4; j++)
+                if (files[i] && files[j] && same_file(files[i], files[j])) {
+                    fprintf(stderr, "irid render: %s '%s' and %s '%s' are the same file; refusing "
+                            "to overwrite it\n", roles[i], files[i], roles[j], files[j]);
+                    return 2;
+                }
+    }
+    catch_signals(); /* from here a signal only sets `cancelled` */
     irid_err err;
     irid_scene sc;
     if (irid_scene_load(scene_path, &sc, &err) != 0) {
@@ -105,6 +242,26 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
     if (seed >= 0)
         sc.render.seed = (uint32_t)seed;
     int status = 1;
+    {
+        irid_err oerr;
+        const char *outs[3] = {exr, png, spectral_exr};
+        for (int i = 0; i < 3; i++)
+            if (outs[i] && check_output(outs[i], &oerr) != 0) {
+                fprintf(stderr, "irid render: %s\n", oerr.msg);
+                irid_scene_free(&sc);
+                return 1;
+            }
+        double need = output_bytes(sc.camera.width, sc.camera.height, spectral_exr != NULL);
+        double have = memory_bytes();
+        if (have > 0 && need > have && !force_memory) {
+            fprintf(stderr, "irid render: a %dx%d render needs about %.1f GiB for its output "
+                    "buffers, more than the %.1f GiB of memory; lower --width/--height, or "
+                    "give --force-memory to try anyway\n",
+                    sc.camera.width, sc.camera.height, need / 1073741824.0, have / 1073741824.0);
+            irid_scene_free(&sc);
+            return 1;
+        }
+    }
     irid_render_job job;
     irid_cl cl;
     int have_cl = 0;
@@ -131,16 +288,18 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
     }
     if (isatty(2))
         job.progress = progress_bar;
+    job.cancel = &cancelled;
     irid_render_stats st;
-    if (irid_render_run(&cl, &job, xyz, &st, &err) != 0)
+    if (irid_render_run(&cl, &job, xyz, &st, &err) != 0 || cancelled)
         goto fail;
     if (spectral_exr && irid_render_write_spectral(job.spectral, job.spectral_bins, job.width,
                                                    job.height, spectral_exr, &err) != 0)
         goto fail;
     if (cli->verbose)
         fprintf(stderr, "irid: %s\n", st.features);
-    if (irid_render_write(xyz, job.width, job.height, exr, png, exposure, &err) != 0)
+    if (cancelled || irid_render_write(xyz, job.width, job.height, exr, png, exposure, &err) != 0)
         goto fail;
+    st.peak_rss_kb = irid_render_peak_rss_kb(); /* the writers' buffers included */
     printf("rendered %s: %dx%d, %d spp, %d wavelengths in %.2f s, %.3g samples/s, peak RSS %.0f MB"
            " -> %s%s%s%s%s\n",
            scene_path, job.width, job.height, job.spp, job.wavelengths, st.seconds,
@@ -160,8 +319,14 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
     }
     status = 0;
 fail:
-    if (status)
+    if (status && cancelled) {
+        /* the writers removed their temporary files on the way out */
+        fprintf(stderr, "irid render: interrupted by %s; no output written\n",
+                cancelled == SIGINT ? "SIGINT" : "SIGTERM");
+        status = cancelled == SIGINT ? 130 : 143;
+    } else if (status) {
         fprintf(stderr, "irid render: %s\n", err.msg);
+    }
     free(xyz);
     free(job.spectral);
     irid_render_job_free(&job);

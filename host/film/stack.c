@@ -204,8 +204,12 @@ static int parse_medium(parse_ctx *c, json_t *o, const char *path, int is_layer,
         if (!jd || !number(jd, d))
             return sfail(c, err, jd ? kp : path, "%s needs \"thickness_nm\" (a number)", path);
         if (*d < 0 || *d > IRID_MAT_THICKNESS_MAX) {
-            sfail(c, err, kp, "%s = %g is outside the allowed range [0, %g] nm", kp, *d,
-                  IRID_MAT_THICKNESS_MAX);
+            if (*d < 0)
+                sfail(c, err, kp, "%s = %g: a thickness cannot be negative (allowed range [0, %g] nm)",
+                      kp, *d, IRID_MAT_THICKNESS_MAX);
+            else
+                sfail(c, err, kp, "%s = %g is outside the allowed range [0, %g] nm", kp, *d,
+                      IRID_MAT_THICKNESS_MAX);
             err->code = IRID_E_RANGE;
             return -1;
         }

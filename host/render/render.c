@@ -720,6 +720,10 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
 #undef ARG
                 size_t local = 16, global = ((size_t)(tw * th) + local - 1) / local * local;
                 cl_event ev;
+                if (job->cancel && *job->cancel) { /* checked at every launch */
+                    irid_fail(err, "render cancelled");
+                    goto done;
+                }
                 rc = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev);
                 if (rc != CL_SUCCESS) {
                     irid_cl_fail(err, "clEnqueueNDRangeKernel", rc);
@@ -787,9 +791,7 @@ int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_re
         }
     st->seconds = now_s() - t0;
     st->samples_per_s = samples / st->seconds;
-    struct rusage ru;
-    getrusage(RUSAGE_SELF, &ru);
-    st->peak_rss_kb = ru.ru_maxrss;
+    st->peak_rss_kb = irid_render_peak_rss_kb();
     status = 0;
 done:
 #undef d
@@ -914,6 +916,14 @@ int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays
     static const float none[6] = {0, 0, 0, 0, 0, 1};
     return run_aux_kernel(cl, job, "render_probe", n > 0 ? (const void *)rays : (const void *)none,
                           sizeof(float) * 6 * (size_t)(n > 0 ? n : 1), n, 8, out, probe_args, &n, err);
+}
+
+long irid_render_peak_rss_kb(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) != 0)
+        return 0;
+    return ru.ru_maxrss;
 }
 
 int irid_render_write_spectral(const float *spectral, int bins, int width, int height,

@@ -4,6 +4,8 @@
 #ifndef IRID_RENDER_H
 #define IRID_RENDER_H
 
+#include <signal.h>
+
 #include "cl/cl_runtime.h"
 #include "geom/patches.h"
 #include "film/stack.h"
@@ -92,6 +94,10 @@ typedef struct irid_render_job {
     /* when non-NULL, told of the progress (the library never prints) */
     irid_render_progress_fn progress;
     void *progress_user;
+    /* when non-NULL and *cancel becomes non-zero (a signal handler of the
+     * application sets it), the render stops before its next kernel launch
+     * and fails with "render cancelled" */
+    volatile sig_atomic_t *cancel;
 } irid_render_job;
 
 typedef struct irid_render_stats {
@@ -99,7 +105,8 @@ typedef struct irid_render_stats {
     double samples_per_s;
     double rays_per_s;
     long long rays;
-    long peak_rss_kb;
+    long peak_rss_kb; /* at the end of irid_render_run; an application that writes
+                         the output afterwards samples irid_render_peak_rss_kb() again */
     /* the march's work, summed over every pixel and sample (0 without
      * marched objects): distance queries, those answered by Bezier clipping
      * rather than from a seed, march steps, and marched ray segments that
@@ -130,6 +137,9 @@ const char *irid_render_scene_arg_name(int i);
  * per ray: t (-1 on a miss), normal xyz, object, u, v, 0.  For tests. */
 int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays, int n,
                       float *out, irid_err *err);
+
+/* The process's peak resident set so far, in KB (getrusage). */
+long irid_render_peak_rss_kb(void);
 
 /* XYZ to linear sRGB RGBA half EXR and an sRGB PNG preview (exposure in
  * stops; values above 1 clip), both written atomically.  Either path may be
