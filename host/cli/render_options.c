@@ -2,17 +2,36 @@
 #include "render_options.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static int parse_int(const char *s, long lo, long hi, long *out)
+/* An integer option: the whole text, in [lo, hi]; else a message naming
+ * the option and the range, and 0. */
+static int int_option(const char *opt, const char *s, long lo, long hi, long *out, char *err, size_t cap)
 {
     char *end;
     errno = 0;
     long v = strtol(s, &end, 10);
-    if (errno || end == s || *end || v < lo || v > hi)
+    if (errno || end == s || *end || v < lo || v > hi) {
+        snprintf(err, cap, "%s '%s' is not an integer in %ld..%ld", opt, s, lo, hi);
         return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+static int real_option(const char *opt, const char *s, double lo, double hi, double *out, char *err,
+                       size_t cap)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || *end || !isfinite(v) || v < lo || v > hi) {
+        snprintf(err, cap, "%s '%s' is not a number in [%g, %g]", opt, s, lo, hi);
+        return 0;
+    }
     *out = v;
     return 1;
 }
@@ -33,22 +52,27 @@ int irid_cli_parse_render_options(int argc, char **argv, irid_render_options *ou
             out->png = argv[++i];
         else if (strcmp(a, "--spectral-exr") == 0 && more)
             out->spectral_exr = argv[++i];
-        else if (strcmp(a, "--width") == 0 && more && parse_int(argv[i + 1], 1, 16384, &out->width))
-            i++;
-        else if (strcmp(a, "--height") == 0 && more &&
-                 parse_int(argv[i + 1], 1, 16384, &out->height))
-            i++;
-        else if (strcmp(a, "--spp") == 0 && more && parse_int(argv[i + 1], 1, 1048576, &out->spp))
-            i++;
-        else if (strcmp(a, "--wavelengths") == 0 && more &&
-                 parse_int(argv[i + 1], 4, 64, &out->wavelengths))
-            i++;
-        else if (strcmp(a, "--seed") == 0 && more &&
-                 parse_int(argv[i + 1], 0, 4294967295L, &out->seed))
-            i++;
-        else if (strcmp(a, "--exposure") == 0 && more)
-            out->exposure = atof(argv[++i]);
-        else if (a[0] != '-' && !out->scene_path)
+        else if (strcmp(a, "--force-memory") == 0)
+            out->force_memory = 1;
+        else if (strcmp(a, "--width") == 0 && more) {
+            if (!int_option(a, argv[++i], 1, 16384, &out->width, err, cap))
+                return -1;
+        } else if (strcmp(a, "--height") == 0 && more) {
+            if (!int_option(a, argv[++i], 1, 16384, &out->height, err, cap))
+                return -1;
+        } else if (strcmp(a, "--spp") == 0 && more) {
+            if (!int_option(a, argv[++i], 1, 1048576, &out->spp, err, cap))
+                return -1;
+        } else if (strcmp(a, "--wavelengths") == 0 && more) {
+            if (!int_option(a, argv[++i], 4, 64, &out->wavelengths, err, cap))
+                return -1;
+        } else if (strcmp(a, "--seed") == 0 && more) {
+            if (!int_option(a, argv[++i], 0, 4294967295L, &out->seed, err, cap))
+                return -1;
+        } else if (strcmp(a, "--exposure") == 0 && more) {
+            if (!real_option(a, argv[++i], -64, 64, &out->exposure, err, cap))
+                return -1;
+        } else if (a[0] != '-' && !out->scene_path)
             out->scene_path = a;
         else {
             snprintf(err, cap, "bad or incomplete option '%s'", a);

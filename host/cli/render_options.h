@@ -13,7 +13,8 @@ typedef struct irid_render_options {
     long width, height;       /* 0: the scene's */
     long spp, wavelengths;    /* 0: the scene's */
     long seed;                /* -1: the scene's */
-    double exposure;          /* --exposure EV; default 0 */
+    double exposure;          /* --exposure EV in [-64, 64]; default 0 */
+    int force_memory;         /* --force-memory: skip the check of the outputs' memory */
 } irid_render_options;
 
 /* Parse argv[1..argc-1] (argv[0] is the subcommand's name) into *out, which
