@@ -41,7 +41,8 @@ set(IRID_GEOM_SOURCES   geom/patches.c geom/patches_bpt.c geom/patches_json.c
                         geom/patches_models.c geom/patch_split.c geom/bvh.c geom/bezier_device.c
                         geom/bezier_ref.c)
 set(IRID_SCENE_SOURCES  scene/scene.c scene/modulation.c scene/env_map.c)
-set(IRID_RENDER_SOURCES render/render.c render/render_scene.c render/specialize.c)
+set(IRID_RENDER_SOURCES render/render.c render/render_scene.c render/specialize.c
+                        render/merge.c)
 
 add_library(irid STATIC
   ${IRID_BASE_SOURCES} ${IRID_CL_SOURCES} ${IRID_COLOUR_SOURCES} ${IRID_IO_SOURCES}
@@ -61,7 +62,7 @@ set_target_properties(irid PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # --- the CLI: main.c and one file per subcommand --------------------------------
 add_executable(irid_cli
   cli/main.c cli/cli_output.c cli/cmd_devices.c cli/cmd_selftest.c cli/cmd_film.c
-  cli/cmd_distance.c cli/cmd_intersect.c cli/cmd_render.c)
+  cli/cmd_distance.c cli/cmd_intersect.c cli/cmd_render.c cli/cmd_merge.c)
 set_target_properties(irid_cli PROPERTIES OUTPUT_NAME irid RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(irid_cli PRIVATE irid::irid)
 

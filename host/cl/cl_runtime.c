@@ -369,3 +369,37 @@ double irid_event_ms(cl_event ev)
         return -1.0;
     return (double)(b - a) * 1e-6;
 }
+
+/* ------------------------------------------------------ several devices */
+
+void irid_cl_close_many(irid_cl *cls, int n)
+{
+    for (int i = 0; i < n; i++)
+        irid_cl_close(&cls[i]);
+}
+
+int irid_cl_open_many(irid_cl *cls, int cap, const int *indices, int n, int *opened, irid_err *err)
+{
+    *opened = 0;
+    int count = n;
+    if (!indices && irid_cl_device_count(&count, err) != 0)
+        return -1;
+    if (count < 1)
+        return irid_fail(err, "no OpenCL device found: install an OpenCL driver "
+                              "(tools/install-deps.sh installs PoCL's CPU device)");
+    if (count > cap)
+        return irid_fail(err, "%d devices asked for, at most %d can be used together", count, cap);
+    for (int i = 0; i < count; i++) {
+        for (int j = 0; indices && j < i; j++)
+            if (indices[j] == indices[i]) {
+                irid_cl_close_many(cls, i);
+                return irid_fail(err, "device %d is named twice", indices[i]);
+            }
+        if (irid_cl_open(&cls[i], indices ? indices[i] : i, err) != 0) {
+            irid_cl_close_many(cls, i);
+            return -1;
+        }
+    }
+    *opened = count;
+    return 0;
+}

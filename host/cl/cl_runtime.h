@@ -79,4 +79,12 @@ void irid_program_release(irid_program *p);
 /* Kernel run time in milliseconds from a profiling event (waits for it). */
 double irid_event_ms(cl_event ev);
 
+
+/* Open several devices, each with its own context and queue (for one host
+ * thread per device): the n devices of indices[], or every device when
+ * indices is NULL (then at most cap).  *opened gets the count.  On failure
+ * none is left open. */
+int irid_cl_open_many(irid_cl *cls, int cap, const int *indices, int n, int *opened, irid_err *err);
+void irid_cl_close_many(irid_cl *cls, int n);
+
 #endif

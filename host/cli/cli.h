@@ -2,9 +2,17 @@
 #ifndef IRID_CLI_H
 #define IRID_CLI_H
 
+#define IRID_CLI_MAX_DEVICES 64
+
 typedef struct irid_cli {
-    int device;  /* --device N; -1: $IRID_DEVICE or 0 */
+    int device;  /* --device N; -1: $IRID_DEVICE or 0.  With a list or 'all', the
+                    first device (the one every command but render uses) */
     int verbose; /* --verbose */
+    /* --device all (all_devices = 1) or --device 0,2 (ndevices > 1): the
+       devices `irid render` splits its tiles across */
+    int all_devices;
+    int ndevices;
+    int devices[IRID_CLI_MAX_DEVICES];
 } irid_cli;
 
 int irid_cmd_devices(const irid_cli *cli, int argc, char **argv);
@@ -13,5 +21,6 @@ int irid_cmd_film(const irid_cli *cli, int argc, char **argv);      /* cmd_film.
 int irid_cmd_distance(const irid_cli *cli, int argc, char **argv);  /* cmd_distance.c */
 int irid_cmd_intersect(const irid_cli *cli, int argc, char **argv); /* cmd_intersect.c */
 int irid_cmd_render(const irid_cli *cli, int argc, char **argv);    /* cmd_render.c */
+int irid_cmd_merge(const irid_cli *cli, int argc, char **argv);     /* cmd_merge.c */
 
 #endif

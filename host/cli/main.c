@@ -27,14 +27,15 @@ static const command commands[] = {
     {"film", irid_cmd_film, "reflectance and transmittance of a multilayer stack (CSV, chart)"},
     {"distance", irid_cmd_distance, "point-to-Bezier-surface distances (CSV)"},
     {"intersect", irid_cmd_intersect, "ray-Bezier-patch intersections (CSV)"},
-    {"render", irid_cmd_render, "render a scene to EXR (and a PNG preview)"},
+    {"render", irid_cmd_render, "render a scene to EXR (and a PNG preview), or a piece of it"},
+    {"merge", irid_cmd_merge, "assemble the pieces of a render into one image"},
 };
 #define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
 
 static void usage(FILE *f)
 {
     fprintf(f, "irid %s -- spectral renderer of iridescent natural surfaces\n\n"
-               "usage: irid [--device N] [--verbose] COMMAND [ARGS]\n\ncommands:\n",
+               "usage: irid [--device N|N,M,...|all] [--verbose] COMMAND [ARGS]\n\ncommands:\n",
             IRID_VERSION);
     for (int i = 0; i < NCOMMANDS; i++)
         fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].help);
@@ -62,24 +63,62 @@ static void pocl_cache_env(void)
         setenv("POCL_CACHE_DIR", dir, 0);
 }
 
+/* --device N, N,M,... (distinct, at most IRID_CLI_MAX_DEVICES) or all */
+static int parse_devices(const char *s, irid_cli *cli)
+{
+    cli->all_devices = 0;
+    cli->ndevices = 0;
+    if (strcmp(s, "all") == 0) {
+        cli->all_devices = 1;
+        cli->device = 0;
+        return 0;
+    }
+    const char *p = s;
+    for (;;) {
+        char *end;
+        if (*p < '0' || *p > '9') {
+            fprintf(stderr, "irid: --device '%s' is not a device number, a list N,M,... or 'all'\n", s);
+            return -1;
+        }
+        long v = strtol(p, &end, 10);
+        if ((*end && *end != ',') || v < 0 || v > 1000000) {
+            fprintf(stderr, "irid: --device '%s' is not a device number, a list N,M,... or 'all'\n", s);
+            return -1;
+        }
+        for (int k = 0; k < cli->ndevices; k++)
+            if (cli->devices[k] == v) {
+                fprintf(stderr, "irid: --device '%s' names device %ld twice\n", s, v);
+                return -1;
+            }
+        if (cli->ndevices == IRID_CLI_MAX_DEVICES) {
+            fprintf(stderr, "irid: --device '%s' names more than %d devices\n", s,
+                    IRID_CLI_MAX_DEVICES);
+            return -1;
+        }
+        cli->devices[cli->ndevices++] = (int)v;
+        if (!*end)
+            break;
+        p = end + 1;
+    }
+    cli->device = cli->devices[0];
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    irid_cli cli = {-1, 0};
+    irid_cli cli;
+    memset(&cli, 0, sizeof cli);
+    cli.device = -1;
     /* Pull global options out of argv wherever they appear. */
     int n = 1;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--device") == 0) {
             if (i + 1 >= argc) {
-                fprintf(stderr, "irid: --device needs a device number\n");
+                fprintf(stderr, "irid: --device needs a device number, a list N,M,... or 'all'\n");
                 return 2;
             }
-            char *end;
-            long v = strtol(argv[++i], &end, 10);
-            if (*end || v < 0) {
-                fprintf(stderr, "irid: --device '%s' is not a device number\n", argv[i]);
+            if (parse_devices(argv[++i], &cli) != 0)
                 return 2;
-            }
-            cli.device = (int)v;
         } else if (strcmp(argv[i], "--verbose") == 0 || strcmp(argv[i], "-v") == 0) {
             cli.verbose = 1;
         } else {

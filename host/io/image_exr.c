@@ -614,3 +614,85 @@ int irid_exr_parse_spectral_channel(const char *name, int *stokes, double *lambd
     *lambda_nm = v;
     return 1;
 }
+
+/* ------------------------------------------------ header string attributes */
+
+void irid_exr_strings_free(irid_exr_strings *s)
+{
+    for (int i = 0; i < s->n; i++) {
+        free(s->names[i]);
+        free(s->values[i]);
+    }
+    free(s->names);
+    free(s->values);
+    memset(s, 0, sizeof *s);
+}
+
+const char *irid_exr_strings_get(const irid_exr_strings *s, const char *name)
+{
+    for (int i = 0; i < s->n; i++)
+        if (strcmp(s->names[i], name) == 0)
+            return s->values[i];
+    return NULL;
+}
+
+int irid_exr_read_strings(const char *path, irid_exr_box *display, irid_exr_box *data,
+                          irid_exr_strings *out, irid_err *err)
+{
+    memset(out, 0, sizeof *out);
+    exr_stream s = {-1, path, {0}};
+    s.fd = open(path, O_RDONLY);
+    if (s.fd < 0)
+        return irid_fail(err, "%s: cannot open: %s", path, strerror(errno));
+    exr_context_initializer_t init = stream_initializer(&s);
+    exr_context_t ctx = NULL;
+    EXR_TRY(&s, exr_start_read(&ctx, path, &init), "not a readable EXR file");
+    exr_attr_box2i_t dw, disp;
+    EXR_TRY(&s, exr_get_data_window(ctx, 0, &dw), "cannot read the data window");
+    EXR_TRY(&s, exr_get_display_window(ctx, 0, &disp), "cannot read the display window");
+    if (data)
+        *data = (irid_exr_box){dw.min.x, dw.min.y, dw.max.x, dw.max.y};
+    if (display)
+        *display = (irid_exr_box){disp.min.x, disp.min.y, disp.max.x, disp.max.y};
+    int32_t count = 0;
+    EXR_TRY(&s, exr_get_attribute_count(ctx, 0, &count), "cannot count the attributes");
+    out->names = calloc((size_t)(count > 0 ? count : 1), sizeof *out->names);
+    out->values = calloc((size_t)(count > 0 ? count : 1), sizeof *out->values);
+    if (!out->names || !out->values) {
+        irid_fail(err, "%s: out of memory", path);
+        goto fail;
+    }
+    for (int32_t i = 0; i < count; i++) {
+        const exr_attribute_t *a = NULL;
+        EXR_TRY(&s, exr_get_attribute_by_index(ctx, 0, EXR_ATTR_LIST_FILE_ORDER, i, &a),
+                "cannot read an attribute");
+        if (a->type != EXR_ATTR_STRING || !a->string)
+            continue;
+        char *name = strdup(a->name);
+        char *value = malloc((size_t)a->string->length + 1);
+        if (!name || !value) {
+            free(name);
+            free(value);
+            irid_fail(err, "%s: out of memory", path);
+            goto fail;
+        }
+        memcpy(value, a->string->str ? a->string->str : "", (size_t)a->string->length);
+        value[a->string->length] = '\0';
+        out->names[out->n] = name;
+        out->values[out->n] = value;
+        out->n++;
+    }
+    {
+        exr_context_t done = ctx;
+        ctx = NULL;
+        EXR_TRY(&s, exr_finish(&done), "cannot close the file");
+    }
+    close(s.fd);
+    return 0;
+fail:
+    if (ctx)
+        exr_finish(&ctx);
+    close(s.fd);
+    irid_exr_strings_free(out);
+    return -1;
+}

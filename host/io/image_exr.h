@@ -107,4 +107,23 @@ int irid_exr_spectral_channel_name(int stokes, double lambda_nm, char *out, size
  * is a spectral channel in nm, 0 otherwise. */
 int irid_exr_parse_spectral_channel(const char *name, int *stokes, double *lambda_nm);
 
+
+/* ------------------------------------------------ header string attributes */
+
+/* The string attributes of a file's header (first part), in file order. */
+typedef struct irid_exr_strings {
+    int n;
+    char **names;
+    char **values;
+} irid_exr_strings;
+
+/* Read the windows (either pointer may be NULL) and every string attribute
+ * of path's first part without decoding pixels.  Errors name the path. */
+int irid_exr_read_strings(const char *path, irid_exr_box *display, irid_exr_box *data,
+                          irid_exr_strings *out, irid_err *err);
+void irid_exr_strings_free(irid_exr_strings *s);
+
+/* The value of attribute `name`, or NULL when there is none. */
+const char *irid_exr_strings_get(const irid_exr_strings *s, const char *name);
+
 #endif

@@ -988,3 +988,331 @@ int irid_render_write(const float *xyz, int width, int height, const char *exr_p
     free(rgba);
     return rc;
 }
+
+/* ------------------------------------------------- pieces, several devices
+ * irid_render_run_region: a window and a sample range of the image, on one
+ * or several devices (one host thread each, tiles from a shared queue).  Per
+ * pixel the kernel adds the samples in order onto the accumulator it reads
+ * back, so a pixel's sums depend only on its samples, never on the launch
+ * split, the tile it fell in or the device that rendered it (of one kind). */
+#include <pthread.h>
+
+irid_render_region irid_render_region_full(const irid_render_job *job)
+{
+    irid_render_region r = {0, job->width, 0, job->height, 0, job->spp};
+    return r;
+}
+
+int irid_render_region_check(const irid_render_job *job, const irid_render_region *r, irid_err *err)
+{
+    if (r->x0 < 0 || r->y0 < 0 || r->x1 > job->width || r->y1 > job->height || r->x0 >= r->x1 ||
+        r->y0 >= r->y1)
+        return irid_fail(err, "crop %d,%d,%d,%d is not a non-empty window of the %dx%d image "
+                              "(X0,X1,Y0,Y1 with 0 <= X0 < X1 <= %d, 0 <= Y0 < Y1 <= %d)",
+                         r->x0, r->x1, r->y0, r->y1, job->width, job->height, job->width,
+                         job->height);
+    if (r->sample0 < 0 || r->sample1 > job->spp || r->sample0 >= r->sample1)
+        return irid_fail(err, "samples %d:%d are not a non-empty range of the %d samples per pixel "
+                              "(A:B with 0 <= A < B <= %d)",
+                         r->sample0, r->sample1, job->spp, job->spp);
+    return 0;
+}
+
+void irid_render_accum_mean(const float *accum, size_t npix, float *xyz)
+{
+    for (size_t i = 0; i < npix; i++) {
+        const float *a = accum + 4 * i;
+        float inv = a[3] > 0 ? 1.0f / a[3] : 0.0f;
+        xyz[3 * i] = a[0] * inv;
+        xyz[3 * i + 1] = a[1] * inv;
+        xyz[3 * i + 2] = a[2] * inv;
+    }
+}
+
+/* What the devices' threads share; mu guards next, done, failed, samples,
+ * the progress call and the stats; build_mu runs one program build at a
+ * time (the compiled-kernel cache and the compiler are not ours to race). */
+typedef struct region_shared {
+    const irid_render_job *job;
+    const irid_render_region *r;
+    float *accum;
+    int tile, tiles_x, ntiles;
+    int next, done, failed;
+    long long samples;
+    double t0;
+    pthread_mutex_t mu, build_mu;
+} region_shared;
+
+typedef struct region_worker {
+    region_shared *sh;
+    irid_cl *cl;
+    int index; /* of the device in the list */
+    int tiles;
+    int status;
+    irid_render_stats st; /* march counts and features of this device */
+    irid_err err;
+} region_worker;
+
+/* The launches of one tile (x0, y0, tw x th, image coordinates) on one
+ * device: samples r->sample0..r->sample1-1 accumulated on the device, read
+ * back into acc (4 floats per pixel) and sta (the march counts). */
+static int region_tile(irid_cl *cl, cl_kernel k, render_ctx *c, const irid_render_job *job,
+                       const irid_render_region *r, int x0, int y0, int tw, int th, cl_mem accum,
+                       cl_mem spec, cl_mem stats, double *ms_per_sample, float *acc, cl_uint *sta,
+                       irid_err *err)
+{
+    static const float zero = 0.0f;
+    static const cl_uint uzero = 0;
+    int tile = job->tile > 0 ? job->tile : 32;
+    IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, accum, &zero, sizeof zero, 0,
+                                         sizeof(float) * 4 * tw * th, 0, NULL, NULL));
+    IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, stats, &uzero, sizeof uzero, 0,
+                                         sizeof(cl_uint) * 4 * tw * th, 0, NULL, NULL));
+    float eps = (float)c->d.eps, inv_ynorm = (float)c->d.inv_ynorm;
+    for (int s0 = r->sample0; s0 < r->sample1;) {
+        int ns = *ms_per_sample > 0 ? (int)(TARGET_LAUNCH_MS / *ms_per_sample) : 1;
+        if (ns < 1)
+            ns = 1;
+        if (ns > r->sample1 - s0)
+            ns = r->sample1 - s0;
+        cl_uint a = 0;
+        cl_uint seed = job->seed;
+        cl_int ww = job->width, hh = job->height, spp = job->spp, depth = job->max_depth;
+        cl_int cx0 = x0, cy0 = y0, ctw = tw, cth = th, cs0 = s0, cns = ns;
+#define RARG(v) IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(v), &(v)))
+        RARG(c->cam);
+        RARG(ww);
+        RARG(hh);
+        RARG(cx0);
+        RARG(cy0);
+        RARG(ctw);
+        RARG(cth);
+        RARG(cs0);
+        RARG(cns);
+        RARG(spp);
+        RARG(seed);
+        RARG(depth);
+        RARG(eps);
+        RARG(inv_ynorm);
+        if (set_scene_args(k, &a, &c->d, c->bufs, job, err) != 0)
+            return -1;
+        RARG(accum);
+        RARG(spec);
+        RARG(stats);
+#undef RARG
+        size_t local = 16, global = ((size_t)(tw * th) + local - 1) / local * local;
+        cl_event ev;
+        IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev));
+        double ms = irid_event_ms(ev);
+        clReleaseEvent(ev);
+        if (ms > 0)
+            *ms_per_sample = ms / ns * ((double)tile * tile / (tw * th));
+        s0 += ns;
+    }
+    IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, accum, CL_TRUE, 0, sizeof(float) * 4 * tw * th,
+                                         acc, 0, NULL, NULL));
+    IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, stats, CL_TRUE, 0,
+                                         sizeof(cl_uint) * 4 * tw * th, sta, 0, NULL, NULL));
+    return 0;
+}
+
+/* One device's thread: build its program and buffers, then take tiles
+ * until the queue is empty or another device failed. */
+static void *region_work(void *arg)
+{
+    region_worker *w = arg;
+    region_shared *sh = w->sh;
+    const irid_render_job *job = sh->job;
+    const irid_render_region *r = sh->r;
+    irid_cl *cl = w->cl;
+    int tile = sh->tile;
+    cl_int rc = CL_SUCCESS;
+    cl_kernel k = NULL;
+    cl_mem accum = NULL, spec = NULL, stats = NULL;
+    float *acc = NULL;
+    cl_uint *sta = NULL;
+    render_ctx c;
+    int have_ctx = 0;
+    w->status = -1;
+    pthread_mutex_lock(&sh->build_mu);
+    int orc = ctx_open(&c, cl, job, w->st.features, sizeof w->st.features, &w->err);
+    pthread_mutex_unlock(&sh->build_mu);
+    if (orc != 0)
+        goto done;
+    have_ctx = 1;
+    k = clCreateKernel(c.prog.program, "render_tile", &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(&w->err, "clCreateKernel", rc);
+        goto done;
+    }
+    accum = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 4 * tile * tile, NULL, &rc);
+    if (rc == CL_SUCCESS)
+        spec = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 2 * tile * tile, NULL, &rc);
+    if (rc == CL_SUCCESS)
+        stats = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(cl_uint) * 4 * tile * tile, NULL,
+                               &rc);
+    acc = malloc(sizeof(float) * 4 * tile * tile);
+    sta = malloc(sizeof(cl_uint) * 4 * tile * tile);
+    if (rc != CL_SUCCESS || !acc || !sta) {
+        irid_cl_fail(&w->err, "clCreateBuffer", rc);
+        goto done;
+    }
+    double ms_per_sample = -1;
+    for (;;) {
+        /* the first tile of each device is its own (tile = the device's
+         * number), so that every device renders when there are enough tiles;
+         * after it, the next tile of the queue */
+        pthread_mutex_lock(&sh->mu);
+        int t = -1;
+        if (!sh->failed) {
+            if (w->tiles == 0 && w->index < sh->ntiles)
+                t = w->index;
+            else if (sh->next < sh->ntiles)
+                t = sh->next++;
+        }
+        pthread_mutex_unlock(&sh->mu);
+        if (t < 0)
+            break;
+        int x0 = r->x0 + (t % sh->tiles_x) * tile, y0 = r->y0 + (t / sh->tiles_x) * tile;
+        int tw = r->x1 - x0 < tile ? r->x1 - x0 : tile;
+        int th = r->y1 - y0 < tile ? r->y1 - y0 : tile;
+        if (region_tile(cl, k, &c, job, r, x0, y0, tw, th, accum, spec, stats, &ms_per_sample, acc,
+                        sta, &w->err) != 0) {
+            irid_fail_context(&w->err, "device %d (%s), tile at %d,%d", cl->device_index,
+                              cl->device_name, x0, y0);
+            goto done;
+        }
+        int rw = r->x1 - r->x0;
+        for (int y = 0; y < th; y++)
+            memcpy(sh->accum + 4 * ((size_t)(y0 - r->y0 + y) * rw + (x0 - r->x0)), acc + 4 * (size_t)y * tw,
+                   sizeof(float) * 4 * tw);
+        for (int i = 0; i < tw * th; i++) {
+            w->st.march_queries += sta[4 * i];
+            w->st.march_clipped += sta[4 * i + 1];
+            w->st.march_steps += sta[4 * i + 2];
+            w->st.march_exhausted += sta[4 * i + 3];
+        }
+        w->tiles++;
+        pthread_mutex_lock(&sh->mu);
+        sh->done++;
+        sh->samples += (long long)(r->sample1 - r->sample0) * tw * th;
+        if (job->progress)
+            job->progress(job->progress_user, sh->done, sh->ntiles, now_s() - sh->t0, sh->samples);
+        pthread_mutex_unlock(&sh->mu);
+    }
+    w->status = 0;
+done:
+    if (w->status != 0) {
+        pthread_mutex_lock(&sh->mu);
+        sh->failed = 1;
+        pthread_mutex_unlock(&sh->mu);
+    }
+    if (accum)
+        clReleaseMemObject(accum);
+    if (spec)
+        clReleaseMemObject(spec);
+    if (stats)
+        clReleaseMemObject(stats);
+    if (k)
+        clReleaseKernel(k);
+    free(acc);
+    free(sta);
+    if (have_ctx)
+        ctx_close(&c);
+    return NULL;
+}
+
+#define REGION_MAX_DEVICES 64
+
+int irid_render_run_region(irid_cl *cls, int ncl, const irid_render_job *job,
+                           const irid_render_region *r, float *accum, irid_render_stats *st,
+                           int *tiles_per_device, irid_err *err)
+{
+    memset(st, 0, sizeof *st);
+    if (ncl < 1 || ncl > REGION_MAX_DEVICES)
+        return irid_fail(err, "render: %d devices given (1..%d)", ncl, REGION_MAX_DEVICES);
+    if (job->spectral)
+        return irid_fail(err, "render: the spectral image is not produced by a piece of a render "
+                              "(render the whole image on one device)");
+    if (irid_render_region_check(job, r, err) != 0)
+        return -1;
+    region_shared sh;
+    memset(&sh, 0, sizeof sh);
+    sh.job = job;
+    sh.r = r;
+    sh.accum = accum;
+    sh.tile = job->tile > 0 ? job->tile : 32;
+    sh.tiles_x = (r->x1 - r->x0 + sh.tile - 1) / sh.tile;
+    sh.ntiles = sh.tiles_x * ((r->y1 - r->y0 + sh.tile - 1) / sh.tile);
+    sh.next = ncl; /* tiles 0..ncl-1 are the devices' first (region_work) */
+    sh.t0 = now_s();
+    pthread_mutex_init(&sh.mu, NULL);
+    pthread_mutex_init(&sh.build_mu, NULL);
+    region_worker *w = calloc((size_t)ncl, sizeof *w);
+    pthread_t *th = calloc((size_t)ncl, sizeof *th);
+    int *started = calloc((size_t)ncl, sizeof *started);
+    int status = -1;
+    if (!w || !th || !started) {
+        irid_fail(err, "out of memory");
+        goto out;
+    }
+    for (int i = 0; i < ncl; i++) {
+        w[i].sh = &sh;
+        w[i].cl = &cls[i];
+        w[i].index = i;
+        w[i].status = -1;
+    }
+    if (ncl == 1) {
+        region_work(&w[0]);
+    } else {
+        for (int i = 0; i < ncl; i++) {
+            if (pthread_create(&th[i], NULL, region_work, &w[i]) != 0) {
+                irid_fail(&w[i].err, "cannot start the thread of device %d", cls[i].device_index);
+                pthread_mutex_lock(&sh.mu);
+                sh.failed = 1;
+                pthread_mutex_unlock(&sh.mu);
+                continue;
+            }
+            started[i] = 1;
+        }
+        for (int i = 0; i < ncl; i++)
+            if (started[i])
+                pthread_join(th[i], NULL);
+    }
+    for (int i = 0; i < ncl; i++)
+        if (w[i].status != 0) {
+            if (err)
+                *err = w[i].err;
+            goto out;
+        }
+    snprintf(st->features, sizeof st->features, "%s", w[0].st.features);
+    for (int i = 0; i < ncl; i++) {
+        st->march_queries += w[i].st.march_queries;
+        st->march_clipped += w[i].st.march_clipped;
+        st->march_steps += w[i].st.march_steps;
+        st->march_exhausted += w[i].st.march_exhausted;
+        if (tiles_per_device)
+            tiles_per_device[i] = w[i].tiles;
+    }
+    /* every value must be finite: a NaN or Inf is a bug, not something to hide */
+    size_t rw = (size_t)(r->x1 - r->x0), npix = rw * (size_t)(r->y1 - r->y0);
+    for (size_t i = 0; i < npix * 4; i++)
+        if (!isfinite(accum[i])) {
+            irid_fail(err, "pixel %d,%d has a non-finite value: a renderer bug",
+                      r->x0 + (int)(i / 4 % rw), r->y0 + (int)(i / 4 / rw));
+            goto out;
+        }
+    st->seconds = now_s() - sh.t0;
+    st->samples_per_s = st->seconds > 0 ? sh.samples / st->seconds : 0;
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    st->peak_rss_kb = ru.ru_maxrss;
+    status = 0;
+out:
+    free(w);
+    free(th);
+    free(started);
+    pthread_mutex_destroy(&sh.mu);
+    pthread_mutex_destroy(&sh.build_mu);
+    return status;
+}

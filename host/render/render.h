@@ -142,4 +142,43 @@ int irid_render_write(const float *xyz, int width, int height, const char *exr_p
 int irid_render_write_spectral(const float *spectral, int bins, int width, int height,
                                const char *path, irid_err *err);
 
+
+/* ------------------------------------------------- pieces, several devices */
+
+/* A piece of a render: pixels x0..x1-1 by y0..y1-1 (half-open) of the job's
+ * width x height image and samples sample0..sample1-1 of job->spp: exactly
+ * the samples a one-shot render of job->spp draws for those pixels (the
+ * kernel's random numbers hash pixel, sample and seed; the stratification
+ * uses job->spp). */
+typedef struct irid_render_region {
+    int x0, x1, y0, y1;
+    int sample0, sample1;
+} irid_render_region;
+
+/* The whole image, every sample. */
+irid_render_region irid_render_region_full(const irid_render_job *job);
+
+/* 0 when r is a non-empty window inside the image and a non-empty sample
+ * range inside 0..job->spp; else -1 with a message. */
+int irid_render_region_check(const irid_render_job *job, const irid_render_region *r, irid_err *err);
+
+/* Render region r on ncl >= 1 devices (cls[0..ncl-1], opened by the caller).
+ * The region is cut into tiles of job->tile pixels from its corner; with
+ * several devices one host thread per device (each with its own program,
+ * buffers and launches on its own context and queue) takes the next tile
+ * from a shared queue until none is left.  accum receives 4 floats per pixel
+ * of the region, row-major: the sums of X, Y, Z over the samples and the
+ * sample count, as the kernel accumulated them (per pixel in sample order,
+ * whatever the launch split, the tile or the device), so the result does
+ * not depend on the split over devices.  job->spectral must be NULL.
+ * tiles_per_device (may be NULL) gets each device's tile count; st sums the
+ * devices' work (features: the first device's).  Nothing is printed. */
+int irid_render_run_region(irid_cl *cls, int ncl, const irid_render_job *job,
+                           const irid_render_region *r, float *accum, irid_render_stats *st,
+                           int *tiles_per_device, irid_err *err);
+
+/* The mean XYZ of npix accumulated pixels (sums / count, 0 where the count
+ * is 0), computed exactly as irid_render_run computes its output. */
+void irid_render_accum_mean(const float *accum, size_t npix, float *xyz);
+
 #endif

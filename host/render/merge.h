@@ -1,0 +1,75 @@
+/* irid: merge.h -- pieces of a render and their merge.  A piece is an EXR
+ * whose data window is its crop inside the full display window, holding per
+ * pixel the FLOAT sums of X, Y, Z over its sample range and the sample count
+ * (channels sum.X, sum.Y, sum.Z, sum.N; plus R, G, B, the mean in linear
+ * sRGB, for viewers), and in its header what it is a piece of: the scene's
+ * content hash, the options that change pixels, the irid version and the
+ * device (string attributes irid.*, docs/renderer.md).  irid_merge checks a
+ * set of pieces against each other and assembles the image. */
+#ifndef IRID_MERGE_H
+#define IRID_MERGE_H
+
+#include <stddef.h>
+
+#include "render/render.h"
+#include "scene/scene.h"
+
+#define IRID_PIECE_FORMAT "irid-piece-1"
+
+typedef struct irid_piece_info {
+    char scene_hash[17]; /* 16 hex digits: irid_scene_content_hash */
+    int width, height;   /* the full image */
+    int spp, wavelengths, max_depth, tile;
+    unsigned seed;
+    irid_render_region region; /* the crop and the sample range */
+    char version[64];
+    char device[256];
+    char scene_file[512]; /* for messages only */
+} irid_piece_info;
+
+/* 16 hex digits of a 64-bit hash of the scene file's bytes and of every file
+ * it references (patch files, stack files, the environment map), each with
+ * its resolved name. */
+int irid_scene_content_hash(const irid_scene *sc, char out[17], irid_err *err);
+
+/* Fill the parts of info that come from the job (size, spp, wavelengths,
+ * depth, tile, seed); the caller sets the rest. */
+void irid_piece_info_from_job(irid_piece_info *info, const irid_render_job *job);
+
+/* Write a piece: accum holds 4 floats per pixel of info->region's crop
+ * (irid_render_run_region's output).  Atomic; errors name the path. */
+int irid_piece_write(const char *path, const irid_piece_info *info, const float *accum,
+                     irid_err *err);
+
+/* Read a piece back: *accum (malloc'd) gets 4 floats per pixel of the crop.
+ * Files that are not pieces, or whose header and windows disagree, are
+ * refused, naming the path. */
+int irid_piece_read(const char *path, irid_piece_info *info, float **accum, irid_err *err);
+
+typedef struct irid_merge_result {
+    irid_piece_info info; /* of the whole: the full crop and samples 0..spp-1 */
+    float *accum;         /* width * height * 4 (sums and count; 0 in gaps) */
+    unsigned char *covered; /* width * height: 1 where a piece gave the pixel */
+    long long gap_pixels;
+    int ndevices;         /* distinct device names among the pieces */
+} irid_merge_result;
+
+/* Merge the pieces at paths[0..n-1].  Every piece must come from the same
+ * scene (content hash) with the same options (size, spp, wavelengths,
+ * depth, tile, seed, version); pieces of one crop must have disjoint sample
+ * ranges that cover 0..spp-1 exactly; pieces of different crops must not
+ * overlap; together they must cover the image unless allow_gaps.  Sample
+ * ranges are added in sample order in float.  Errors name the file. */
+int irid_merge(const char *const *paths, int n, int allow_gaps, irid_merge_result *out,
+               irid_err *err);
+void irid_merge_result_free(irid_merge_result *m);
+
+/* The fixed split of --tile I/N: bands of whole rows.  The unit is the
+ * render tile (job->tile rows) when the image has at least N rows of tiles,
+ * else one pixel row; with U units, piece I gets units I*U/N up to
+ * (I+1)*U/N (integer division), clipped to the image.  Fails when N exceeds
+ * the image's height or I is not in 0..N-1. */
+int irid_render_tile_split(const irid_render_job *job, int index, int count, irid_render_region *r,
+                           irid_err *err);
+
+#endif
