@@ -16,21 +16,14 @@
 
 /* ------------------------------------------------------------ scene hash */
 
-static uint64_t hash_str(uint64_t h, const char *s)
-{
-    uint64_t n = strlen(s);
-    h = irid_hash64(h, &n, sizeof n);
-    return irid_hash64(h, s, (size_t)n);
-}
-
-/* the file's name and bytes */
+/* the file's bytes (not its name: a copy of the scene elsewhere, as on
+ * another machine of a cluster, is the same scene) */
 static int hash_file(uint64_t *h, const char *path, irid_err *err)
 {
     char *data = NULL;
     size_t len = 0;
     if (irid_read_file(path, &data, &len, err) != 0)
         return irid_fail_context(err, "scene hash");
-    *h = hash_str(*h, path);
     uint64_t n = len;
     *h = irid_hash64(*h, &n, sizeof n);
     *h = irid_hash64(*h, data, len);

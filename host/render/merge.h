@@ -27,9 +27,9 @@ typedef struct irid_piece_info {
     char scene_file[512]; /* for messages only */
 } irid_piece_info;
 
-/* 16 hex digits of a 64-bit hash of the scene file's bytes and of every file
- * it references (patch files, stack files, the environment map), each with
- * its resolved name. */
+/* 16 hex digits of a 64-bit hash of the scene file's bytes and of the bytes
+ * of every file it references (patch files, stack files, the environment
+ * map), in the scene's order; names and folders do not enter it. */
 int irid_scene_content_hash(const irid_scene *sc, char out[17], irid_err *err);
 
 /* Fill the parts of info that come from the job (size, spp, wavelengths,
