@@ -151,5 +151,42 @@ check "--device 0,99 is refused with the valid range" '[ $rc -ne 0 ] && echo "$o
 out=$("$irid" --device all render "$scene" -o "$t/x.exr" $opts --spectral-exr "$t/sp.exr" 2>&1); rc=$?
 check "--spectral-exr with several devices is refused" '[ $rc -ne 0 ] && echo "$out" | grep -q "spectral"'
 
+
+# tools/slurm/render-array.sh against a stand-in sbatch that runs each job
+# at once (the array's tasks one by one) and records its options
+mkdir "$t/bin"
+cat > "$t/bin/sbatch" <<'SB'
+#!/bin/sh
+array="" wrap="" dep=""
+for a in "$@"; do
+    case $a in
+        --array=*) array=${a#--array=} ;;
+        --wrap=*) wrap=${a#--wrap=} ;;
+        --dependency=*) dep=${a#--dependency=} ;;
+    esac
+done
+echo "$*" >> "$SBATCH_LOG"
+id=$(( $(wc -l < "$SBATCH_LOG") + 100 ))
+if [ -n "$array" ]; then
+    i=${array%-*}
+    while [ "$i" -le "${array#*-}" ]; do
+        SLURM_ARRAY_TASK_ID=$i sh -c "$wrap" > /dev/null || exit 1
+        i=$((i + 1))
+    done
+else
+    sh -c "$wrap" > /dev/null || exit 1
+fi
+echo "$id;cluster"
+SB
+chmod +x "$t/bin/sbatch"
+out=$(PATH="$t/bin:$PATH" SBATCH_LOG="$t/sbatch.log" IRID="$irid" \
+      sh "$src/tools/slurm/render-array.sh" "$scene" "$t/slurm.exr" 3 $opts --tile-size 4 2>&1); rc=$?
+echo "$out"
+check "render-array.sh submits and prints both job ids" \
+    '[ $rc -eq 0 ] && echo "$out" | grep -q "^render array: 101 " && echo "$out" | grep -q "^merge: 102 "'
+check "render-array.sh: the merge depends on the array (afterok)" \
+    'grep -q -- "--dependency=afterok:101" "$t/sbatch.log" && grep -q -- "--array=0-2" "$t/sbatch.log"'
+check "render-array.sh: the array's pieces merge to the one-shot bytes" 'cmp "$t/slurm.exr" "$t/full.exr"'
+
 echo "cli_scale: $pass passed, $fail failed"
 [ $fail -eq 0 ]
