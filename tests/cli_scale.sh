@@ -34,6 +34,13 @@ check "merged crops are the one-shot render's bytes" 'cmp "$t/m.exr" "$t/full.ex
 check "three unaligned crops merge (any order), with a PNG" '[ $rc -eq 0 ] && [ -s "$t/m3.png" ]'
 check "three unaligned crops are the one-shot render's bytes" 'cmp "$t/m3.exr" "$t/full.exr"'
 
+"$irid" render "$scene" -o "$t/whole.exr" $opts --piece >/dev/null &&
+"$irid" merge "$t/mw.exr" "$t/whole.exr" >/dev/null; rc=$?
+check "--piece: a piece of the whole image merges alone to the one-shot bytes" \
+    '[ $rc -eq 0 ] && cmp "$t/mw.exr" "$t/full.exr"'
+out=$("$irid" merge "$t/x.exr" "$t/a.exr" "$t/b.exr" "$t/a.exr" 2>&1); rc=$?
+check "a piece given twice is refused, naming it" '[ $rc -ne 0 ] && echo "$out" | grep -q "a.exr: given twice"'
+
 # --tile I/N: bands of 4-row tiles, and of pixel rows when N exceeds the tile rows
 ok=1
 for i in 0 1 2; do

@@ -3,7 +3,9 @@
 # build irid, list the devices, pick the first GPU, run the kernel-level
 # tests (tests/test_*.c) and irid-bench film, distance and render on it, and
 # print one summary line per step and a verdict.  Exits non-zero when there
-# is no GPU device or a step failed.  Installs nothing.
+# is no GPU device or a step failed.  GPU_CHECK_DEVICE=N checks device N
+# instead of the first GPU (a device whose type is not reported as GPU, or a
+# dry run on a CPU).  Installs nothing.
 set -u
 src=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$src/build-gpu}
@@ -32,13 +34,13 @@ export IRID_CACHE_DIR="$build/kernel-cache"
 
 devs=$("$irid" devices 2>&1)
 echo "$devs"
-gpu=$(echo "$devs" | awk '$1 ~ /^[0-9]+$/ { for (i = 2; i <= NF; i++) if ($i == "GPU") { print $1; exit } }')
+gpu=${GPU_CHECK_DEVICE:-$(echo "$devs" | awk '$1 ~ /^[0-9]+$/ { for (i = 2; i <= NF; i++) if ($i == "GPU") { print $1; exit } }')}
 if [ -z "$gpu" ]; then
     step devices "FAILED: no GPU OpenCL device"
     echo "gpu-check:$summary"
     exit 1
 fi
-step devices "ok, GPU = device $gpu ($(echo "$devs" | awk -v d="$gpu" '$1 == d { $1 = ""; print; exit }' | sed 's/^ *//'))"
+step devices "ok, device $gpu ($(echo "$devs" | awk -v d="$gpu" '$1 == d { $1 = ""; print; exit }' | sed 's/^ *//'))"
 export IRID_DEVICE=$gpu
 
 if out=$(cd "$build" && ctest -j1 -R '^test_' --output-on-failure 2>&1); then

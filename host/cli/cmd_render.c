@@ -268,6 +268,8 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
         snprintf(info.version, sizeof info.version, "%s", IRID_VERSION);
         device_names(use, nuse, info.device, sizeof info.device);
         snprintf(info.scene_file, sizeof info.scene_file, "%s", scene_path);
+        if (po.tile)
+            snprintf(info.split, sizeof info.split, "%d/%d", po.tile_i, po.tile_n);
         if (irid_scene_content_hash(&sc, info.scene_hash, &err) != 0 ||
             irid_piece_write(exr, &info, accum, &err) != 0 ||
             (png && irid_render_write(xyz, rw, rh, NULL, png, exposure, &err) != 0))

@@ -108,9 +108,9 @@ int irid_piece_write(const char *path, const irid_piece_info *info, const float 
         {"irid.size", size},                {"irid.spp", spp},
         {"irid.wavelengths", wl},           {"irid.max_depth", depth},
         {"irid.seed", seed},                {"irid.samples", samples},
-        {"irid.crop", crop},                {"irid.tile", tile},
+        {"irid.crop", crop},                {"irid.tile_size", tile},
         {"irid.version", info->version},    {"irid.device", info->device},
-        {"irid.scene_file", info->scene_file},
+        {"irid.scene_file", info->scene_file}, {"irid.split", info->split[0] ? info->split : "-"},
     };
     irid_exr_header hdr;
     memset(&hdr, 0, sizeof hdr);
@@ -181,7 +181,7 @@ int irid_piece_read(const char *path, irid_piece_info *info, float **accum, irid
     if (need_int(path, &s, "irid.spp", 1, 1048576, &spp, err) != 0 ||
         need_int(path, &s, "irid.wavelengths", 1, 1024, &wl, err) != 0 ||
         need_int(path, &s, "irid.max_depth", 1, 1024, &depth, err) != 0 ||
-        need_int(path, &s, "irid.tile", 0, 1 << 20, &tile, err) != 0 ||
+        need_int(path, &s, "irid.tile_size", 0, 1 << 20, &tile, err) != 0 ||
         need_int(path, &s, "irid.seed", 0, 4294967295L, &seed, err) != 0)
         goto out;
     info->spp = (int)spp;
@@ -210,6 +210,8 @@ int irid_piece_read(const char *path, irid_piece_info *info, float **accum, irid
         snprintf(info->version, sizeof info->version, "%s", v);
     if ((v = irid_exr_strings_get(&s, "irid.device")))
         snprintf(info->device, sizeof info->device, "%s", v);
+    if ((v = irid_exr_strings_get(&s, "irid.split")) && strcmp(v, "-") != 0)
+        snprintf(info->split, sizeof info->split, "%s", v);
     if ((v = irid_exr_strings_get(&s, "irid.scene_file")))
         snprintf(info->scene_file, sizeof info->scene_file, "%s", v);
     if (disp.min_x != 0 || disp.min_y != 0 || disp.max_x != info->width - 1 ||

@@ -19,12 +19,13 @@
 typedef struct irid_piece_info {
     char scene_hash[17]; /* 16 hex digits: irid_scene_content_hash */
     int width, height;   /* the full image */
-    int spp, wavelengths, max_depth, tile;
+    int spp, wavelengths, max_depth, tile; /* tile: the render tile edge (pixels do not depend on it) */
     unsigned seed;
     irid_render_region region; /* the crop and the sample range */
     char version[64];
     char device[256];
     char scene_file[512]; /* for messages only */
+    char split[32];       /* "I/N" of --tile, or "" */
 } irid_piece_info;
 
 /* 16 hex digits of a 64-bit hash of the scene file's bytes and of the bytes
