@@ -36,6 +36,40 @@ static int real_option(const char *opt, const char *s, double lo, double hi, dou
     return 1;
 }
 
+/* 1 when argv[*i] is a piece option (its value consumed), 0 when not one,
+ * -1 when one with a bad value */
+static int parse_piece_opt(int argc, char **argv, int *i, irid_piece_opts *po)
+{
+    const char *a = argv[*i];
+    const char *v = *i + 1 < argc ? argv[*i + 1] : NULL;
+    char tail;
+    if (strcmp(a, "--piece") == 0) {
+        po->piece = 1;
+        return 1;
+    }
+    if (strcmp(a, "--crop") == 0) {
+        if (!v || sscanf(v, "%d,%d,%d,%d%c", &po->x0, &po->x1, &po->y0, &po->y1, &tail) != 4)
+            return -1;
+        po->crop = 1;
+    } else if (strcmp(a, "--samples") == 0) {
+        if (!v || sscanf(v, "%d:%d%c", &po->s0, &po->s1, &tail) != 2)
+            return -1;
+        po->samples = 1;
+    } else if (strcmp(a, "--tile-size") == 0) {
+        if (!v || sscanf(v, "%d%c", &po->tile_size, &tail) != 1 || po->tile_size < 1 ||
+            po->tile_size > 4096)
+            return -1;
+    } else if (strcmp(a, "--tile") == 0) {
+        if (!v || sscanf(v, "%d/%d%c", &po->tile_i, &po->tile_n, &tail) != 2)
+            return -1;
+        po->tile = 1;
+    } else {
+        return 0;
+    }
+    (*i)++;
+    return 1;
+}
+
 int irid_cli_parse_render_options(int argc, char **argv, irid_render_options *out, char *err,
                                   size_t cap)
 {
@@ -46,6 +80,14 @@ int irid_cli_parse_render_options(int argc, char **argv, irid_render_options *ou
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int more = i + 1 < argc;
+        int pr = parse_piece_opt(argc, argv, &i, &out->po);
+        if (pr < 0) {
+            snprintf(err, cap, "bad or incomplete option '%s' (--crop X0,X1,Y0,Y1, --samples A:B, "
+                               "--tile I/N, --tile-size 1..4096)", a);
+            return -1;
+        }
+        if (pr > 0)
+            continue;
         if ((strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) && more)
             out->exr = argv[++i];
         else if (strcmp(a, "--png") == 0 && more)

@@ -5,6 +5,15 @@
 
 #include <stddef.h>
 
+/* The piece options (--crop, --samples, --tile, --piece, --tile-size). */
+typedef struct irid_piece_opts {
+    int crop, samples, tile, piece; /* given */
+    int x0, x1, y0, y1;             /* --crop X0,X1,Y0,Y1 (pixel bounds, half-open) */
+    int s0, s1;                     /* --samples A:B */
+    int tile_i, tile_n;             /* --tile I/N */
+    int tile_size;                  /* --tile-size N: the render tile edge (0: the scene's) */
+} irid_piece_opts;
+
 typedef struct irid_render_options {
     const char *scene_path;   /* SCENE.json (required) */
     const char *exr;          /* -o / --output OUT.exr (required) */
@@ -15,6 +24,7 @@ typedef struct irid_render_options {
     long seed;                /* -1: the scene's */
     double exposure;          /* --exposure EV in [-64, 64]; default 0 */
     int force_memory;         /* --force-memory: skip the check of the outputs' memory */
+    irid_piece_opts po;       /* a piece of a render (irid merge assembles them) */
 } irid_render_options;
 
 /* Parse argv[1..argc-1] (argv[0] is the subcommand's name) into *out, which
