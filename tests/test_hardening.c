@@ -112,7 +112,7 @@ static void t_exr_headers(void)
     char p[1200];
     irid_exr_image img;
     irid_err err;
-    regress(p, sizeof p, "envmap_exr", "tile-height-0.exr");
+    regress(p, sizeof p, "env_exr", "tile-height-0.exr");
     CHECK(irid_exr_read(p, &img, &err) != 0, "tile height 0 read");
     CHECK(strstr(err.msg, "tile-height-0.exr") && strstr(err.msg, "x 0"),
           "tile-height-0: %s", err.msg);
@@ -121,7 +121,7 @@ static void t_exr_headers(void)
 
     struct rusage a, b;
     getrusage(RUSAGE_SELF, &a);
-    regress(p, sizeof p, "envmap_exr", "huge-data-window.exr");
+    regress(p, sizeof p, "env_exr", "huge-data-window.exr");
     CHECK(irid_exr_read(p, &img, &err) != 0, "huge data window read");
     getrusage(RUSAGE_SELF, &b);
     CHECK(strstr(err.msg, "200000 x 200000") && strstr(err.msg, "16384 x 16384"),
@@ -171,14 +171,14 @@ static void t_repeats(void)
     char p[1200];
     irid_stack s;
     irid_err err;
-    regress(p, sizeof p, "stack_json", "nested-empty-repeats.json");
+    regress(p, sizeof p, "stack", "nested-empty-repeats.json");
     alarm(30);
     int rc = irid_stack_load_located(p, &s, &err);
     alarm(0);
     CHECK(rc == 0 && irid_stack_layers(&s) == 0, "nested empty repeats: %s", rc ? err.msg : "");
     if (rc == 0)
         irid_stack_free(&s);
-    regress(p, sizeof p, "stack_json", "nested-repeats-over-cap.json");
+    regress(p, sizeof p, "stack", "nested-repeats-over-cap.json");
     alarm(30);
     rc = irid_stack_load_located(p, &s, &err);
     alarm(0);
@@ -246,7 +246,7 @@ static void t_ranges(void)
     }
     irid_stack s;
     irid_err err;
-    regress(p, sizeof p, "stack_json", "thickness-1e300.json");
+    regress(p, sizeof p, "stack", "thickness-1e300.json");
     int rc = irid_stack_load_located(p, &s, &err);
     CHECK(rc != 0 && strstr(err.msg, "thickness-1e300.json:1:") && strstr(err.msg, "thickness_nm") &&
               strstr(err.msg, "[0, 1e+06] nm"),
@@ -341,7 +341,7 @@ static void t_special_files(void)
 static void t_bpt_long_line(void)
 {
     char p[1200];
-    regress(p, sizeof p, "patches_bpt", "line-over-511.bpt");
+    regress(p, sizeof p, "bpt", "line-over-511.bpt");
     irid_patch_model m;
     irid_err err;
     int rc = irid_patches_load(p, &m, &err);
