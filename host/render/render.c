@@ -609,200 +609,18 @@ done:
 int irid_render_run(irid_cl *cl, const irid_render_job *job, float *xyz, irid_render_stats *st,
                     irid_err *err)
 {
-    memset(st, 0, sizeof *st);
-    double t0 = now_s();
-    int status = -1;
-    cl_int rc = CL_SUCCESS;
-    cl_mem accum = NULL, spec = NULL, stats = NULL;
-    cl_kernel k = NULL;
-    float *acc = NULL, *sacc = NULL;
-    cl_uint *sta = NULL;
-    render_ctx c;
-    if (ctx_open(&c, cl, job, st->features, sizeof st->features, err) != 0)
-        return -1;
-    render_data *dp = &c.d;
-    cl_mem *bufs = c.bufs;
-#define d (*dp)
-    k = clCreateKernel(c.prog.program, "render_tile", &rc);
-    if (rc != CL_SUCCESS) {
-        irid_cl_fail(err, "clCreateKernel", rc);
-        goto done;
+    /* the whole image on one device: the region path (irid_render_run_region) */
+    irid_render_region full = irid_render_region_full(job);
+    float *accum = malloc(sizeof(float) * 4 * (size_t)job->width * (size_t)job->height);
+    if (!accum) {
+        memset(st, 0, sizeof *st);
+        return irid_fail(err, "out of memory for a %dx%d image", job->width, job->height);
     }
-    int tile = job->tile > 0 ? job->tile : 32;
-    accum = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 4 * tile * tile, NULL, &rc);
-    acc = malloc(sizeof(float) * 4 * tile * tile);
-    if (rc != CL_SUCCESS || !acc) {
-        irid_cl_fail(err, "clCreateBuffer", rc);
-        goto done;
-    }
-    int nbins = job->spectral && job->spectral_bins > 1 ? job->spectral_bins : 0;
-    size_t sbytes = sizeof(float) * 2 * (size_t)(nbins ? nbins : 1) * tile * tile;
-    spec = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sbytes, NULL, &rc);
-    sacc = nbins ? malloc(sbytes) : NULL;
-    if (rc != CL_SUCCESS || (nbins && !sacc)) {
-        irid_cl_fail(err, "clCreateBuffer", rc);
-        goto done;
-    }
-    stats = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(cl_uint) * 4 * tile * tile, NULL, &rc);
-    sta = malloc(sizeof(cl_uint) * 4 * tile * tile);
-    if (rc != CL_SUCCESS || !sta) {
-        irid_cl_fail(err, "clCreateBuffer", rc);
-        goto done;
-    }
-    int tiles_x = (job->width + tile - 1) / tile, tiles_y = (job->height + tile - 1) / tile;
-    int ntiles = tiles_x * tiles_y, done_tiles = 0;
-    double ms_per_sample = -1;
-    long long samples = 0;
-    float eps = (float)d.eps, inv_ynorm = (float)d.inv_ynorm;
-
-    for (int ty = 0; ty < tiles_y; ty++)
-        for (int tx = 0; tx < tiles_x; tx++) {
-            int x0 = tx * tile, y0 = ty * tile;
-            int tw = job->width - x0 < tile ? job->width - x0 : tile;
-            int th = job->height - y0 < tile ? job->height - y0 : tile;
-            static const float zero = 0.0f;
-            rc = clEnqueueFillBuffer(cl->queue, accum, &zero, sizeof zero, 0,
-                                     sizeof(float) * 4 * tw * th, 0, NULL, NULL);
-            if (rc == CL_SUCCESS && nbins)
-                rc = clEnqueueFillBuffer(cl->queue, spec, &zero, sizeof zero, 0,
-                                         sizeof(float) * 2 * nbins * tw * th, 0, NULL, NULL);
-            static const cl_uint uzero = 0;
-            if (rc == CL_SUCCESS)
-                rc = clEnqueueFillBuffer(cl->queue, stats, &uzero, sizeof uzero, 0,
-                                         sizeof(cl_uint) * 4 * tw * th, 0, NULL, NULL);
-            if (rc != CL_SUCCESS) {
-                irid_cl_fail(err, "clEnqueueFillBuffer", rc);
-                goto done;
-            }
-            for (int s0 = 0; s0 < job->spp;) {
-                int ns = ms_per_sample > 0 ? (int)(TARGET_LAUNCH_MS / ms_per_sample) : 1;
-                if (ns < 1)
-                    ns = 1;
-                if (ns > job->spp - s0)
-                    ns = job->spp - s0;
-                cl_uint a = 0;
-                unsigned seed = job->seed;
-                int depth = job->max_depth;
-#define ARG(v)                                                                                     \
-    do {                                                                                           \
-        cl_int arg_rc = clSetKernelArg(k, a++, sizeof(v), &(v));                                   \
-        if (arg_rc != CL_SUCCESS) {                                                                \
-            irid_cl_fail(err, "clSetKernelArg", arg_rc);                                           \
-            goto done;                                                                             \
-        }                                                                                          \
-    } while (0)
-                cl_int ww = job->width, hh = job->height;
-                ARG(c.cam);
-                ARG(ww);
-                ARG(hh);
-                ARG(x0);
-                ARG(y0);
-                ARG(tw);
-                ARG(th);
-                int spp = job->spp;
-                ARG(s0);
-                ARG(ns);
-                ARG(spp);
-                ARG(seed);
-                ARG(depth);
-                ARG(eps);
-                ARG(inv_ynorm);
-                if (set_scene_args(k, &a, &d, bufs, job, err) != 0)
-                    goto done;
-                ARG(accum);
-                ARG(spec);
-                ARG(stats);
-#undef ARG
-                size_t local = 16, global = ((size_t)(tw * th) + local - 1) / local * local;
-                cl_event ev;
-                if (job->cancel && *job->cancel) { /* checked at every launch */
-                    irid_fail(err, "render cancelled");
-                    goto done;
-                }
-                rc = clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev);
-                if (rc != CL_SUCCESS) {
-                    irid_cl_fail(err, "clEnqueueNDRangeKernel", rc);
-                    goto done;
-                }
-                double ms = irid_event_ms(ev);
-                clReleaseEvent(ev);
-                if (ms > 0)
-                    ms_per_sample = ms / ns * ((double)tile * tile / (tw * th));
-                s0 += ns;
-                samples += (long long)ns * tw * th;
-            }
-            rc = clEnqueueReadBuffer(cl->queue, accum, CL_TRUE, 0, sizeof(float) * 4 * tw * th, acc,
-                                     0, NULL, NULL);
-            if (rc != CL_SUCCESS) {
-                irid_cl_fail(err, "clEnqueueReadBuffer", rc);
-                goto done;
-            }
-            rc = clEnqueueReadBuffer(cl->queue, stats, CL_TRUE, 0, sizeof(cl_uint) * 4 * tw * th, sta,
-                                     0, NULL, NULL);
-            if (rc != CL_SUCCESS) {
-                irid_cl_fail(err, "clEnqueueReadBuffer", rc);
-                goto done;
-            }
-            for (int i = 0; i < tw * th; i++) {
-                st->march_queries += sta[4 * i];
-                st->march_clipped += sta[4 * i + 1];
-                st->march_steps += sta[4 * i + 2];
-                st->march_exhausted += sta[4 * i + 3];
-            }
-            if (nbins) {
-                rc = clEnqueueReadBuffer(cl->queue, spec, CL_TRUE, 0,
-                                         sizeof(float) * 2 * nbins * tw * th, sacc, 0, NULL, NULL);
-                if (rc != CL_SUCCESS) {
-                    irid_cl_fail(err, "clEnqueueReadBuffer", rc);
-                    goto done;
-                }
-                for (int y = 0; y < th; y++)
-                    for (int x = 0; x < tw; x++) {
-                        const float *a = sacc + 2 * (size_t)nbins * (y * tw + x);
-                        float *o = job->spectral +
-                                   (size_t)nbins * ((size_t)(y0 + y) * job->width + x0 + x);
-                        for (int b = 0; b < nbins; b++)
-                            o[b] = a[2 * b + 1] > 0 ? a[2 * b] / a[2 * b + 1] : 0.0f;
-                    }
-            }
-            for (int y = 0; y < th; y++)
-                for (int x = 0; x < tw; x++) {
-                    const float *a = acc + 4 * (y * tw + x);
-                    float inv = a[3] > 0 ? 1.0f / a[3] : 0.0f;
-                    float *o = xyz + 3 * ((size_t)(y0 + y) * job->width + x0 + x);
-                    o[0] = a[0] * inv;
-                    o[1] = a[1] * inv;
-                    o[2] = a[2] * inv;
-                }
-            done_tiles++;
-            if (job->progress)
-                job->progress(job->progress_user, done_tiles, ntiles, now_s() - t0, samples);
-        }
-    /* every value must be finite: a NaN or Inf is a bug, not something to hide */
-    for (size_t i = 0; i < (size_t)job->width * job->height * 3; i++)
-        if (!isfinite(xyz[i])) {
-            irid_fail(err, "pixel %zu has a non-finite value: a renderer bug", i / 3);
-            goto done;
-        }
-    st->seconds = now_s() - t0;
-    st->samples_per_s = samples / st->seconds;
-    st->peak_rss_kb = irid_render_peak_rss_kb();
-    status = 0;
-done:
-#undef d
-    if (accum)
-        clReleaseMemObject(accum);
-    if (spec)
-        clReleaseMemObject(spec);
-    if (stats)
-        clReleaseMemObject(stats);
-    if (k)
-        clReleaseKernel(k);
-    free(acc);
-    free(sta);
-    free(sacc);
-    ctx_close(&c);
-    return status;
+    int rc = irid_render_run_region(cl, 1, job, &full, accum, st, NULL, err);
+    if (rc == 0)
+        irid_render_accum_mean(accum, (size_t)job->width * job->height, xyz);
+    free(accum);
+    return rc;
 }
 
 /* The arguments of one of render.cl's test kernels, from argument *a on,
@@ -1064,17 +882,23 @@ typedef struct region_worker {
 static int region_tile(irid_cl *cl, cl_kernel k, render_ctx *c, const irid_render_job *job,
                        const irid_render_region *r, int x0, int y0, int tw, int th, cl_mem accum,
                        cl_mem spec, cl_mem stats, double *ms_per_sample, float *acc, cl_uint *sta,
-                       irid_err *err)
+                       float *sacc, irid_err *err)
 {
     static const float zero = 0.0f;
     static const cl_uint uzero = 0;
     int tile = job->tile > 0 ? job->tile : 32;
+    int nbins = job->spectral && job->spectral_bins > 1 ? job->spectral_bins : 0;
     IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, accum, &zero, sizeof zero, 0,
                                          sizeof(float) * 4 * tw * th, 0, NULL, NULL));
+    if (nbins)
+        IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, spec, &zero, sizeof zero, 0,
+                                             sizeof(float) * 2 * nbins * tw * th, 0, NULL, NULL));
     IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, stats, &uzero, sizeof uzero, 0,
                                          sizeof(cl_uint) * 4 * tw * th, 0, NULL, NULL));
     float eps = (float)c->d.eps, inv_ynorm = (float)c->d.inv_ynorm;
     for (int s0 = r->sample0; s0 < r->sample1;) {
+        if (job->cancel && *job->cancel) /* checked at every launch */
+            return irid_fail(err, "render cancelled");
         int ns = *ms_per_sample > 0 ? (int)(TARGET_LAUNCH_MS / *ms_per_sample) : 1;
         if (ns < 1)
             ns = 1;
@@ -1118,6 +942,17 @@ static int region_tile(irid_cl *cl, cl_kernel k, render_ctx *c, const irid_rende
                                          acc, 0, NULL, NULL));
     IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, stats, CL_TRUE, 0,
                                          sizeof(cl_uint) * 4 * tw * th, sta, 0, NULL, NULL));
+    if (nbins) { /* the spectral image: per bin, the radiance sum over its sample count */
+        IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, spec, CL_TRUE, 0,
+                                             sizeof(float) * 2 * nbins * tw * th, sacc, 0, NULL, NULL));
+        for (int y = 0; y < th; y++)
+            for (int x = 0; x < tw; x++) {
+                const float *a = sacc + 2 * (size_t)nbins * (y * tw + x);
+                float *o = job->spectral + (size_t)nbins * ((size_t)(y0 + y) * job->width + x0 + x);
+                for (int b = 0; b < nbins; b++)
+                    o[b] = a[2 * b + 1] > 0 ? a[2 * b] / a[2 * b + 1] : 0.0f;
+            }
+    }
     return 0;
 }
 
@@ -1134,10 +969,11 @@ static void *region_work(void *arg)
     cl_int rc = CL_SUCCESS;
     cl_kernel k = NULL;
     cl_mem accum = NULL, spec = NULL, stats = NULL;
-    float *acc = NULL;
+    float *acc = NULL, *sacc = NULL;
     cl_uint *sta = NULL;
     render_ctx c;
     int have_ctx = 0;
+    int nbins = job->spectral && job->spectral_bins > 1 ? job->spectral_bins : 0;
     w->status = -1;
     pthread_mutex_lock(&sh->build_mu);
     int orc = ctx_open(&c, cl, job, w->st.features, sizeof w->st.features, &w->err);
@@ -1152,13 +988,15 @@ static void *region_work(void *arg)
     }
     accum = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 4 * tile * tile, NULL, &rc);
     if (rc == CL_SUCCESS)
-        spec = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 2 * tile * tile, NULL, &rc);
+        spec = clCreateBuffer(cl->context, CL_MEM_READ_WRITE,
+                              sizeof(float) * 2 * (size_t)(nbins ? nbins : 1) * tile * tile, NULL, &rc);
     if (rc == CL_SUCCESS)
         stats = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(cl_uint) * 4 * tile * tile, NULL,
                                &rc);
     acc = malloc(sizeof(float) * 4 * tile * tile);
     sta = malloc(sizeof(cl_uint) * 4 * tile * tile);
-    if (rc != CL_SUCCESS || !acc || !sta) {
+    sacc = nbins ? malloc(sizeof(float) * 2 * (size_t)nbins * tile * tile) : NULL;
+    if (rc != CL_SUCCESS || !acc || !sta || (nbins && !sacc)) {
         irid_cl_fail(&w->err, "clCreateBuffer", rc);
         goto done;
     }
@@ -1182,7 +1020,7 @@ static void *region_work(void *arg)
         int tw = r->x1 - x0 < tile ? r->x1 - x0 : tile;
         int th = r->y1 - y0 < tile ? r->y1 - y0 : tile;
         if (region_tile(cl, k, &c, job, r, x0, y0, tw, th, accum, spec, stats, &ms_per_sample, acc,
-                        sta, &w->err) != 0) {
+                        sta, sacc, &w->err) != 0) {
             irid_fail_context(&w->err, "device %d (%s), tile at %d,%d", cl->device_index,
                               cl->device_name, x0, y0);
             goto done;
@@ -1222,6 +1060,7 @@ done:
         clReleaseKernel(k);
     free(acc);
     free(sta);
+    free(sacc);
     if (have_ctx)
         ctx_close(&c);
     return NULL;
@@ -1236,11 +1075,12 @@ int irid_render_run_region(irid_cl *cls, int ncl, const irid_render_job *job,
     memset(st, 0, sizeof *st);
     if (ncl < 1 || ncl > REGION_MAX_DEVICES)
         return irid_fail(err, "render: %d devices given (1..%d)", ncl, REGION_MAX_DEVICES);
-    if (job->spectral)
-        return irid_fail(err, "render: the spectral image is not produced by a piece of a render "
-                              "(render the whole image on one device)");
     if (irid_render_region_check(job, r, err) != 0)
         return -1;
+    if (job->spectral && (ncl != 1 || r->x0 != 0 || r->y0 != 0 || r->x1 != job->width ||
+                          r->y1 != job->height || r->sample0 != 0 || r->sample1 != job->spp))
+        return irid_fail(err, "render: the spectral image is not produced by a piece of a render "
+                              "(render the whole image on one device)");
     region_shared sh;
     memset(&sh, 0, sizeof sh);
     sh.job = job;
