@@ -12,10 +12,16 @@ function(irid_test name)
     ENVIRONMENT "IRID_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;IRID_SOURCE_DIR=${CMAKE_SOURCE_DIR};IRID_CLANG=${IRID_CLANG}")
 endfunction()
 
-# Every tests/test_*.c is one ctest of the same name.
-file(GLOB IRID_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
-foreach(src ${IRID_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
+# Each tests/NAME.c below is one ctest of the same name (tests/build_layout.sh
+# checks that every tests/test_*.c and tests/cli_*.sh is listed here).
+set(IRID_TESTS
+  test_bezier_distance test_bezier_intersect test_bezier_loaders test_bezier_nets
+  test_bezier_seeded test_colour test_complex test_film_chart test_film_golden test_film_physics
+  test_hardening test_images test_march_robust test_modulation test_noise test_patch_split
+  test_render_buffers test_render_camera test_render_envmap test_render_march test_render_plate
+  test_render_scenes test_render_spectral test_runtime test_scale test_scene test_scene_beetle
+  test_scene_plates test_shape_warning)
+foreach(name ${IRID_TESTS})
   irid_test(${name})
 endforeach()
 
@@ -25,10 +31,10 @@ endforeach()
 if(NOT TARGET irid_bench)
   message(FATAL_ERROR "the tests need irid-bench: configure with -DIRID_BUILD_BENCH=ON or -DIRID_BUILD_TESTS=OFF")
 endif()
-file(GLOB IRID_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
-foreach(script ${IRID_CLI_TESTS})
-  get_filename_component(name ${script} NAME_WE)
-  add_test(NAME ${name} COMMAND sh ${script} $<TARGET_FILE:irid_cli> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:irid_bench>)
+set(IRID_CLI_TESTS
+  cli_devices cli_distance cli_film cli_hardening cli_scale cli_scene_generators)
+foreach(name ${IRID_CLI_TESTS})
+  add_test(NAME ${name} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh $<TARGET_FILE:irid_cli> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:irid_bench>)
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "IRID_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache")
 endforeach()

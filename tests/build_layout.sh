@@ -78,7 +78,13 @@ check "irid bench is no longer a CLI command" '[ $rc -eq 2 ] && echo "$out" | gr
 
 # --- explicit source lists and one-way layer dependencies -------------------------
 cm="$src/host/CMakeLists.txt"
-check "host/CMakeLists.txt uses no file(GLOB)" '! grep -qi "file *( *GLOB" "$cm" "$src/CMakeLists.txt" "$src/bench/src/CMakeLists.txt"'
+check "no CMakeLists.txt of the build uses file(GLOB)" '! grep -qi "file *( *GLOB" "$cm" "$src/CMakeLists.txt" "$src/bench/src/CMakeLists.txt" "$src/tests/CMakeLists.txt" "$src/tests/ref/CMakeLists.txt"'
+unlisted=
+for f in "$src"/tests/test_*.c "$src"/tests/cli_*.sh; do
+    n=$(basename "$f"); n=${n%.*}
+    grep -qw "$n" "$src/tests/CMakeLists.txt" || unlisted="$unlisted $n"
+done
+check "every tests/test_*.c and tests/cli_*.sh is a ctest (unlisted:$unlisted)" '[ -z "$unlisted" ]'
 missing=
 for f in $(cd "$src/host" && find . -name '*.c' | sed 's|^\./||'); do
     grep -q "$f" "$cm" || missing="$missing $f"
