@@ -18,8 +18,8 @@ if [ "$quick" = 1 ]; then
 seashell:--width 24 --height 18 --ref-spp 8 --spps 2 --force-march
 plates-uniform:--width 24 --height 14 --ref-spp 8 --spps 2 --force-march"
 else
-    scenes="beetle:--width 64 --height 48 --ref-spp 128 --spps 4,16,64
-seashell:--width 64 --height 48 --ref-spp 64 --spps 4,16 --force-march
+    scenes="beetle:--width 48 --height 36 --ref-spp 64 --spps 4,16,64
+seashell:--width 48 --height 36 --ref-spp 64 --spps 4,16 --force-march
 plates-uniform:--width 64 --height 36 --ref-spp 64 --spps 4,16 --force-march"
 fi
 csv=$out/march.csv.tmp

@@ -15,8 +15,8 @@
  *   variant=split+seeded + distance queries seeded by the previous step;
  *   variant=default      + the chain-rule normal (no extra query): the
  *                        scene's own settings, as `irid render` uses them;
- * each at the samples per pixel given by --spps (default 4,16,64; clip and
- * split at the first only, they are slow), timed on
+ * at the samples per pixel given by --spps (default 4,16,64): every setting at
+ * the first, exact and default at the others (the levers' rows are slow), timed on
  * the second of two runs (program builds not counted).  The error is the
  * mean CIEDE2000 against a reference of --ref-spp samples (the default
  * settings, another seed), over the object's own pixels: those where the
@@ -170,8 +170,8 @@ int irid_bench_march(const irid_bench_opts *cli, int argc, char **argv)
     }
     for (int s = 0; s < nspp; s++)
         for (int k = 0; k < nv; k++) {
-            if (s > 0 && (vs[k].dist == IRID_MARCH_DIST_CLIP))
-                continue; /* the slow pre-lever settings at the first spp only */
+            if (s > 0 && vs[k].exact == 0 && strcmp(vs[k].name, "default") != 0)
+                continue; /* the levers one by one at the first spp only (the slow ones) */
             if (run(&cl, path, w, h, spps[s], 0, 0, &vs[k], img, &r, &err) != 0 ||
                 run(&cl, path, w, h, spps[s], 0, 0, &vs[k], img, &r, &err) != 0)
                 goto fail;
