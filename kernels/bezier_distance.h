@@ -1,8 +1,8 @@
 /* irid: bezier_distance.h -- the distance from a point Q to a set of Bezier
  * patches (Hirayama et al. 2000, section 3.2.3, eqs. 10-19, with the
- * corrections of eqs. 13 and 18 stated below where they are used;
- * docs/physics.md, which records irid's other readings of the paper, has
- * no section on 3.2.3), per query and per patch, as plain functions over
+ * corrections of eqs. 13 and 18 read in docs/physics.md, "Point-to-surface
+ * distance", and stated below where they are used), per query and per
+ * patch, as plain functions over
  * the global buffers so that a renderer can call them.
  *
  * Per patch (method 0, Bezier clipping):

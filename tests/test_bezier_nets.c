@@ -6,14 +6,14 @@
  *   - the squared-distance net (kernels/bezier_distance.h) evaluated as a
  *     degree 2N x 2M Bernstein surface equals |S - C|^2 + 2 (C - Q).(S - C);
  *   - its differences are the corrected eq. 18 of the paper (the
- *     correction is stated in kernels/bezier_distance.h's top comment),
+ *     correction is read in docs/physics.md, "Point-to-surface distance"),
  *     summed here term by term:
  *       A_ij = N sum_{k+n=i, l+m=j} (P_{k+1,l} - P_kl).(P_nm - Q)
  *              C(N-1,k) C(N,n) C(M,l) C(M,m) / (C(2N-1,i) C(2M,j)),
  *     and the edge rows are the corrected eq. 13;
  *   - the clip intervals (kernels/bezier_clip.h) against the lower hull
  *     sampled densely;
- *   - the BVH (host/bvh.c) passes its structural check, honours the depth
+ *   - the BVH (host/geom/bvh.c) passes its structural check, honours the depth
  *     cap and the margin, and the kernels' traversal (kernels/bvh.h) hands
  *     out every patch whose box is within the bound, once, and finds the
  *     first entry of a ray into a leaf box.

@@ -14,6 +14,11 @@
  *    the angle Snell's law gives, the host double reference), within 1e-3,
  *    and that colour differs from the front's; a one-sided material shows
  *    black from the back (black base);
+ *  - the plate ray marched (a thin hypertexture around it) has the exact
+ *    plate's colour from the back (clear base) and from the front, within
+ *    1e-3 at the same samples;
+ *  - stacks of 140 and 1000 films and of 14 materials render the colour of
+ *    their host-double reflectance within 1e-3;
  *  - the same seed gives bitwise-identical output; another seed does not;
  *  - every pixel is finite. */
 #include <math.h>
@@ -174,6 +179,44 @@ static void back_side(irid_cl *cl)
                want_front[2], ef);
         CHECK(e <= 1e-3, "back of the plate, clear base: the reversed stack's R + T colour within 1e-3 (%.2e)", e);
         CHECK(ef > 1e-2, "the test can tell the two sides apart (%.2e)", ef);
+    }
+    /* the same plate ray marched (a hypertexture H = D of softness 0.02 around
+     * it, the surface at 0.014 on either side; the film's side from the
+     * patch's S_u x S_v): from the back through the clear base and from the
+     * front it has the exact plate's colour (the plate is flat, so the offset
+     * surface is seen at the same angle), within 1e-3 */
+    {
+        double exact_back[3], exact_front[3], marched[3];
+        job.spp = 256; /* the same samples for both: the noise is common to them */
+        int ok = render_rgb(cl, &job, exact_back, "exact, from the back, clear base");
+        job.from[2] = -job.from[2];
+        ok = ok && render_rgb(cl, &job, exact_front, "exact, from the front, clear base");
+        job.from[2] = -job.from[2];
+        ob.march = 1;
+        ob.softness = 0.02;
+        ob.threshold = 0.5;
+        ob.step = 0.002;
+        ob.tol = 2e-5;
+        job.march_max_steps = 1024;
+        job.normal_method = 2;
+        job.march_hint = 1;
+        for (int side = 0; side < 2 && ok; side++) {
+            if (side)
+                job.from[2] = -job.from[2];
+            if (render_rgb(cl, &job, marched, side ? "marched, from the front" : "marched, from the back")) {
+                const double *want_m = side ? exact_front : exact_back;
+                double e = rgb_diff(marched, want_m);
+                printf("marched plate from the %s, clear base: rgb %.5f %.5f %.5f, exact %.5f %.5f %.5f (diff "
+                       "%.2e)\n",
+                       side ? "front" : "back", marched[0], marched[1], marched[2], want_m[0], want_m[1],
+                       want_m[2], e);
+                CHECK(e <= 1e-3, "the marched plate from the %s has the exact plate's colour within 1e-3 (%.2e)",
+                      side ? "front" : "back", e);
+            }
+            if (side)
+                job.from[2] = -job.from[2];
+        }
+        ob.march = 0;
     }
     /* an opaque base shows no film from behind: black, or the diffuse base's
      * own albedo (0.5 of the uniform sky) */
