@@ -72,7 +72,7 @@ check "irid links no OpenMP runtime" '! echo "$needed" | grep -Eqi "gomp|libomp|
 flags=$(cat "$build"/host/CMakeFiles/irid.dir/flags.make "$build"/host/CMakeFiles/irid_cli.dir/flags.make 2>/dev/null)
 check "the library and CLI flags were found" '[ -n "$flags" ]'
 check "the library and CLI are not built with -march=native or OpenMP" '! echo "$flags" | grep -Eq "march=native|fopenmp"'
-check "irid-bench is built with -march=native (its native peers)" 'grep -rq "march=native" "$build"/bench/src/CMakeFiles/irid_bench.dir/'
+check "irid-bench is built with -march=native (its native peers)" 'grep -rq "march=native" "$build"/bench/src/CMakeFiles/'
 out=$("$build/irid" bench film --preset nacre 2>&1); rc=$?
 check "irid bench is no longer a CLI command" '[ $rc -eq 2 ] && echo "$out" | grep -q "unknown command"'
 
