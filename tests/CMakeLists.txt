@@ -42,6 +42,16 @@ endforeach()
 
 add_test(NAME kernels_portable_spir64
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_portable.sh ${IRID_CLANG} ${CMAKE_SOURCE_DIR}/kernels)
+# ... and for NVIDIA GPUs (the OpenCL triple of clang's NVPTX back end), where
+# this clang has that target
+execute_process(COMMAND ${IRID_CLANG} -print-targets OUTPUT_VARIABLE IRID_CLANG_TARGETS ERROR_QUIET)
+if(IRID_CLANG_TARGETS MATCHES "nvptx64")
+  add_test(NAME kernels_portable_nvptx64
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kernels_portable.sh ${IRID_CLANG} ${CMAKE_SOURCE_DIR}/kernels
+                   nvptx64-nvidia-nvcl)
+else()
+  message(STATUS "clang has no nvptx64 target: kernels_portable_nvptx64 is not run")
+endif()
 
 # The layer split and the installed copy: cmake --install into a temporary
 # prefix, render from another directory, build a find_package(irid) consumer.
