@@ -957,6 +957,46 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     L[g] += thr[g] * f * Le;
                 }
             }
+            /* A clear (dielectric) base is a parallel-sided slab under the film
+             * whose far face meets the ambient: light the film transmits into it
+             * reflects at that face (R_b, Fresnel at the slab's angle) and goes
+             * back to the film, which reflects R_o and transmits T_o of it (the
+             * film seen from the slab's side), and so on.  Summed exactly:
+             *   R_eff = R + T R_b T_o / (1 - R_b R_o),  T_eff = T (1 - R_b) / (1 - R_b R_o)
+             * when the film faces the ray, and, when the ray meets the slab's far
+             * face first (from behind, the film seen from the slab's side, R, T):
+             *   R_eff = R_b + (1 - R_b)^2 R / (1 - R_b R),  T_eff = (1 - R_b) T / (1 - R_b R).
+             * A lossless stack then conserves energy: R_eff + T_eff = 1
+             * (docs/renderer.md).  Without a film it is the bare slab. */
+            if (base == IRID_RBASE_DIELECTRIC && alpha == 0.0f) {
+                float nb = ob[IRID_OBJ_BASE_N], n0 = S.stack_n0[(int)ob[IRID_OBJ_STACK]];
+                float s2 = (n0 / nb) * (n0 / nb) * fmax(1.0f - cos_i * cos_i, 0.0f);
+                float cb = sqrt(fmax(1.0f - s2, 0.0f));
+                float rs = (nb * cb - n0 * cos_i) / (nb * cb + n0 * cos_i);
+                float rp = (n0 * cb - nb * cos_i) / (n0 * cb + nb * cos_i);
+                float Rb = s2 < 1.0f ? 0.5f * (rs * rs + rp * rp) : 1.0f;
+                if (film && front) {
+                    rvec Ro[IRID_RENDER_GROUPS], To[IRID_RENDER_GROUPS];
+                    if (ob[IRID_OBJ_STACK_BACK] >= 0.0f && ob[IRID_OBJ_ONESIDED] == 0.0f)
+                        film_side(&S, ob, 0, cos_i, x, h.u, h.v, lam, Ro, To);
+                    else
+                        for (int g = 0; g < IRID_RENDER_GROUPS; g++)
+                            Ro[g] = RV(0), To[g] = RV(0);
+                    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                        rvec den = RV(1) - RV(Rb) * Ro[g];
+                        rvec Tf = T[g];
+                        R[g] = R[g] + Tf * RV(Rb) * To[g] / den;
+                        T[g] = Tf * RV(1.0f - Rb) / den;
+                    }
+                } else {
+                    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                        rvec den = RV(1) - RV(Rb) * R[g];
+                        rvec Rf = R[g];
+                        R[g] = RV(Rb) + RV((1.0f - Rb) * (1.0f - Rb)) * Rf / den;
+                        T[g] = RV(1.0f - Rb) * T[g] / den;
+                    }
+                }
+            }
             /* continue the path: reflect off the film, or go through it */
             float rm = 0.0f, tm = 0.0f;
             for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
@@ -1004,11 +1044,9 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                               RV(1.0f / (1.0f - pr));
                 d = nd;
                 o = xo;
-            } else { /* a thin dielectric base: straight through, out of the back */
-                float nb = ob[IRID_OBJ_BASE_N], f0 = (nb - 1.0f) / (nb + 1.0f);
-                float tb = (1.0f - f0 * f0) * (1.0f - f0 * f0);
+            } else { /* through the clear base's slab (T is T_eff above), out of the back */
                 for (int g = 0; g < IRID_RENDER_GROUPS; g++)
-                    thr[g] *= T[g] * RV(tb / (1.0f - pr));
+                    thr[g] *= T[g] * RV(1.0f / (1.0f - pr));
                 o = irid_v3_sub(x, irid_v3_scale(n, eps));
             }
         }

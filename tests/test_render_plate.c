@@ -17,6 +17,8 @@
  *  - the plate ray marched (a thin hypertexture around it) has the exact
  *    plate's colour from the back (clear base) and from the front, within
  *    1e-3 at the same samples;
+ *  - white furnace: a lossless mirror on a clear base under a uniform sky
+ *    renders the sky's Y within 0.5% from both sides at 0.5-80 degrees;
  *  - stacks of 140 and 1000 films and of 14 materials render the colour of
  *    their host-double reflectance within 1e-3;
  *  - the same seed gives bitwise-identical output; another seed does not;
@@ -306,6 +308,59 @@ static void deep_stacks(irid_cl *cl)
     }
 }
 
+/* White furnace: a lossless film on a clear (dielectric) base under a
+ * uniform D65 sky must vanish: every pixel's Y equals the sky's (1), within
+ * 0.5%, from above and from below, at several angles.  The base's slab
+ * interreflections are summed exactly by the renderer (R_eff + T_eff = 1);
+ * the previous model (T (1 - R0)^2 at normal incidence) rendered a 5-pair
+ * mirror on glass at Y 0.979. */
+static void white_furnace(irid_cl *cl)
+{
+    /* air | 5 x (2.3 at 60 nm | 1.46 at 94 nm) | glass 1.52 */
+    double n[12], k[12] = {0}, d[12] = {0};
+    n[0] = 1.0;
+    for (int j = 1; j <= 10; j++) {
+        n[j] = j % 2 ? 2.3 : 1.46;
+        d[j] = j % 2 ? 60.0 : 94.0;
+    }
+    n[11] = 1.52;
+    irid_err err;
+    irid_stack st;
+    if (!CHECK(irid_stack_from_arrays(12, n, k, d, &st, &err) == 0, "mirror stack: %s", err.msg))
+        return;
+    static const double angles[] = {0.5, 30.0, 60.0, 80.0};
+    double worst = 0;
+    for (int a = 0; a < 4; a++)
+        for (int side = 0; side < 2; side++) {
+            const double theta = angles[a] * (3.14159265358979323846 / 180.0);
+            irid_render_job job;
+            irid_render_object ob;
+            job_init(&job, &ob, &st, theta);
+            job.nlights = 0; /* the sky alone */
+            job.max_depth = 16;
+            job.spp = 1024;
+            ob.base = IRID_RBASE_DIELECTRIC;
+            ob.base_n = 1.52;
+            if (side)
+                job.from[2] = -job.from[2];
+            float xyz[3 * 64];
+            irid_render_stats rs;
+            if (CHECK(irid_render_run(cl, &job, xyz, &rs, &err) == 0, "furnace render: %s", err.msg)) {
+                double Y = 0;
+                for (int i = 0; i < 64; i++)
+                    Y += xyz[3 * i + 1] / 64.0;
+                worst = fmax(worst, fabs(Y - 1.0));
+                printf("white furnace, mirror on a clear base, %4.1f deg from the %s: Y %.5f\n", angles[a],
+                       side ? "back" : "front", Y);
+                CHECK(fabs(Y - 1.0) <= 0.005, "white furnace at %g deg from the %s: Y %.5f within 0.5%% of the sky",
+                      angles[a], side ? "back" : "front", Y);
+            }
+            irid_patches_free(&ob.patches);
+        }
+    printf("white furnace: worst |Y - 1| %.2e\n", worst);
+    irid_stack_free(&st);
+}
+
 int main(void)
 {
     irid_cl cl;
@@ -374,6 +429,7 @@ int main(void)
     irid_stack_free(&st);
     back_side(&cl);
     deep_stacks(&cl);
+    white_furnace(&cl);
     irid_cl_close(&cl);
     return th_finish("test_render_plate");
 }
