@@ -107,6 +107,7 @@ typedef struct rscene {
     __global const float2 *mat_nk;
     __global const float *mat_n550;
     __global const float *stack_n0;
+    __global const float2 *stack_under; /* per front stack and nm: mean underside R, substrate n^2 */
     __global const float *lights;
     int nlights;
     __global const float *env;
@@ -260,6 +261,21 @@ IRID_FN void film_rt(const rscene *s, int stack, float cos_i, float beta, irid_v
         R[g] = IRID_SEL(evanescent, RV(1), RV(0.5f) * (rt.Rs + rt.Rp));
         T[g] = IRID_SEL(evanescent, RV(0), RV(0.5f) * (rt.Ts + rt.Tp));
     }
+}
+
+/* The diffuse base under a film (docs/renderer.md): light the film lets
+ * into the substrate is scattered by the Lambertian base of albedo rho and
+ * reflected back down by the film's underside (mean reflectance Rbar over
+ * the hemisphere, total reflection included) again and again; what leaves
+ * through the film at an angle is T_in rho T_out / (pi n_s^2 (1 - rho Rbar))
+ * per unit irradiance (the n_s^2 from the radiance in the substrate), which
+ * integrates to T_in rho (1 - Rbar) / (1 - rho Rbar): all of T_in for a
+ * white base under a lossless film.  This returns 1 / (n_s^2 (1 - rho Rbar)). */
+IRID_FN rvec diffuse_gain(const rscene *s, int stack, rvec rho, rvec lam)
+{
+    __global const float *tab = (__global const float *)(s->stack_under + stack * IRID_SPEC_COUNT);
+    rvec rbar = table_at(tab, 2, 0, lam), ns2 = table_at(tab, 2, 1, lam);
+    return RV(1) / (ns2 * fmax(RV(1) - rho * rbar, RV(1e-6f)));
 }
 
 /* The film as a ray meets it from one side.  From the front: the stack as
@@ -748,6 +764,7 @@ IRID_FN void rscene_init(rscene *S RSCENE_PARAMS)
     S->mat_nk = mat_nk;
     S->mat_n550 = mat_n550;
     S->stack_n0 = stack_n0;
+    S->stack_under = stack_under;
     S->lights = lights;
     S->nlights = nlights;
     S->env = env;
@@ -950,9 +967,9 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                         f += Rl[g] * RV(spec_w);
                     if (need_t) {
                         rvec Tin = film ? Tl[g] : RV(1);
-                        f += Tin * T[g] *
-                             spectrum_at(&S, ob[IRID_OBJ_ALBEDO_K], ob[IRID_OBJ_ALBEDO_V], lam[g]) *
-                             RV(1.0f / PI_F);
+                        rvec rho = spectrum_at(&S, ob[IRID_OBJ_ALBEDO_K], ob[IRID_OBJ_ALBEDO_V], lam[g]);
+                        f += Tin * T[g] * rho * RV(1.0f / PI_F) *
+                             (film ? diffuse_gain(&S, (int)ob[IRID_OBJ_STACK], rho, lam[g]) : RV(1));
                     }
                     L[g] += thr[g] * f * Le;
                 }
@@ -1038,10 +1055,11 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                 rvec Ro[IRID_RENDER_GROUPS], To[IRID_RENDER_GROUPS];
                 if (film)
                     film_side(&S, ob, front, fmax(irid_v3_dot(n, nd), 1e-6f), x, h.u, h.v, lam, Ro, To);
-                for (int g = 0; g < IRID_RENDER_GROUPS; g++)
-                    thr[g] *= T[g] * (film ? To[g] : RV(1)) *
-                              spectrum_at(&S, ob[IRID_OBJ_ALBEDO_K], ob[IRID_OBJ_ALBEDO_V], lam[g]) *
-                              RV(1.0f / (1.0f - pr));
+                for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                    rvec rho = spectrum_at(&S, ob[IRID_OBJ_ALBEDO_K], ob[IRID_OBJ_ALBEDO_V], lam[g]);
+                    thr[g] *= T[g] * (film ? To[g] * diffuse_gain(&S, (int)ob[IRID_OBJ_STACK], rho, lam[g]) : RV(1)) *
+                              rho * RV(1.0f / (1.0f - pr));
+                }
                 d = nd;
                 o = xo;
             } else { /* through the clear base's slab (T is T_eff above), out of the back */

@@ -45,6 +45,9 @@
     BUF(float2, mat_nk)                                                                            \
     BUF(float, mat_n550)                                                                           \
     BUF(float, stack_n0)                                                                           \
+    /* per front stack and nm: the film's underside reflectance averaged over the hemisphere in     \
+     * the substrate (total reflection included) and the substrate's n^2 (the diffuse base) */     \
+    BUF(float2, stack_under)                                                                       \
     BUF(float, lights)                                                                             \
     VAL(int, nlights)                                                                              \
     BUF(float, env)                                                                                \

@@ -17,8 +17,9 @@
  *  - the plate ray marched (a thin hypertexture around it) has the exact
  *    plate's colour from the back (clear base) and from the front, within
  *    1e-3 at the same samples;
- *  - white furnace: a lossless mirror on a clear base under a uniform sky
- *    renders the sky's Y within 0.5% from both sides at 0.5-80 degrees;
+ *  - white furnace: a lossless mirror on glass over a clear base (from both
+ *    sides) and over a white Lambertian base, under a uniform sky, renders
+ *    the sky's Y within 0.5% at 0.5-80 degrees;
  *  - stacks of 140 and 1000 films and of 14 materials render the colour of
  *    their host-double reflectance within 1e-3;
  *  - the same seed gives bitwise-identical output; another seed does not;
@@ -330,8 +331,11 @@ static void white_furnace(irid_cl *cl)
         return;
     static const double angles[] = {0.5, 30.0, 60.0, 80.0};
     double worst = 0;
+    for (int base = 0; base < 2; base++)
     for (int a = 0; a < 4; a++)
         for (int side = 0; side < 2; side++) {
+            if (base == 1 && side == 1)
+                continue; /* a diffuse base's back is the bare Lambertian, checked above */
             const double theta = angles[a] * (3.14159265358979323846 / 180.0);
             irid_render_job job;
             irid_render_object ob;
@@ -339,8 +343,14 @@ static void white_furnace(irid_cl *cl)
             job.nlights = 0; /* the sky alone */
             job.max_depth = 16;
             job.spp = 1024;
-            ob.base = IRID_RBASE_DIELECTRIC;
-            ob.base_n = 1.52;
+            if (base == 0) {
+                ob.base = IRID_RBASE_DIELECTRIC;
+                ob.base_n = 1.52;
+            } else { /* a white Lambertian base */
+                ob.base = IRID_RBASE_DIFFUSE;
+                ob.albedo.kind = IRID_RSPEC_CONSTANT;
+                ob.albedo.value = 1.0;
+            }
             if (side)
                 job.from[2] = -job.from[2];
             float xyz[3 * 64];
@@ -350,10 +360,11 @@ static void white_furnace(irid_cl *cl)
                 for (int i = 0; i < 64; i++)
                     Y += xyz[3 * i + 1] / 64.0;
                 worst = fmax(worst, fabs(Y - 1.0));
-                printf("white furnace, mirror on a clear base, %4.1f deg from the %s: Y %.5f\n", angles[a],
-                       side ? "back" : "front", Y);
-                CHECK(fabs(Y - 1.0) <= 0.005, "white furnace at %g deg from the %s: Y %.5f within 0.5%% of the sky",
-                      angles[a], side ? "back" : "front", Y);
+                printf("white furnace, mirror on glass over a %s base, %4.1f deg from the %s: Y %.5f\n",
+                       base ? "white diffuse" : "clear", angles[a], side ? "back" : "front", Y);
+                CHECK(fabs(Y - 1.0) <= 0.005,
+                      "white furnace, %s base, at %g deg from the %s: Y %.5f within 0.5%% of the sky",
+                      base ? "white diffuse" : "clear", angles[a], side ? "back" : "front", Y);
             }
             irid_patches_free(&ob.patches);
         }

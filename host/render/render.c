@@ -18,6 +18,7 @@
 #include "kernels/render_buffers.h"
 #include "kernels/render_layout.h"
 #include "colour/spectrum.h"
+#include "film/film_eval.h"
 
 /* Kernel time aimed at per launch: long enough to amortise the launch, short
  * enough that no launch runs for long (GPU watchdogs, responsiveness). */
@@ -60,6 +61,7 @@ typedef struct render_data {
     float *mat_nk;
     float *mat_n550;
     float *stack_n0;
+    float *stack_under; /* 2 per front stack and nm: mean underside R, substrate n^2 */
     int nmedia, nmat;
     float lights[IRID_RENDER_MAX_LIGHTS * IRID_LIGHT_FLOATS];
     float env[IRID_ENV_FLOATS];
@@ -83,6 +85,7 @@ static void render_data_free(render_data *d)
     free(d->mat_nk);
     free(d->mat_n550);
     free(d->stack_n0);
+    free(d->stack_under);
 }
 
 static void v3_sub(const double *a, const double *b, double *o)
@@ -116,6 +119,45 @@ static int v3_normalize(double *a)
  * wavelength from the substrate's own table (sd[5]).  A
  * substrate that absorbs anywhere in 380-780 nm hides the film from the back
  * (IRID_OBJ_STACK_BACK = -1: the back shows the base only). */
+/* For the diffuse base (kernels/render.cl, docs/renderer.md): per nm, the
+ * film's underside reflectance seen from the substrate, averaged over the
+ * hemisphere with the cosine weight, R = int_0^1 R_under(mu) 2 mu dmu (the
+ * totally reflected part beyond the critical angle exactly, 64 midpoints in
+ * mu^2 over the rest),
+ * and the substrate's n^2, from the host double reference on the reversed
+ * stack of the unmodulated films.  out: 2 floats per nm. */
+static int stack_underside(const irid_stack *st, float *out, irid_err *err)
+{
+    irid_medium *rev = malloc(sizeof *rev * (size_t)st->nmedia);
+    if (!rev)
+        return irid_fail(err, "out of memory");
+    for (int m = 0; m < st->nmedia; m++)
+        rev[m] = st->media[st->nmedia - 1 - m];
+    irid_stack r = *st;
+    r.media = rev;
+    int rc = 0;
+    for (int i = 0; i < IRID_SPEC_COUNT && rc == 0; i++) {
+        double l = IRID_SPEC_FIRST + i, ns, ks, na, ka, sum = 0;
+        rc = irid_stack_nk(st, st->nmedia - 1, l, &ns, &ks, err);
+        if (rc == 0)
+            rc = irid_stack_nk(st, 0, l, &na, &ka, err);
+        /* beyond the critical angle (mu^2 < uc) the film reflects totally: that
+         * part of the integral is uc exactly, and the midpoints cover [uc, 1] */
+        double uc = ns > na ? 1.0 - (na / ns) * (na / ns) : 0.0;
+        enum { NMU = 64 };
+        for (int j = 0; j < NMU && rc == 0; j++) {
+            double mu = sqrt(uc + (1.0 - uc) * (j + 0.5) / NMU), o[4];
+            rc = irid_film_reference(&r, acos(mu), &l, 1, o, err);
+            sum += 0.5 * (o[0] + o[1]);
+        }
+        double rbar = uc + (1.0 - uc) * sum / NMU;
+        out[2 * i] = (float)(rbar < 0 ? 0 : rbar > 1 ? 1 : rbar);
+        out[2 * i + 1] = (float)(ns * ns);
+    }
+    free(rev);
+    return rc;
+}
+
 static int reversed_stack(const irid_render_job *job, int s, render_data *d, int *mi, irid_err *err)
 {
     const irid_stack *st = job->stacks[s];
@@ -301,7 +343,8 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     d->mat_nk = calloc(at_least_one(nmat), sizeof(float) * 2 * IRID_SPEC_COUNT);
     d->mat_n550 = calloc(at_least_one(nmat), sizeof(float));
     d->stack_n0 = calloc(at_least_one(2 * job->nstacks), sizeof(float));
-    if (!d->stacks || !d->media || !d->mat_nk || !d->mat_n550 || !d->stack_n0)
+    d->stack_under = calloc(at_least_one(2 * IRID_SPEC_COUNT * job->nstacks), sizeof(float));
+    if (!d->stacks || !d->media || !d->mat_nk || !d->mat_n550 || !d->stack_n0 || !d->stack_under)
         return irid_fail(err, "out of memory");
     int mi = 0, mm = 0, layer = 1;
     for (int s = 0; s < job->nstacks; s++) {
@@ -317,6 +360,8 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
         double n0, k0;
         irid_stack_nk(st, 0, 550, &n0, &k0, err);
         d->stack_n0[s] = (float)n0;
+        if (stack_underside(st, d->stack_under + 2 * IRID_SPEC_COUNT * (size_t)s, err) != 0)
+            return -1;
         for (int m = 0; m < st->nmedia; m++) {
             float *md = d->media + 4 * (mi + m);
             md[0] = (float)st->media[m].material;
@@ -449,6 +494,7 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_mat_nk: return (rb_src){d->mat_nk, IRID_SPEC_COUNT * (size_t)d->nmat};
     case RBUF_mat_n550: return (rb_src){d->mat_n550, (size_t)d->nmat};
     case RBUF_stack_n0: return (rb_src){d->stack_n0, 2 * (size_t)job->nstacks};
+    case RBUF_stack_under: return (rb_src){d->stack_under, 2 * IRID_SPEC_COUNT * (size_t)job->nstacks};
     case RBUF_lights: return (rb_src){d->lights, sizeof d->lights / sizeof d->lights[0]};
     case RBUF_env: return (rb_src){d->env, IRID_ENV_FLOATS};
     case RBUF_spec: return (rb_src){d->spec, 4 * IRID_SPEC_COUNT};
