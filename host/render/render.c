@@ -360,7 +360,10 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
         double n0, k0;
         irid_stack_nk(st, 0, 550, &n0, &k0, err);
         d->stack_n0[s] = (float)n0;
-        if (stack_underside(st, d->stack_under + 2 * IRID_SPEC_COUNT * (size_t)s, err) != 0)
+        int diffuse = 0; /* the underside average only for stacks over a diffuse base */
+        for (int o = 0; o < job->nobjects; o++)
+            diffuse |= job->objects[o].stack == s && job->objects[o].base == IRID_RBASE_DIFFUSE;
+        if (diffuse && stack_underside(st, d->stack_under + 2 * IRID_SPEC_COUNT * (size_t)s, err) != 0)
             return -1;
         for (int m = 0; m < st->nmedia; m++) {
             float *md = d->media + 4 * (mi + m);
