@@ -137,7 +137,7 @@ static int stack_underside(const irid_stack *st, float *out, irid_err *err)
     r.media = rev;
     int rc = 0;
     for (int i = 0; i < IRID_SPEC_COUNT && rc == 0; i++) {
-        double l = IRID_SPEC_FIRST + i, ns, ks, na, ka, sum = 0;
+        double l = IRID_SPEC_FIRST + i, ns = 1.0, ks = 0.0, na = 1.0, ka = 0.0, sum = 0;
         rc = irid_stack_nk(st, st->nmedia - 1, l, &ns, &ks, err);
         if (rc == 0)
             rc = irid_stack_nk(st, 0, l, &na, &ka, err);
