@@ -689,7 +689,8 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
  * are far enough, and on to the next box; inside, it
  * steps by (threshold - H) / L where the host knows a Lipschitz bound L of H
  * (sphere tracing, Hart 1996), else by the fixed step; the first step past
- * the threshold is refined by bisection, and the hit is the bracket's
+ * the threshold is refined by false position (Illinois; a shadow ray,
+ * `any`, stops at that step: a crossing is all it needs), and the hit is the bracket's
  * outside end (H <= threshold there) within half the ray offset tmin of the
  * surface, so that rays leaving the hit by the offset start on their side.
  *  - No step is shorter than a few float ulps of t (ulp_floor), and a
@@ -702,7 +703,7 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
  *    crossing from outside is a hit.
  * Returns 1 on a hit, 0 on a miss, 2 when the ray ran out of steps before
  * it left the marched boxes (counted by the caller, not a silent miss). */
-IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h)
+IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h, int any)
 {
     if (s->mps.count == 0)
         return 0;
@@ -713,6 +714,9 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     int leaving = t <= tmin; /* the ray starts in a marched box: it may start inside */
     t = fmax(t, tmin);
     float t_prev = t;
+    /* H at t_prev where it was queried there (for false position), else
+     * NaN: the refinement then starts by bisection */
+    float Hprev = NAN;
     irid_bz_dist dq;
     int obj;
     irid_bz_hint hint;
@@ -733,6 +737,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             if (!irid_bvh_ray_enter(&s->mbvh, &ray, tn, tmax, &te))
                 return 0;
             t_prev = t;
+            Hprev = NAN;
             t = fmax(tn, te);
             continue;
         }
@@ -746,6 +751,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             leaving = 0;
             float tn = t + fmax(dq.dist - reach, 0.0f) + fmax(tol, floor_t);
             t_prev = t;
+            Hprev = H;
             if (dq.dist + (tn - t) < ob[IRID_OBJ_SOFT]) {
                 /* still within the shell of the closest piece, so inside its
                  * inflated box: no box search needed */
@@ -763,22 +769,48 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         if (H > thr) {
             if (leaving) { /* started inside: step on until the ray is out */
                 t_prev = t;
+                Hprev = NAN;
                 t += L > 0.0f ? fmax((H - thr) / L, least) : fmax(fixed, floor_t);
                 continue;
             }
-            /* crossed from outside: bisect on [t_prev, t], H(a) <= thr < H(b),
+            if (any) { /* a shadow ray: a crossing before tmax is all it needs */
+                h->t = t;
+                return 1;
+            }
+            /* crossed from outside: refine [t_prev, t], H(a) <= thr < H(b),
              * to the tolerance and to half the ray offset tmin, so that a ray
              * that leaves the hit by the offset into the surface (through the
-             * film) starts inside, and one that leaves outward starts outside */
+             * film) starts inside, and one that leaves outward starts outside.
+             * The Illinois variant of false position (the retained end's
+             * excess halved when the same end moves twice), its point kept
+             * at least 1/16 of the bracket from either end, and a bisection
+             * when the excesses are not finite or ordered: the bracket
+             * stays a bracket and shrinks by 1/16 at least at every query */
             float a = t_prev, b = t, btol = fmin(tol, 0.5f * tmin);
+            float fa = Hprev - thr, fb = H - thr; /* fa <= 0 < fb */
+            int side = 0;
             for (int k = 0; k < 48 && b - a > fmax(btol, ulp_floor(b)); k++) {
-                float m = 0.5f * (a + b);
+                float w = b - a, m;
+                if (fa <= 0.0f && fb > 0.0f && fb - fa > 0.0f && isfinite(fb - fa))
+                    m = a + w * clamp(-fa / (fb - fa), 0.0625f, 0.9375f);
+                else
+                    m = 0.5f * (a + b);
                 if (!(m > a && m < b))
                     break;
-                if (hyper(s, irid_v3_add(o, irid_v3_scale(d, m)), &dq, &obj, &hint) > thr)
+                float fm = hyper(s, irid_v3_add(o, irid_v3_scale(d, m)), &dq, &obj, &hint) - thr;
+                if (fm > 0.0f) {
                     b = m;
-                else
+                    fb = fm;
+                    if (side == 1)
+                        fa *= 0.5f;
+                    side = 1;
+                } else {
                     a = m;
+                    fa = fm;
+                    if (side == -1)
+                        fb *= 0.5f;
+                    side = -1;
+                }
             }
             irid_v3 x = irid_v3_add(o, irid_v3_scale(d, a));
             float Hx = hyper(s, x, &dq, &obj, &hint);
@@ -795,6 +827,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         leaving = 0;
         float step = L > 0.0f ? fmax((thr - H) / L, least) : fmax(fixed, floor_t);
         t_prev = t;
+        Hprev = H;
         t += step;
     }
     return 2;
@@ -819,7 +852,7 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
     }
 #if IRID_RENDER_MARCH
     rhit m;
-    int r = march(s, o, d, tmin, tmax, &m);
+    int r = march(s, o, d, tmin, tmax, &m, 0);
     if (r == 1) {
         *h = m;
         h->exhausted = 0;
@@ -830,6 +863,25 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
     }
 #endif
     return found;
+}
+
+/* Whether anything lies on the ray between tmin and tmax (a shadow ray):
+ * an exact patch ends the search at once, a marched object at its first
+ * crossing from outside, without refining it or its normal. */
+IRID_FN int scene_occluded(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax)
+{
+    irid_bz_hit e = irid_bz_intersect(&s->ps, &s->bvh, o, d, tmin);
+    if (e.patch >= 0 && e.t < tmax)
+        return 1;
+#if IRID_RENDER_MARCH
+    rhit m;
+    int r = march(s, o, d, tmin, tmax, &m, 1);
+    if (r == 2)
+        s->st->exhausted++;
+    return r == 1;
+#else
+    return 0;
+#endif
 }
 
 /* The lat-long map in direction d: bilinear in the texels' band
@@ -937,7 +989,8 @@ IRID_FN int light_sample(__global const float *lt, irid_v3 xo, irid_rng *rng, ir
                          float *fall)
 {
     irid_v3 lp = irid_v3_make(lt[IRID_LIGHT_POS], lt[IRID_LIGHT_POS + 1], lt[IRID_LIGHT_POS + 2]);
-    float e1 = irid_rand(rng), e2 = irid_rand(rng);
+    float e1, e2;
+    irid_rand2(rng, &e1, &e2);
     if (lt[IRID_LIGHT_TYPE] == (float)IRID_RLIGHT_SUN) {
         /* 1 - cos alpha uniform in [0, h]: sin alpha without cancellation */
         float h = lt[IRID_LIGHT_RADIUS], q = e1 * h;
@@ -1063,7 +1116,10 @@ __kernel void render_probe(float eps RSCENE_PARAMS, __global const float *rays, 
  * in each cell of an n x n grid over the pixel (cell smp, row-major),
  * jittered within it; any further samples are uniform over the pixel.  The
  * jitter is the sample's first two random numbers, so a sample is the same
- * whatever launch renders it. */
+ * whatever launch renders it.  With the Sobol sampler (IRID_RNG_LDS) the
+ * position is the sample's first pair alone: samples 0..2^k-1 of a pixel
+ * are a (0,k,2)-net over it, which holds the n x n strata for every k and
+ * every spp, and not only the first n^2 samples (kernels/rng.h). */
 IRID_FN void pixel_sample(int px, int py, int smp, int spp, irid_rng *rng, float *fx, float *fy)
 {
     int n = (int)sqrt((float)spp);
@@ -1071,8 +1127,9 @@ IRID_FN void pixel_sample(int px, int py, int smp, int spp, irid_rng *rng, float
         n++;
     while (n > 1 && n * n > spp)
         n--;
-    float jx = irid_rand(rng), jy = irid_rand(rng);
-    if (smp < n * n) {
+    float jx, jy;
+    irid_rand2(rng, &jx, &jy);
+    if (!IRID_RNG_LDS && smp < n * n) { /* a scrambled Sobol pair is stratified already */
         const float below_one = 0.99999994f; /* the largest float below 1 */
         jx = fmin(((float)(smp % n) + jx) / (float)n, below_one);
         jy = fmin(((float)(smp / n) + jy) / (float)n, below_one);
@@ -1118,18 +1175,23 @@ __kernel void render_camera_rays(__global const float *cam, int img_w, int img_h
 __kernel void render_tile(__global const float *cam, int img_w, int img_h, int tx0, int ty0, int tw,
                           int th, int sample0, int nsamples, int spp, uint seed, int max_depth, float eps,
                           float inv_ynorm RSCENE_PARAMS, __global float4 *accum,
-                          __global float *spec_acc, __global uint4 *stats)
+                          __global float *spec_acc, __global uint4 *stats, __global float4 *accum_sq,
+                          __global const int *active, int nactive)
 {
+    /* work item gid renders pixel gid of the tile, or with nactive > 0 (an
+     * adaptive round, host/render/render.c) pixel active[gid] */
     int gid = (int)get_global_id(0);
-    if (gid >= tw * th)
+    if (gid >= (nactive > 0 ? nactive : tw * th))
         return;
+    if (nactive > 0)
+        gid = active[gid];
     int px = tx0 + gid % tw, py = ty0 + gid / tw;
     rscene S;
     rscene_init(&S RSCENE_ARGS);
     rstats st = {0, 0, 0, 0};
     S.st = &st;
     irid_v3 origin = irid_v3_make(cam[0], cam[1], cam[2]);
-    float4 acc = accum[gid];
+    float4 acc = accum[gid], acc_sq = accum_sq[gid];
     const float dl = 400.0f / (float)IRID_RENDER_K;
 
     for (int smp = sample0; smp < sample0 + nsamples; smp++) {
@@ -1215,7 +1277,9 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     wi = v3_norm(lp);
                 } else {
                     if (lt[IRID_LIGHT_TYPE] == (float)IRID_RLIGHT_SPHERE) { /* a point on the sphere */
-                        float z = 1.0f - 2.0f * irid_rand(&rng), ph = 2.0f * PI_F * irid_rand(&rng);
+                        float e1, e2;
+                        irid_rand2(&rng, &e1, &e2);
+                        float z = 1.0f - 2.0f * e1, ph = 2.0f * PI_F * e2;
                         float r = sqrt(fmax(0.0f, 1.0f - z * z)), rad = lt[IRID_LIGHT_RADIUS];
                         lp = irid_v3_add(lp, irid_v3_make(rad * r * cos(ph), rad * r * sin(ph), rad * z));
                     }
@@ -1227,8 +1291,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                 float cos_l = irid_v3_dot(n, wi);
                 if (cos_l <= 0.0f)
                     continue;
-                rhit hs;
-                if (scene_hit(&S, xo, wi, eps, dist, &hs))
+                if (scene_occluded(&S, xo, wi, eps, dist))
                     continue;
                 float scale = lt[IRID_LIGHT_INTENSITY] * fall * cos_l;
                 rvec Rl[IRID_RENDER_GROUPS], Tl[IRID_RENDER_GROUPS], Rx[IRID_RENDER_GROUPS];
@@ -1314,7 +1377,8 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
             float pr = rm / (rm + tm);
             if (irid_rand(&rng) < pr) {
                 if (alpha > 0.0f) { /* a GGX half vector, weight F G1(l) for D(h) cos pdf */
-                    float e1 = irid_rand(&rng), e2 = irid_rand(&rng);
+                    float e1, e2;
+                    irid_rand2(&rng, &e1, &e2);
                     float t2 = a2 * e1 / fmax(1.0f - e1, 1e-7f), ct = 1.0f / sqrt(1.0f + t2);
                     float st = sqrt(fmax(0.0f, 1.0f - ct * ct)), ph = 2.0f * PI_F * e2;
                     irid_v3 hv = v3_local(n, st * cos(ph), st * sin(ph), ct);
@@ -1339,7 +1403,8 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                 }
                 o = xo;
             } else if (base == IRID_RBASE_DIFFUSE) { /* into the diffuse base and back out */
-                float e1 = irid_rand(&rng), e2 = irid_rand(&rng);
+                float e1, e2;
+                irid_rand2(&rng, &e1, &e2);
                 float r = sqrt(e1), ph = 2.0f * PI_F * e2;
                 irid_v3 nd = v3_local(n, r * cos(ph), r * sin(ph), sqrt(fmax(0.0f, 1.0f - e1)));
                 rvec Ro[IRID_RENDER_GROUPS], To[IRID_RENDER_GROUPS];
@@ -1385,7 +1450,9 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
         }
         float k = (float)IRID_WIDTH * dl * inv_ynorm;
         acc += (float4)(X * k, Y * k, Z * k, 1.0f);
+        acc_sq += (float4)(X * X * k * k, Y * Y * k * k, Z * Z * k * k, 0.0f);
     }
     accum[gid] = acc;
+    accum_sq[gid] = acc_sq;
     stats[gid] += (uint4)(st.queries, st.clipped, st.steps, st.exhausted);
 }

@@ -87,9 +87,10 @@ static void test_kernel_args(irid_cl *cl)
           "the host's list has %d names, NULL out of range", irid_render_scene_arg_count());
     irid_program prog;
     th_build(cl, "render.cl", "-DIRID_WIDTH=4 -DIRID_RENDER_GROUPS=1 -cl-kernel-arg-info", &prog);
-    /* render_tile: cam .. inv_ynorm (14) before, accum, spec_acc and stats after;
+    /* render_tile: cam .. inv_ynorm (14) before, accum, spec_acc, stats,
+     * accum_sq, active and nactive after;
      * render_probe: eps before, rays, nrays, out after */
-    const kernel_shape tile = {"render_tile", "inv_ynorm", 17};
+    const kernel_shape tile = {"render_tile", "inv_ynorm", 20};
     const kernel_shape probe = {"render_probe", "eps", 4};
     check_kernel(prog.program, &tile);
     check_kernel(prog.program, &probe);

@@ -1,7 +1,9 @@
 /* irid: test_render_camera -- camera ray generation in render.cl
  * (pixel_sample, camera_dir), through the render_camera_rays kernel, on
  * scenes/plates-uniform.json's camera at 40 x 30 (a non-square image):
- *  - every sample lies inside its pixel;
+ *  - every sample lies inside its pixel, with either sampler;
+ *  - the Sobol sampler (the default, kernels/rng.h): samples 0..63 and
+ *    64..127 of a pixel are each a (0,6,2)-net over it;
  *  - the first n^2 of spp samples are stratified: one in each cell of the
  *    n x n grid over the pixel (spp 16: n = 4; spp 20: n = 4 and 4 more
  *    samples anywhere in the pixel);
@@ -27,7 +29,7 @@
 
 static const int pix[2 * NPIX] = {0, 0, 39, 29, 17, 11, 39, 0};
 
-static int rays(irid_cl *cl, const irid_scene *sc, int spp, unsigned seed, float *out)
+static int rays(irid_cl *cl, const irid_scene *sc, int spp, unsigned seed, int independent, float *out)
 {
     irid_err err;
     irid_render_job job;
@@ -37,6 +39,7 @@ static int rays(irid_cl *cl, const irid_scene *sc, int spp, unsigned seed, float
     job.height = H;
     job.spp = spp;
     job.seed = seed;
+    job.independent_samples = independent;
     int rc = irid_render_camera_rays(cl, &job, pix, NPIX, out, &err);
     CHECK(rc == 0, "camera rays: %s", rc ? err.msg : "");
     irid_render_job_free(&job);
@@ -55,14 +58,15 @@ int main(void)
     if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
         return th_finish("test_render_camera");
     static const int spps[2] = {16, 20};
-    for (int t = 0; t < 2; t++) {
-        int spp = spps[t], n = 4;
+    for (int t = 0; t < 4; t++) {
+        int spp = spps[t % 2], n = 4, ind = t / 2;
         float *out = malloc(sizeof(float) * 5 * NPIX * spp), *again = malloc(sizeof(float) * 5 * NPIX * spp);
-        if (rays(&cl, &sc, spp, 3, out) != 0 || rays(&cl, &sc, spp, 3, again) != 0)
+        printf("%s sampler:\n", ind ? "independent" : "sobol");
+        if (rays(&cl, &sc, spp, 3, ind, out) != 0 || rays(&cl, &sc, spp, 3, ind, again) != 0)
             return th_finish("test_render_camera");
         CHECK(memcmp(out, again, sizeof(float) * 5 * NPIX * spp) == 0,
               "spp %d: the same seed gives bitwise-identical rays", spp);
-        rays(&cl, &sc, spp, 4, again);
+        rays(&cl, &sc, spp, 4, ind, again);
         int differ = 0;
         for (int i = 0; i < NPIX * spp; i++)
             differ += out[5 * i] != again[5 * i];
@@ -95,6 +99,38 @@ int main(void)
         CHECK(worst_dir <= 1e-6, "spp %d: directions match the host camera (%.2e rad)", spp, worst_dir);
         free(out);
         free(again);
+    }
+    /* the Sobol sampler on the device: samples 0..63 and 64..127 of a pixel
+     * are each a (0,6,2)-net over it (one sample in every elementary
+     * interval 2^-a x 2^-(6-a) of the pixel); the independent sampler's are
+     * not (its samples past the first 8 x 8 are uniform) */
+    for (int ind = 0; ind < 2; ind++) {
+        enum { SPP = 128 };
+        float *out = malloc(sizeof(float) * 5 * NPIX * SPP);
+        if (rays(&cl, &sc, SPP, 5, ind, out) != 0)
+            return th_finish("test_render_camera");
+        int bad = 0;
+        for (int p = 0; p < NPIX; p++)
+            for (int blk = 0; blk < 2; blk++)
+                for (int a = 0; a <= 6; a++) {
+                    int cells[64] = {0};
+                    for (int s = 64 * blk; s < 64 * blk + 64; s++) {
+                        const float *o = out + 5 * (p * SPP + s);
+                        double jx = o[0] - pix[2 * p], jy = o[1] - pix[2 * p + 1];
+                        int cx = (int)(jx * (1 << a)), cy = (int)(jy * (1 << (6 - a)));
+                        if (cx >= 0 && cx < (1 << a) && cy >= 0 && cy < (1 << (6 - a)))
+                            cells[(cy << a) | cx]++;
+                    }
+                    for (int c = 0; c < 64; c++)
+                        bad += cells[c] != 1;
+                }
+        printf("%s sampler, 128 spp: %d elementary intervals of 64-sample blocks without exactly one sample\n",
+               ind ? "independent" : "sobol", bad);
+        if (ind)
+            CHECK(bad > 0, "the independent sampler's blocks are not nets (the check can fail)");
+        else
+            CHECK(bad == 0, "the Sobol sampler's 64-sample blocks are (0,6,2)-nets on the device (%d bad)", bad);
+        free(out);
     }
     /* the field of view: corner pixel centres against the host camera's corners */
     {

@@ -80,6 +80,17 @@ static const char *const kind_name[] = {"marched", "exact", "background"};
 
 static int force_march;
 
+/* A sampling configuration of the full frames (--samplers): the sampler and
+ * adaptive sampling's error (0 off).  The mask and the reference always use
+ * the scene's own settings without adaptive sampling. */
+typedef struct sampling {
+    char name[32];
+    int independent; /* -1: the scene's sampler */
+    double adaptive;
+} sampling;
+#define MAX_SAMPLINGS 8
+static const sampling *frame_sampling;
+
 /* Render region r (NULL: the whole frame, every sample) of the scene at w x h
  * and spp samples per pixel, the scene's seed XOR seed_xor, as kind: the
  * scene's settings (MARCHED), every hypertexture removed (EXACT) or every
@@ -106,6 +117,13 @@ static int render(irid_cl *cl, const char *path, int w, int h, int spp, unsigned
     sc.camera.height = h;
     sc.render.spp = spp;
     sc.render.seed ^= seed_xor;
+    sc.render.adaptive_error = 0;
+    if (frame_sampling) {
+        if (frame_sampling->independent >= 0)
+            sc.render.sampler = frame_sampling->independent ? IRID_SAMPLER_INDEPENDENT : IRID_SAMPLER_SOBOL;
+        if (!r)
+            sc.render.adaptive_error = frame_sampling->adaptive;
+    }
     irid_render_job job;
     int rc = irid_render_job_from_scene(&sc, &job, err);
     if (rc == 0 && kind == BACKGROUND)
@@ -202,16 +220,57 @@ static int parse_spps(const char *list, int *spps)
     return n;
 }
 
+/* "sobol,independent,adaptive:1.5,adaptive-independent:1.5" into configurations */
+static int parse_samplings(const char *list, sampling *out)
+{
+    int n = 0;
+    for (const char *p = list; *p;) {
+        size_t len = strcspn(p, ",");
+        char item[64];
+        if (len == 0 || len >= sizeof item || n == MAX_SAMPLINGS)
+            return 0;
+        memcpy(item, p, len);
+        item[len] = 0;
+        sampling *c = &out[n];
+        memset(c, 0, sizeof *c);
+        snprintf(c->name, sizeof c->name, "%s", item);
+        char *colon = strchr(item, ':');
+        if (colon) {
+            char *end;
+            c->adaptive = strtod(colon + 1, &end);
+            if (*end || !(c->adaptive > 0))
+                return 0;
+            *colon = 0;
+        }
+        if (strcmp(item, "sobol") == 0 || strcmp(item, "adaptive") == 0)
+            c->independent = 0;
+        else if (strcmp(item, "independent") == 0 || strcmp(item, "adaptive-independent") == 0)
+            c->independent = 1;
+        else if (strcmp(item, "scene") == 0)
+            c->independent = -1;
+        else
+            return 0;
+        if ((strncmp(item, "adaptive", 8) == 0) != (colon != NULL))
+            return 0;
+        n++;
+        p += len;
+        if (*p == ',')
+            p++;
+    }
+    return n;
+}
+
 static int usage(void)
 {
     fprintf(stderr, "usage: irid-bench converge SCENE.json [--width W] [--height H] [--spps A,B,...] "
-                    "[--ref-spp N (even)] [--windows K] [--window N] [--force-march] [--seed S] [--reference-only]\n");
+                    "[--ref-spp N (even)] [--windows K] [--window N] [--force-march] [--seed S] [--reference-only]\n"
+                    "       [--samplers scene|sobol|independent|adaptive:E|adaptive-independent:E,...]\n");
     return 2;
 }
 
 int irid_bench_converge(const irid_bench_opts *cli, int argc, char **argv)
 {
-    const char *path = NULL, *spp_list = "8,16,32,64";
+    const char *path = NULL, *spp_list = "8,16,32,64", *sampling_list = "scene";
     int w = 640, h = 480, ref_spp = 1024, nwin = 8, win = 32, seed = 1, ref_only = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -250,6 +309,8 @@ int irid_bench_converge(const irid_bench_opts *cli, int argc, char **argv)
             bad = irid_bench_parse_int(v, 0, 1000000000, &seed);
         else if (strcmp(a, "--spps") == 0)
             spp_list = v;
+        else if (strcmp(a, "--samplers") == 0)
+            sampling_list = v;
         else
             bad = 1;
         if (bad) {
@@ -259,6 +320,12 @@ int irid_bench_converge(const irid_bench_opts *cli, int argc, char **argv)
         i++;
     }
     int spps[MAX_SPPS], nspp = parse_spps(spp_list, spps);
+    sampling samplings[MAX_SAMPLINGS];
+    int nsamp = parse_samplings(sampling_list, samplings);
+    if (nsamp == 0) {
+        fprintf(stderr, "irid-bench converge: --samplers '%s' is not a list of samplers\n", sampling_list);
+        return usage();
+    }
     if (!path || nspp == 0 || win > w || win > h) {
         if (path && nspp == 0)
             fprintf(stderr, "irid-bench converge: --spps '%s' is not a list of sample counts\n", spp_list);
@@ -382,8 +449,14 @@ int irid_bench_converge(const irid_bench_opts *cli, int argc, char **argv)
      * alone then measure the noise of ref_spp / 2 samples, cheaply) */
     if (ref_only)
         nspp = 0;
+    for (int cf = 0; cf < (nspp ? nsamp : 0); cf++) {
+    frame_sampling = &samplings[cf];
+    /* this configuration's programs, built before anything is timed */
+    if (render(&cl, path, w, h, 1, 0, MARCHED, &r0, half, &st, &err) != 0 ||
+        render(&cl, path, w, h, 1, 0, EXACT, &r0, half, &st, &err) != 0)
+        goto fail;
     for (int s = 0; s < nspp; s++)
-        for (int kind = MARCHED; kind <= EXACT; kind++) {
+        for (int kind = MARCHED; kind <= (cf == 0 ? EXACT : MARCHED); kind++) {
             double load = irid_bench_load(), c0 = irid_bench_cpu_s();
             if (render(&cl, path, w, h, spps[s], 0, kind, NULL, frame, &st, &err) != 0)
                 goto fail;
@@ -401,18 +474,20 @@ int irid_bench_converge(const irid_bench_opts *cli, int argc, char **argv)
             (kind == MARCHED ? marched_s : exact_s)[s] = st.seconds;
             if (kind == MARCHED)
                 marched_de[s] = de;
-            printf("scene=%s size=%dx%d variant=%s spp=%d seconds=%.3f cpu_seconds=%.3f load=%.2f "
+            double taken = st.samples > 0 ? (double)st.samples : ns; /* pixel-samples rendered */
+            printf("scene=%s size=%dx%d variant=%s sampler=%s spp=%d mean_spp=%.2f seconds=%.3f "
+                   "cpu_seconds=%.3f load=%.2f "
                    "seconds_per_mpix_spp=%.4g mean_ciede2000_windows=%.3f window_object_pixels=%ld "
                    "error_of=%s steps_per_sample=%.3g queries_per_sample=%.3g clipped_share=%.3f "
                    "exhausted=%lld\n",
-                   path, w, h, kind_name[kind], spps[s], st.seconds, cpu, load, st.seconds / (ns / 1e6), de,
-                   nobj, kind == MARCHED ? "this_surface" : "another_surface", st.march_steps / ns,
-                   st.march_queries / ns,
+                   path, w, h, kind_name[kind], samplings[cf].name, spps[s], taken / (double)n, st.seconds,
+                   cpu, load, st.seconds / (taken / 1e6), de, nobj,
+                   kind == MARCHED ? "this_surface" : "another_surface", st.march_steps / taken,
+                   st.march_queries / taken,
                    st.march_queries ? (double)st.march_clipped / st.march_queries : 0.0, st.march_exhausted);
             fflush(stdout);
         }
-
-    /* 5. the summary */
+    /* 5. the summary of this configuration */
     int best = -1;
     for (int s = 0; s < nspp; s++)
         if (marched_de[s] <= GOAL_DE && (best < 0 || spps[s] < spps[best]))
@@ -420,11 +495,14 @@ int irid_bench_converge(const irid_bench_opts *cli, int argc, char **argv)
     char goal[64] = "goal_spp=none goal_seconds=none";
     if (best >= 0)
         snprintf(goal, sizeof goal, "goal_spp=%d goal_seconds=%.3f", spps[best], marched_s[best]);
-    printf("scene=%s size=%dx%d summary goal_ciede2000=%.1f %s ref_residual=%.3f", path, w, h, GOAL_DE, goal,
-           halves / 2);
+    printf("scene=%s size=%dx%d summary sampler=%s goal_ciede2000=%.1f %s ref_residual=%.3f", path, w, h,
+           samplings[cf].name, GOAL_DE, goal, halves / 2);
     for (int s = 0; s < nspp; s++)
         printf(" ratio_spp%d=%.3g", spps[s], exact_s[s] > 0 ? marched_s[s] / exact_s[s] : 0.0);
     printf("\n");
+    }
+    frame_sampling = NULL;
+
     status = 0;
 fail:
     if (status)

@@ -429,8 +429,12 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
            scene_path, rw, rh, reg.sample1 - reg.sample0, job.wavelengths, st.seconds,
            st.samples_per_s, st.peak_rss_kb / 1024.0, exr, png ? ", " : "", png ? png : "",
            spectral_exr ? ", " : "", spectral_exr ? spectral_exr : "");
+    if (job.adaptive_error > 0)
+        printf("adaptive: %.2f samples per pixel on average (%d to %d, error %.3g)\n",
+               (double)st.samples / ((double)rw * rh), job.adaptive_min_spp < job.spp ? job.adaptive_min_spp : job.spp,
+               job.spp, job.adaptive_error);
     if (st.march_steps > 0) {
-        double ns = (double)rw * rh * (reg.sample1 - reg.sample0);
+        double ns = st.samples > 0 ? (double)st.samples : (double)rw * rh * (reg.sample1 - reg.sample0);
         printf("march: %.3g steps and %.3g distance queries per sample (%.1f%% by Bezier clipping), "
                "%lld ray segments out of steps\n",
                st.march_steps / ns, st.march_queries / ns,

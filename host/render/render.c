@@ -673,8 +673,8 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
     if (!bicubic) /* the general-degree Bezier code only when a model needs it */
         snprintf(general, sizeof general, " -DIRID_BZ_GENERAL=%d", maxdeg);
     snprintf(opts, sizeof opts,
-             "-DIRID_WIDTH=%d -DIRID_RENDER_GROUPS=%d -DIRID_FILM_TRANSMIT=%d%s%s%s", w, groups,
-             d.any_base, job->modulation_code ? " -DIRID_RENDER_HAVE_MOD=1" : "", general,
+             "-DIRID_WIDTH=%d -DIRID_RENDER_GROUPS=%d -DIRID_FILM_TRANSMIT=%d -DIRID_RNG_LDS=%d%s%s%s", w,
+             groups, d.any_base, !job->independent_samples, job->modulation_code ? " -DIRID_RENDER_HAVE_MOD=1" : "", general,
              d.any_march ? " -DIRID_RENDER_MARCH=1" : "");
     if (job->spectral && job->spectral_bins > 1) {
         size_t n = strlen(opts);
@@ -1015,34 +1015,24 @@ typedef struct region_worker {
     irid_err err;
 } region_worker;
 
-/* The launches of one tile (x0, y0, tw x th, image coordinates) on one
- * device: samples start..r->sample1-1 accumulated on the device onto acc's
- * sums when resume (else onto zero), read back into acc (4 floats per
- * pixel) and sta (the march counts).  On a cancel, acc gets the sums of the
- * launches finished so far and *cancelled is set. */
-static int region_tile(irid_cl *cl, cl_kernel k, render_ctx *c, const irid_render_job *job,
-                       region_shared *sh, int start, int resume, int x0, int y0, int tw, int th,
-                       cl_mem accum, cl_mem spec, cl_mem stats, double *ms_per_sample, float *acc,
-                       cl_uint *sta, float *sacc, int *cancelled, irid_err *err)
+/* A tile's device buffers (region_work allocates them for the largest tile). */
+typedef struct tile_bufs {
+    cl_mem accum, spec, stats, accum_sq, active;
+} tile_bufs;
+
+/* Launches of samples s_from..s_to-1 onto the tile's accumulators, for
+ * every pixel of the tile (nactive 0) or the nactive pixels listed in
+ * b->active; each launch as many samples as fill about TARGET_LAUNCH_MS.
+ * On a cancel, *cancelled is set (the accumulators hold the launches
+ * finished so far). */
+static int tile_launches(irid_cl *cl, cl_kernel k, render_ctx *c, const irid_render_job *job,
+                         region_shared *sh, int s_from, int s_to, int nactive, int x0, int y0, int tw,
+                         int th, const tile_bufs *b, double *ms_per_sample, int *cancelled, irid_err *err)
 {
-    const irid_render_region *r = sh->r;
-    static const float zero = 0.0f;
-    static const cl_uint uzero = 0;
     int tile = job->tile > 0 ? job->tile : 32;
-    int nbins = job->spectral && job->spectral_bins > 1 ? job->spectral_bins : 0;
-    if (resume)
-        IRID_CL_TRY(err, clEnqueueWriteBuffer(cl->queue, accum, CL_TRUE, 0,
-                                              sizeof(float) * 4 * tw * th, acc, 0, NULL, NULL));
-    else
-        IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, accum, &zero, sizeof zero, 0,
-                                             sizeof(float) * 4 * tw * th, 0, NULL, NULL));
-    if (nbins)
-        IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, spec, &zero, sizeof zero, 0,
-                                             sizeof(float) * 2 * nbins * tw * th, 0, NULL, NULL));
-    IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, stats, &uzero, sizeof uzero, 0,
-                                         sizeof(cl_uint) * 4 * tw * th, 0, NULL, NULL));
+    int nwork = nactive > 0 ? nactive : tw * th;
     float eps = (float)c->d.eps, inv_ynorm = (float)c->d.inv_ynorm;
-    for (int s0 = start; s0 < r->sample1;) {
+    for (int s0 = s_from; s0 < s_to;) {
         if (job->test_pause_after > 0) {
             pthread_mutex_lock(&sh->mu);
             int n = sh->launches++;
@@ -1051,21 +1041,18 @@ static int region_tile(irid_cl *cl, cl_kernel k, render_ctx *c, const irid_rende
                 job->test_pause(job->test_pause_user);
         }
         if (job->cancel && *job->cancel) { /* checked at every launch */
-            /* the samples so far: start..s0-1 onto the sums it began with */
-            IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, accum, CL_TRUE, 0,
-                                                 sizeof(float) * 4 * tw * th, acc, 0, NULL, NULL));
             *cancelled = 1;
             return irid_fail(err, "render cancelled");
         }
         int ns = *ms_per_sample > 0 ? (int)(TARGET_LAUNCH_MS / *ms_per_sample) : 1;
         if (ns < 1 || job->test_pause_after > 0)
             ns = 1;
-        if (ns > r->sample1 - s0)
-            ns = r->sample1 - s0;
+        if (ns > s_to - s0)
+            ns = s_to - s0;
         cl_uint a = 0;
         cl_uint seed = job->seed;
         cl_int ww = job->width, hh = job->height, spp = job->spp, depth = job->max_depth;
-        cl_int cx0 = x0, cy0 = y0, ctw = tw, cth = th, cs0 = s0, cns = ns;
+        cl_int cx0 = x0, cy0 = y0, ctw = tw, cth = th, cs0 = s0, cns = ns, cna = nactive;
 #define RARG(v) IRID_CL_TRY(err, clSetKernelArg(k, a++, sizeof(v), &(v)))
         RARG(c->cam);
         RARG(ww);
@@ -1083,32 +1070,144 @@ static int region_tile(irid_cl *cl, cl_kernel k, render_ctx *c, const irid_rende
         RARG(inv_ynorm);
         if (set_scene_args(k, &a, &c->d, c->bufs, job, err) != 0)
             return -1;
-        RARG(accum);
-        RARG(spec);
-        RARG(stats);
+        RARG(b->accum);
+        RARG(b->spec);
+        RARG(b->stats);
+        RARG(b->accum_sq);
+        RARG(b->active);
+        RARG(cna);
 #undef RARG
-        size_t local = 16, global = ((size_t)(tw * th) + local - 1) / local * local;
+        size_t local = 16, global = ((size_t)nwork + local - 1) / local * local;
         cl_event ev;
         IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev));
         double ms = irid_event_ms(ev);
         clReleaseEvent(ev);
         if (ms > 0)
-            *ms_per_sample = ms / ns * ((double)tile * tile / (tw * th));
+            *ms_per_sample = ms / ns * ((double)tile * tile / nwork);
         s0 += ns;
     }
-    IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, accum, CL_TRUE, 0, sizeof(float) * 4 * tw * th,
-                                         acc, 0, NULL, NULL));
-    IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, stats, CL_TRUE, 0,
-                                         sizeof(cl_uint) * 4 * tw * th, sta, 0, NULL, NULL));
+    return 0;
+}
+
+/* Adaptive sampling's estimate of how far pixel a's mean (sums a, squares
+ * q, 4 floats each) is from converged, in CIEDE2000 units: the standard
+ * error of the mean of each of X, Y, Z (the samples' variance / n), each
+ * turned into the CIEDE2000 between the mean and the mean moved by it, summed
+ * in quadrature.  Infinite below 2 samples. */
+static double pixel_error(const float *a, const float *q, const double white[3])
+{
+    double n = a[3];
+    if (n < 2)
+        return INFINITY;
+    double m[3], se[3], e2 = 0;
+    for (int ch = 0; ch < 3; ch++) {
+        m[ch] = a[ch] / n;
+        double var = (q[ch] / n - m[ch] * m[ch]) * n / (n - 1);
+        se[ch] = sqrt(var > 0 ? var / n : 0);
+    }
+    for (int ch = 0; ch < 3; ch++) {
+        double p[3] = {m[0], m[1], m[2]};
+        p[ch] += se[ch];
+        double e = irid_ciede2000_xyz(m, p, white);
+        e2 += e * e;
+    }
+    return sqrt(e2);
+}
+
+/* The samples of adaptive round after n samples (of spp, first round m):
+ * about half as many again, whole multiples of m. */
+static int adaptive_next(int n, int m, int spp)
+{
+    int add = n / 2 / m * m;
+    int next = n + (add > m ? add : m);
+    return next < spp ? next : spp;
+}
+
+/* The launches of one tile (x0, y0, tw x th, image coordinates) on one
+ * device: samples start..r->sample1-1 accumulated on the device onto acc's
+ * sums when resume (else onto zero), read back into acc (4 floats per
+ * pixel) and sta (the march counts).  With job->adaptive_error > 0 (and
+ * then start 0, r->sample1 spp) every pixel first gets adaptive_min_spp
+ * samples; then, round by round, the pixels whose estimated error
+ * (pixel_error) is still above adaptive_error get more, until none is or
+ * they have spp: a pixel's samples are always its first n, and whether it
+ * gets more depends on its own sums only, so a crop or another tiling gives
+ * the same pixels.  *samples gets the pixel-samples rendered.  On a cancel,
+ * acc gets the sums of the launches finished so far and *cancelled is set. */
+static int region_tile(irid_cl *cl, cl_kernel k, render_ctx *c, const irid_render_job *job,
+                       region_shared *sh, int start, int resume, int x0, int y0, int tw, int th,
+                       const tile_bufs *b, double *ms_per_sample, float *acc, float *acc_sq, int *act,
+                       cl_uint *sta, float *sacc, long long *samples, int *cancelled, irid_err *err)
+{
+    const irid_render_region *r = sh->r;
+    static const float zero = 0.0f;
+    static const cl_uint uzero = 0;
+    int nbins = job->spectral && job->spectral_bins > 1 ? job->spectral_bins : 0;
+    size_t npx = (size_t)tw * th;
+    if (resume)
+        IRID_CL_TRY(err, clEnqueueWriteBuffer(cl->queue, b->accum, CL_TRUE, 0, sizeof(float) * 4 * npx, acc,
+                                              0, NULL, NULL));
+    else
+        IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, b->accum, &zero, sizeof zero, 0,
+                                             sizeof(float) * 4 * npx, 0, NULL, NULL));
+    IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, b->accum_sq, &zero, sizeof zero, 0,
+                                         sizeof(float) * 4 * npx, 0, NULL, NULL));
+    if (nbins)
+        IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, b->spec, &zero, sizeof zero, 0,
+                                             sizeof(float) * 2 * nbins * npx, 0, NULL, NULL));
+    IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, b->stats, &uzero, sizeof uzero, 0,
+                                         sizeof(cl_uint) * 4 * npx, 0, NULL, NULL));
+    int rc;
+    if (job->adaptive_error > 0) {
+        double white[3];
+        irid_d65_white_xyz(white);
+        int m = job->adaptive_min_spp > 0 ? job->adaptive_min_spp : 16;
+        int n = m < r->sample1 ? m : r->sample1;
+        rc = tile_launches(cl, k, c, job, sh, 0, n, 0, x0, y0, tw, th, b, ms_per_sample, cancelled, err);
+        *samples = (long long)n * (long long)npx;
+        while (rc == 0 && n < r->sample1) {
+            IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, b->accum, CL_TRUE, 0, sizeof(float) * 4 * npx,
+                                                 acc, 0, NULL, NULL));
+            IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, b->accum_sq, CL_TRUE, 0,
+                                                 sizeof(float) * 4 * npx, acc_sq, 0, NULL, NULL));
+            int na = 0;
+            for (size_t i = 0; i < npx; i++)
+                if (acc[4 * i + 3] == (float)n && pixel_error(acc + 4 * i, acc_sq + 4 * i, white) > job->adaptive_error)
+                    act[na++] = (int)i;
+            if (na == 0)
+                break;
+            IRID_CL_TRY(err, clEnqueueWriteBuffer(cl->queue, b->active, CL_TRUE, 0, sizeof(int) * (size_t)na,
+                                                  act, 0, NULL, NULL));
+            int next = adaptive_next(n, m, r->sample1);
+            rc = tile_launches(cl, k, c, job, sh, n, next, na, x0, y0, tw, th, b, ms_per_sample, cancelled,
+                               err);
+            *samples += (long long)(next - n) * na;
+            n = next;
+        }
+    } else {
+        rc = tile_launches(cl, k, c, job, sh, start, r->sample1, 0, x0, y0, tw, th, b, ms_per_sample,
+                           cancelled, err);
+        *samples = (long long)(r->sample1 - start) * (long long)npx;
+    }
+    if (rc != 0) {
+        if (*cancelled) /* the samples so far onto the sums it began with */
+            IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, b->accum, CL_TRUE, 0, sizeof(float) * 4 * npx,
+                                                 acc, 0, NULL, NULL));
+        return rc;
+    }
+    IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, b->accum, CL_TRUE, 0, sizeof(float) * 4 * npx, acc, 0,
+                                         NULL, NULL));
+    IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, b->stats, CL_TRUE, 0, sizeof(cl_uint) * 4 * npx, sta, 0,
+                                         NULL, NULL));
     if (nbins) { /* the spectral image: per bin, the radiance sum over its sample count */
-        IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, spec, CL_TRUE, 0,
-                                             sizeof(float) * 2 * nbins * tw * th, sacc, 0, NULL, NULL));
+        IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, b->spec, CL_TRUE, 0, sizeof(float) * 2 * nbins * npx,
+                                             sacc, 0, NULL, NULL));
         for (int y = 0; y < th; y++)
             for (int x = 0; x < tw; x++) {
                 const float *a = sacc + 2 * (size_t)nbins * (y * tw + x);
                 float *o = job->spectral + (size_t)nbins * ((size_t)(y0 + y) * job->width + x0 + x);
-                for (int b = 0; b < nbins; b++)
-                    o[b] = a[2 * b + 1] > 0 ? a[2 * b] / a[2 * b + 1] : 0.0f;
+                for (int bn = 0; bn < nbins; bn++)
+                    o[bn] = a[2 * bn + 1] > 0 ? a[2 * bn] / a[2 * bn + 1] : 0.0f;
             }
     }
     return 0;
@@ -1126,8 +1225,9 @@ static void *region_work(void *arg)
     int tile = sh->tile;
     cl_int rc = CL_SUCCESS;
     cl_kernel k = NULL;
-    cl_mem accum = NULL, spec = NULL, stats = NULL;
-    float *acc = NULL, *sacc = NULL;
+    tile_bufs b = {NULL, NULL, NULL, NULL, NULL};
+    float *acc = NULL, *sacc = NULL, *acc_sq = NULL;
+    int *act = NULL;
     cl_uint *sta = NULL;
     render_ctx c;
     int have_ctx = 0;
@@ -1144,17 +1244,23 @@ static void *region_work(void *arg)
         irid_cl_fail(&w->err, "clCreateKernel", rc);
         goto done;
     }
-    accum = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 4 * tile * tile, NULL, &rc);
+    size_t tpx = (size_t)tile * tile;
+    b.accum = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 4 * tpx, NULL, &rc);
     if (rc == CL_SUCCESS)
-        spec = clCreateBuffer(cl->context, CL_MEM_READ_WRITE,
-                              sizeof(float) * 2 * (size_t)(nbins ? nbins : 1) * tile * tile, NULL, &rc);
+        b.spec = clCreateBuffer(cl->context, CL_MEM_READ_WRITE,
+                                sizeof(float) * 2 * (size_t)(nbins ? nbins : 1) * tpx, NULL, &rc);
     if (rc == CL_SUCCESS)
-        stats = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(cl_uint) * 4 * tile * tile, NULL,
-                               &rc);
-    acc = malloc(sizeof(float) * 4 * tile * tile);
-    sta = malloc(sizeof(cl_uint) * 4 * tile * tile);
-    sacc = nbins ? malloc(sizeof(float) * 2 * (size_t)nbins * tile * tile) : NULL;
-    if (rc != CL_SUCCESS || !acc || !sta || (nbins && !sacc)) {
+        b.stats = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(cl_uint) * 4 * tpx, NULL, &rc);
+    if (rc == CL_SUCCESS)
+        b.accum_sq = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 4 * tpx, NULL, &rc);
+    if (rc == CL_SUCCESS)
+        b.active = clCreateBuffer(cl->context, CL_MEM_READ_ONLY, sizeof(int) * tpx, NULL, &rc);
+    acc = malloc(sizeof(float) * 4 * tpx);
+    acc_sq = malloc(sizeof(float) * 4 * tpx);
+    act = malloc(sizeof(int) * tpx);
+    sta = malloc(sizeof(cl_uint) * 4 * tpx);
+    sacc = nbins ? malloc(sizeof(float) * 2 * (size_t)nbins * tpx) : NULL;
+    if (rc != CL_SUCCESS || !acc || !acc_sq || !act || !sta || (nbins && !sacc)) {
         irid_cl_fail(&w->err, "clCreateBuffer", rc);
         goto done;
     }
@@ -1185,10 +1291,11 @@ static void *region_work(void *arg)
             for (int y = 0; y < th; y++)
                 memcpy(acc + 4 * (size_t)y * tw, tacc + 4 * (size_t)y * rw, sizeof(float) * 4 * tw);
         }
+        long long done_samples = 0;
         if (start < r->sample1) {
             int stopped = 0;
-            int trc = region_tile(cl, k, &c, job, sh, start, sh->resume, x0, y0, tw, th, accum, spec,
-                                  stats, &ms_per_sample, acc, sta, sacc, &stopped, &w->err);
+            int trc = region_tile(cl, k, &c, job, sh, start, sh->resume, x0, y0, tw, th, &b, &ms_per_sample,
+                                  acc, acc_sq, act, sta, sacc, &done_samples, &stopped, &w->err);
             if (trc == 0 || stopped) /* a cancel keeps the samples finished so far */
                 for (int y = 0; y < th; y++)
                     memcpy(tacc + 4 * (size_t)y * rw, acc + 4 * (size_t)y * tw, sizeof(float) * 4 * tw);
@@ -1207,7 +1314,7 @@ static void *region_work(void *arg)
         w->tiles++;
         pthread_mutex_lock(&sh->mu);
         sh->done++;
-        sh->samples += (long long)(r->sample1 - start) * tw * th;
+        sh->samples += done_samples;
         if (job->progress)
             job->progress(job->progress_user, sh->done, sh->ntiles, now_s() - sh->t0, sh->samples);
         pthread_mutex_unlock(&sh->mu);
@@ -1219,15 +1326,15 @@ done:
         sh->failed = 1;
         pthread_mutex_unlock(&sh->mu);
     }
-    if (accum)
-        clReleaseMemObject(accum);
-    if (spec)
-        clReleaseMemObject(spec);
-    if (stats)
-        clReleaseMemObject(stats);
+    cl_mem *bl[] = {&b.accum, &b.spec, &b.stats, &b.accum_sq, &b.active};
+    for (size_t i = 0; i < sizeof bl / sizeof bl[0]; i++)
+        if (*bl[i])
+            clReleaseMemObject(*bl[i]);
     if (k)
         clReleaseKernel(k);
     free(acc);
+    free(acc_sq);
+    free(act);
     free(sta);
     free(sacc);
     if (have_ctx)
@@ -1285,6 +1392,10 @@ int irid_render_run_region_resume(irid_cl *cls, int ncl, const irid_render_job *
                               "(render the whole image on one device)");
     if (resume && job->spectral)
         return irid_fail(err, "render: the spectral image cannot resume a partial render");
+    if (job->adaptive_error > 0 && (resume || r->sample0 != 0 || r->sample1 != job->spp))
+        return irid_fail(err, "render: adaptive sampling (render.adaptive) renders every sample of a pixel "
+                              "it needs in one piece: it cannot %s",
+                         resume ? "resume a partial render" : "render a sample range (--samples)");
     size_t npix0 = (size_t)(r->x1 - r->x0) * (size_t)(r->y1 - r->y0);
     if (resume && check_partial(job, r, accum, err) != 0)
         return -1;
@@ -1359,6 +1470,7 @@ int irid_render_run_region_resume(irid_cl *cls, int ncl, const irid_render_job *
         }
     st->seconds = now_s() - sh.t0;
     st->samples_per_s = st->seconds > 0 ? sh.samples / st->seconds : 0;
+    st->samples = sh.samples;
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     st->peak_rss_kb = ru.ru_maxrss;

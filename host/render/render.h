@@ -99,6 +99,11 @@ typedef struct irid_render_job {
     int march_hint;      /* distance queries in the march: 0 clipping from scratch, 1 seeded
                             by the previous step (Newton), 2 seeded and verified */
     unsigned seed;
+    int independent_samples; /* 0 (default): scrambled Sobol pairs for a sample's first draws
+                              * (kernels/rng.h); 1: a hash per draw */
+    double adaptive_error; /* > 0: adaptive sampling (irid_render_run_region): a pixel stops at its
+                            * estimated error below this, after adaptive_min_spp samples */
+    int adaptive_min_spp;
     const char *modulation_code; /* generated OpenCL C: irid_mod_d, irid_mod_n (may be NULL) */
     const char *shape_code;      /* generated OpenCL C: irid_mod_shape (may be NULL) */
     /* --spectral-exr: when non-NULL, receives width * height * spectral_bins
@@ -128,6 +133,7 @@ typedef struct irid_render_job {
 typedef struct irid_render_stats {
     double seconds;
     double samples_per_s;
+    long long samples; /* pixel-samples rendered (with adaptive sampling, fewer than pixels * spp) */
     double rays_per_s;
     long long rays;
     long peak_rss_kb; /* at the end of irid_render_run; an application that writes

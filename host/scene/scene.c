@@ -1433,7 +1433,9 @@ static int parse_objects(const ctx *c, json_t *v, irid_scene *s)
 static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
 {
     static const char *const keys[] = {"spp", "wavelengths", "max_depth", "seed", "march",
-                                       "normal", "tile", "comment", NULL};
+                                       "normal", "tile", "sampler", "adaptive", "comment", NULL};
+    static const char *const adaptive_keys[] = {"error", "min_spp", "comment", NULL};
+    static const char *const samplers[] = {"sobol", "independent", NULL};
     static const char *const march_keys[] = {"mode", "step", "tolerance", "max_steps",
                                              "distance", "split", "comment", NULL};
     static const char *const dists[] = {"seeded", "verified", "clip", NULL};
@@ -1442,8 +1444,9 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     const char *path = "render";
     if (need_object(c, v, path, "an object") != 0 || check_keys(c, v, path, keys, NULL, "") != 0)
         return -1;
-    int normal = (int)r->normal;
+    int normal = (int)r->normal, sampler = (int)r->sampler;
     if (get_int(c, v, path, "spp", 1, 1 << 20, &r->spp) < 0 ||
+        get_enum(c, v, path, "sampler", samplers, "sampler", &sampler) < 0 ||
         get_int(c, v, path, "wavelengths", IRID_SCENE_MIN_WAVELENGTHS,
                 IRID_SCENE_MAX_WAVELENGTHS, &r->wavelengths) < 0 ||
         get_int(c, v, path, "max_depth", 1, 64, &r->max_depth) < 0 ||
@@ -1451,6 +1454,16 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
         get_enum(c, v, path, "normal", normals, "normal method", &normal) < 0)
         return -1;
     r->normal = (irid_normal_mode)normal;
+    r->sampler = (irid_sampler)sampler;
+    json_t *ja = json_object_get(v, "adaptive");
+    if (ja) {
+        const char *ap = "render.adaptive";
+        if (need_object(c, ja, ap, "an object") != 0 ||
+            check_keys(c, ja, ap, adaptive_keys, NULL, "") != 0 ||
+            get_number(c, ja, ap, "error", NONNEG, &r->adaptive_error) < 0 ||
+            get_int(c, ja, ap, "min_spp", 1, 1 << 20, &r->adaptive_min_spp) < 0)
+            return -1;
+    }
     json_t *js = json_object_get(v, "seed");
     if (js) {
         long long seed;
@@ -1511,6 +1524,9 @@ void irid_scene_defaults(irid_scene *s)
     r->march_distance = IRID_MARCH_DIST_SEEDED;
     r->normal = IRID_NORMAL_CHAIN;
     r->tile = 64;
+    r->sampler = IRID_SAMPLER_SOBOL;
+    r->adaptive_error = 0.0;
+    r->adaptive_min_spp = 16;
 }
 
 static int parse_root(const ctx *c, json_t *root, irid_scene *s)

@@ -212,6 +212,11 @@ typedef enum irid_march_distance {
     IRID_MARCH_DIST_CLIP      /* Bezier clipping from scratch at every step */
 } irid_march_distance;
 
+typedef enum irid_sampler {
+    IRID_SAMPLER_SOBOL,      /* scrambled Sobol pairs for a sample's first draws (kernels/rng.h) */
+    IRID_SAMPLER_INDEPENDENT /* a hash per draw */
+} irid_sampler;
+
 typedef struct irid_scene_render {
     int spp;           /* samples per pixel, 1..1048576; default 16 */
     int wavelengths;   /* per sample, 4..64; default 16 */
@@ -226,6 +231,10 @@ typedef struct irid_scene_render {
     irid_march_distance march_distance; /* default seeded */
     irid_normal_mode normal; /* default central */
     int tile;          /* square tile edge in pixels, 1..4096; default 64 */
+    irid_sampler sampler; /* default sobol */
+    double adaptive_error; /* render.adaptive.error: a pixel stops once its estimated error (about
+                            * CIEDE2000 units) is below it; 0 (the default): every pixel gets spp */
+    int adaptive_min_spp;  /* render.adaptive.min_spp: samples every pixel gets first; default 16 */
 } irid_scene_render;
 
 /* ---------------------------------------------------------- overrides */
