@@ -7,7 +7,7 @@ ifneq ($(CI),)
 CMAKE_FLAGS += -DIRID_WERROR=ON
 endif
 
-.PHONY: all deps configure build demo test test-asan fuzz-build fuzz fuzz-replay gallery bench bench-quick clean
+.PHONY: all deps configure build demo test test-slurm test-asan fuzz-build fuzz fuzz-replay gallery bench bench-quick clean
 
 all: build
 
@@ -28,6 +28,13 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# tools/slurm/render-array.sh on a real one-node Slurm that tests/slurm_real.sh
+# installs (slurm-wlm, munge; as root), starts on localhost and stops again:
+# the plates as an 8-task array merge to the one-shot render's bytes, and a
+# cancelled task fails the merge, naming the tile (under a minute when warm).
+test-slurm: build
+	bash tests/slurm_real.sh $(BUILD)
 
 # The suite under AddressSanitizer and UndefinedBehaviorSanitizer (host code;
 # leak checking is off because the OpenCL driver keeps allocations alive).

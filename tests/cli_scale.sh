@@ -160,16 +160,17 @@ check "--spectral-exr with several devices is refused" '[ $rc -ne 0 ] && echo "$
 
 
 # tools/slurm/render-array.sh against a stand-in sbatch that runs each job
-# at once (the array's tasks one by one) and records its options
+# at once (the array's tasks one by one) and records its options; a real
+# one-node Slurm runs it in tests/slurm_real.sh (make test-slurm)
 mkdir "$t/bin"
 cat > "$t/bin/sbatch" <<'SB'
 #!/bin/sh
-array="" wrap="" dep=""
+array="" script=""
 for a in "$@"; do
     case $a in
         --array=*) array=${a#--array=} ;;
-        --wrap=*) wrap=${a#--wrap=} ;;
-        --dependency=*) dep=${a#--dependency=} ;;
+        -*) ;;
+        *) script=$a ;;
     esac
 done
 echo "$*" >> "$SBATCH_LOG"
@@ -177,11 +178,11 @@ id=$(( $(wc -l < "$SBATCH_LOG") + 100 ))
 if [ -n "$array" ]; then
     i=${array%-*}
     while [ "$i" -le "${array#*-}" ]; do
-        SLURM_ARRAY_TASK_ID=$i sh -c "$wrap" > /dev/null || exit 1
+        SLURM_ARRAY_TASK_ID=$i sh "$script" > /dev/null || exit 1
         i=$((i + 1))
     done
 else
-    sh -c "$wrap" > /dev/null || exit 1
+    sh "$script" > /dev/null || exit 1
 fi
 echo "$id;cluster"
 SB
@@ -191,9 +192,27 @@ out=$(PATH="$t/bin:$PATH" SBATCH_LOG="$t/sbatch.log" IRID="$irid" \
 echo "$out"
 check "render-array.sh submits and prints both job ids" \
     '[ $rc -eq 0 ] && echo "$out" | grep -q "^render array: 101 " && echo "$out" | grep -q "^merge: 102 "'
-check "render-array.sh: the merge depends on the array (afterok)" \
-    'grep -q -- "--dependency=afterok:101" "$t/sbatch.log" && grep -q -- "--array=0-2" "$t/sbatch.log"'
+check "render-array.sh: the merge runs after every task has ended (afterany)" \
+    'grep -q -- "--dependency=afterany:101" "$t/sbatch.log" && grep -q -- "--array=0-2" "$t/sbatch.log"'
 check "render-array.sh: the array's pieces merge to the one-shot bytes" 'cmp "$t/slurm.exr" "$t/full.exr"'
+pd=$t/slurm.pieces
+rm -f "$pd/piece-1.exr" "$t/slurm.exr"
+out=$(sh "$pd/merge.sh" 2>&1); rc=$?
+echo "$out"
+check "merge.sh with a piece missing fails, naming the tile and the command that reruns it" \
+    '[ $rc -ne 0 ] && [ ! -e "$t/slurm.exr" ] && echo "$out" | grep -q "tile 1/3 is missing: $pd/piece-1.exr" &&
+     echo "$out" | grep -q "^  sbatch --array=1 .*task.sh"'
+(cd / && IRID_TASK=1 sh "$pd/task.sh" > /dev/null 2>&1) && sh "$pd/merge.sh" > /dev/null 2>&1; rc=$?
+check "IRID_TASK=1 task.sh (from another folder) reruns the piece: merge.sh gives the one-shot bytes" \
+    '[ $rc -eq 0 ] && cmp "$t/slurm.exr" "$t/full.exr"'
+cp "$pd/piece-2.exr" "$t/piece-2.first"
+rm -f "$pd/piece-2.exr"
+SGE_TASK_ID=3 sh "$pd/task.sh" > /dev/null 2>&1; rc=$?
+check "SGE_TASK_ID=3 (from 1) renders piece 2" '[ $rc -eq 0 ] && cmp "$pd/piece-2.exr" "$t/piece-2.first"'
+out=$(env -u SLURM_ARRAY_TASK_ID -u PBS_ARRAY_INDEX -u SGE_TASK_ID -u IRID_TASK sh "$pd/task.sh" 2>&1); rc=$?
+check "task.sh without a task index is refused" '[ $rc -ne 0 ] && echo "$out" | grep -q "no task index"'
+out=$(IRID_TASK=3 sh "$pd/task.sh" 2>&1); rc=$?
+check "task.sh with index 3 of 3 pieces is refused" '[ $rc -ne 0 ] && echo "$out" | grep -q "there are 3 pieces"'
 
 echo "cli_scale: $pass passed, $fail failed"
 [ $fail -eq 0 ]
