@@ -37,7 +37,7 @@ else
 fi
 
 status=0
-for f in machine film distance render march converge peers stability robustness; do
+for f in machine film distance render march converge tiles peers stability robustness; do
     t0=$(date +%s)
     echo "bench: == $f (load $(cut -d' ' -f1 /proc/loadavg))"
     # The family's progress goes to the terminal and to its log.

@@ -58,6 +58,7 @@ if [ ${#missing[@]} -gt 0 ]; then
     # deb-systemd-invoke; one already there (e.g. in a container) is kept.
     own_policy=0
     if [ ! -e /usr/sbin/policy-rc.d ]; then
+        trap 'rm -f /usr/sbin/policy-rc.d' EXIT # also when apt-get is interrupted
         printf '#!/bin/sh\n# tests/slurm_real.sh: no service starts while it installs slurm-wlm and munge\nexit 101\n' \
             > /usr/sbin/policy-rc.d
         chmod 755 /usr/sbin/policy-rc.d
@@ -66,7 +67,7 @@ if [ ${#missing[@]} -gt 0 ]; then
     export DEBIAN_FRONTEND=noninteractive
     rc=0
     { apt-get update -qq && apt-get install -y -qq --no-install-recommends "${missing[@]}"; } || rc=$?
-    [ $own_policy -eq 0 ] || rm -f /usr/sbin/policy-rc.d
+    [ $own_policy -eq 0 ] || { rm -f /usr/sbin/policy-rc.d; trap - EXIT; }
     [ $rc -eq 0 ] || fail "apt-get install ${missing[*]} exited $rc"
 fi
 for b in munged slurmctld slurmd sinfo sbatch squeue scontrol scancel; do

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "base/fileutil.h"
@@ -22,6 +23,15 @@
 #include "render/render.h"
 #include "render/render_scene.h"
 #include "scene/scene.h"
+
+/* Wall-clock milliseconds, for the --verbose timing line (bench/tiles.sh reads
+ * it to split a piece's time into its per-process overheads). */
+static double wall_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
 
 /* The progress bar on stderr (a terminal only), redrawn after each tile and
  * ended with a newline after the last. */
@@ -241,10 +251,12 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
     catch_signals(); /* from here a signal only sets `cancelled` */
     irid_err err;
     irid_scene sc;
+    double t_scene = wall_ms();
     if (irid_scene_load_sandboxed(scene_path, opt.sets, opt.nsets, opt.sandbox, &sc, &err) != 0) {
         fprintf(stderr, "irid render: %s\n", err.msg);
         return 1;
     }
+    t_scene = wall_ms() - t_scene;
     warn_shadowed(&sc, &opt);
     if (width)
         sc.camera.width = (int)width;
@@ -315,6 +327,7 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
         if (!po.tile_size)
             job.tile = partial.tile;
     }
+    double t_cl = wall_ms();
     if (multi) {
         cls = calloc(IRID_CLI_MAX_DEVICES, sizeof *cls);
         if (!cls) {
@@ -329,6 +342,7 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
             goto fail;
         have_cl = 1;
     }
+    t_cl = wall_ms() - t_cl;
     cl.verbose = cli->verbose;
     irid_render_region reg = irid_render_region_full(&job);
     if (po.crop)
@@ -396,6 +410,7 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
             goto partial_out;
         goto fail;
     }
+    double t_write = wall_ms();
     irid_render_accum_mean(accum, (size_t)rw * rh, xyz);
     if (spectral_exr && irid_render_write_spectral(job.spectral, job.spectral_bins, job.width,
                                                    job.height, spectral_exr, &err) != 0)
@@ -417,6 +432,7 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
     } else if (cancelled || irid_render_write(xyz, job.width, job.height, exr, png, exposure, &err) != 0) {
         goto fail;
     }
+    t_write = wall_ms() - t_write;
     st.peak_rss_kb = irid_render_peak_rss_kb(); /* the writers' buffers included */
     if (multi) {
         printf("devices:");
@@ -441,6 +457,11 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
                     "and were taken as misses; raise max_steps or the step\n",
                     st.march_exhausted, job.march_max_steps);
     }
+    if (cli->verbose)
+        fprintf(stderr,
+                "irid: timing: scene load %.1f ms, OpenCL set-up %.1f ms, render %.1f ms (the kernel "
+                "programs' build or cache load included), output %.1f ms\n",
+                t_scene, t_cl, st.seconds * 1e3, t_write);
     status = 0;
     goto fail;
 partial_out: /* a signal: the samples done so far, as a partial render */
