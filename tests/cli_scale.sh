@@ -19,6 +19,11 @@ opts="--width 24 --height 16 --spp 4"
 "$irid" render "$scene" -o "$t/full.exr" $opts >/dev/null; rc=$?
 check "one-shot render" '[ $rc -eq 0 ] && [ -s "$t/full.exr" ]'
 
+out=$("$irid" --verbose render "$scene" -o "$t/v.exr" $opts --tile 1/2 2>&1); rc=$?
+check "--verbose prints the timing line bench/tiles.sh reads" \
+    '[ $rc -eq 0 ] && echo "$out" | grep -Eq "^irid: timing: scene load [0-9.]+ ms, OpenCL set-up [0-9.]+ ms, render [0-9.]+ ms .*, output [0-9.]+ ms$" &&
+     echo "$out" | grep -Eq "^irid: render.cl (compiled|loaded from kernel cache) in [0-9.]+ ms"'
+
 # crops
 "$irid" render "$scene" -o "$t/a.exr" $opts --crop 0,24,0,7 >/dev/null &&
 "$irid" render "$scene" -o "$t/b.exr" $opts --crop 0,24,7,16 >/dev/null; rc=$?
