@@ -29,10 +29,10 @@ bench_args "$@"
 # scene:width:height:spp
 if [ "$quick" = 1 ]; then
     scenes="plates-uniform:96:54:4 beetle:40:30:2"
-    cold=0
+    cold=0 reps=1
 else
     scenes="plates-uniform:320:180:4 beetle:160:120:4"
-    cold=1
+    cold=1 reps=3
 fi
 splits="1 2 4 8"
 work=$out/tiles-work
@@ -71,6 +71,24 @@ piece() {
         echo "no 'irid: timing:' line on stderr (an irid without it?)" >> "$out/raw/$_n.err"
     fi
     echo "bench: $_n rc=$p_rc wall=${p_wall}ms render=${p_render}ms kernel=${p_kernel}ms ($p_how)" >&2
+}
+# best_piece NAME ENV... -- ARGS...: piece, $reps times (NAME-r1, NAME-r2, ...);
+# keeps the fastest run's figures (the machine is shared: the minimum is the
+# steadiest), or the first failure
+best_piece() {
+    _bn=$1; shift
+    _k=1 _b_wall=
+    while [ $_k -le "$reps" ]; do
+        piece "$_bn-r$_k" "$@"
+        if [ "$p_rc" -ne 0 ]; then p_raw=$_bn-r$_k; return; fi
+        if [ -z "$_b_wall" ] || [ "$p_wall" -lt "$_b_wall" ]; then
+            _b_wall=$p_wall _b_render=$p_render _b_kernel=$p_kernel _b_scene=$p_scene _b_cl=$p_cl
+            _b_output=$p_output _b_how=$p_how
+        fi
+        _k=$((_k + 1))
+    done
+    p_wall=$_b_wall p_render=$_b_render p_kernel=$_b_kernel p_scene=$_b_scene p_cl=$_b_cl
+    p_output=$_b_output p_how=$_b_how p_raw=$_bn-r1
 }
 # s MS: milliseconds as seconds, 3 significant digits
 s() { [ -n "${1:-}" ] && awk -v x="$1" 'BEGIN { printf "%.3g\n", x / 1000 }' || echo "-"; }
@@ -167,9 +185,9 @@ for sc in $scenes; do
         i=0
         while [ $i -lt "$n" ]; do
             # shellcheck disable=SC2086
-            piece "tiles-$name-$n-$i" -- render "$sfile" -o "$work/piece-$i.exr" $opts --tile $i/$n
+            best_piece "tiles-$name-$n-$i" -- render "$sfile" -o "$work/piece-$i.exr" $opts --tile $i/$n
             if [ "$p_rc" -ne 0 ]; then
-                rc=$p_rc; why=$(first_err "$out/raw/tiles-$name-$n-$i.err"); break
+                rc=$p_rc; why=$(first_err "$out/raw/$p_raw.err"); break
             fi
             [ "$p_wall" -gt "$slow" ] && slow=$p_wall
             sum=$((sum + p_wall))
@@ -197,13 +215,18 @@ for sc in $scenes; do
             echo "| $name ($size, $spp spp) | $n | $l | FAILED: piece $i/$n exited $rc: $(cell "$why") | | | | | | | |" >> "$rows"
             continue
         fi
-        rm -f "$work/merged.exr"
-        t0=$(now_ms)
-        mrc=0
-        # shellcheck disable=SC2086
-        "$irid" merge "$work/merged.exr" $list < /dev/null > "$out/raw/tiles-$name-$n-merge.out" 2> "$out/raw/tiles-$name-$n-merge.err" || mrc=$?
-        merge=$(($(now_ms) - t0))
-        echo "bench: tiles-$name-$n-merge rc=$mrc wall=${merge}ms" >&2
+        merge='' mrc=0 k=1
+        while [ $k -le "$reps" ] && [ "$mrc" -eq 0 ]; do
+            rm -f "$work/merged.exr"
+            t0=$(now_ms)
+            # shellcheck disable=SC2086
+            "$irid" merge "$work/merged.exr" $list < /dev/null > "$out/raw/tiles-$name-$n-merge.out" \
+                2> "$out/raw/tiles-$name-$n-merge.err" || mrc=$?
+            m=$(($(now_ms) - t0))
+            echo "bench: tiles-$name-$n-merge rc=$mrc wall=${m}ms" >&2
+            if [ -z "$merge" ] || [ "$m" -lt "$merge" ]; then merge=$m; fi
+            k=$((k + 1))
+        done
         if [ "$mrc" -ne 0 ]; then
             failed=1
             why=$(first_err "$out/raw/tiles-$name-$n-merge.err")
@@ -233,7 +256,7 @@ done
     echo "A render cut into N pieces with \`irid render --tile I/N\` (the fixed split of docs/renderer.md that"
     echo "\`tools/slurm/render-array.sh\` submits as a job array) and merged with \`irid merge\`, on this machine: the"
     echo "pieces run one after another, each a fresh process timed from start to exit, with the caller's warm kernel"
-    echo "cache$cache_note. **slowest + merge** is what N nodes would take with one piece each (and a merge"
+    echo "cache$cache_note; each piece (and each merge) is run $reps time(s) and its fastest run kept. **slowest + merge** is what N nodes would take with one piece each (and a merge"
     echo "after), **sum of pieces** what the cluster spends; a piece's **overhead** is its time not spent"
     echo "rendering (process start and exit, OpenCL set-up, scene load, the kernel program from the cache, writing"
     echo "the piece), from \`irid --verbose render\`'s timing line. Every merge is compared with the one-shot render"
