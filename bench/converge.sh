@@ -20,8 +20,8 @@ if [ "$quick" = 1 ]; then
 seashell:--width 48 --height 27 --spps 2,4 --ref-spp 16 --windows 2 --window 8 --force-march
 plates-uniform:--width 48 --height 27 --spps 2,4 --ref-spp 16 --windows 2 --window 8 --force-march"
 else
-    scenes="beetle:--width 640 --height 480 --spps 16,32,64 --ref-spp 1024 --windows 8 --window 32
-seashell:--width 480 --height 270 --spps 16,32 --ref-spp 512 --windows 4 --window 32 --force-march
+    scenes="beetle:--width 640 --height 480 --spps 32,64 --ref-spp 1024 --windows 8 --window 32 --samplers sobol,independent,adaptive:1,adaptive:2
+seashell:--width 480 --height 270 --spps 16,32 --ref-spp 512 --windows 4 --window 32 --force-march --samplers sobol,adaptive:1
 plates-uniform:--width 640 --height 360 --spps 16,64 --ref-spp 512 --windows 4 --window 32 --force-march"
 fi
 csv=$out/converge.csv.tmp
@@ -29,8 +29,8 @@ scsv=$out/converge-summary.csv.tmp
 md=$out/converge.md.tmp
 rows=$out/converge-rows.md.tmp
 sums=$out/converge-sums.md.tmp
-echo "scene,size,variant,spp,seconds,cpu_seconds,seconds_per_mpix_spp,mean_ciede2000_windows,window_object_pixels,steps_per_sample,queries_per_sample,clipped_share,exhausted,load" > "$csv"
-echo "scene,size,windows,window,window_object_pixels,ref_spp,ref_seconds,ref_halves_ciede2000,ref_residual,goal_spp,goal_seconds,ratios" > "$scsv"
+echo "scene,size,variant,sampler,spp,mean_spp,seconds,cpu_seconds,seconds_per_mpix_spp,mean_ciede2000_windows,window_object_pixels,steps_per_sample,queries_per_sample,clipped_share,exhausted,load" > "$csv"
+echo "scene,size,sampler,windows,window,window_object_pixels,ref_spp,ref_seconds,ref_halves_ciede2000,ref_residual,goal_spp,goal_seconds,ratios" > "$scsv"
 : > "$rows"
 : > "$sums"
 cmds=
@@ -44,10 +44,10 @@ while IFS=: read -r name args; do
     while read -r l; do
         case $l in
             *" summary "*)
-                gspp=$(kv goal_spp "$l"); gs=$(kv goal_seconds "$l"); size=$(kv size "$l")
+                gspp=$(kv goal_spp "$l"); gs=$(kv goal_seconds "$l"); size=$(kv size "$l"); smp=$(kv sampler "$l")
                 ratios=$(printf '%s\n' "$l" | tr ' ' '\n' | sed -n 's/^ratio_spp\([0-9]*\)=\(.*\)/\1: \2/p' | paste -sd ';' - | sed 's/;/; /g')
-                echo "$name,$size,$nwin,$win,$refpix,$ref_spp,$ref_s,$halves,$resid,$gspp,$gs,$(cell "$ratios")" >> "$scsv"
-                echo "| $name | $size | $nwin x ${win}x$win | $refpix | $ref_spp | $ref_s | $halves | $resid | $gspp | $gs | $ratios |" >> "$sums"
+                echo "$name,$size,$smp,$nwin,$win,$refpix,$ref_spp,$ref_s,$halves,$resid,$gspp,$gs,$(cell "$ratios")" >> "$scsv"
+                echo "| $name | $size | $smp | $nwin x ${win}x$win | $refpix | $ref_spp | $ref_s | $halves | $resid | $gspp | $gs | $ratios |" >> "$sums"
                 ;;
             *variant=reference*)
                 ref_spp=$(kv spp "$l"); ref_s=$(kv seconds "$l"); halves=$(kv ref_halves_ciede2000 "$l")
@@ -56,20 +56,21 @@ while IFS=: read -r name args; do
                 ;;
             *variant=marched*|*variant=exact*)
                 v=$(kv variant "$l"); size=$(kv size "$l"); spp=$(kv spp "$l"); s=$(kv seconds "$l")
+                smp=$(kv sampler "$l"); mspp=$(kv mean_spp "$l")
                 cpu=$(kv cpu_seconds "$l"); sm=$(kv seconds_per_mpix_spp "$l"); e=$(kv mean_ciede2000_windows "$l")
                 px=$(kv window_object_pixels "$l"); st=$(kv steps_per_sample "$l"); q=$(kv queries_per_sample "$l")
                 c=$(kv clipped_share "$l"); x=$(kv exhausted "$l"); ld=$(kv load "$l")
                 shown=$e
                 [ "$v" = exact ] && shown="($e)"
-                echo "$name,$size,$v,$spp,$s,$cpu,$sm,$e,$px,$st,$q,$c,$x,$ld" >> "$csv"
-                echo "| $name | $size | $ld | $v | $spp | $s | $cpu | $sm | $shown | $st | $q | $c | $x |" >> "$rows"
+                echo "$name,$size,$v,$smp,$spp,$mspp,$s,$cpu,$sm,$e,$px,$st,$q,$c,$x,$ld" >> "$csv"
+                echo "| $name | $size | $ld | $v | $smp | $spp | $mspp | $s | $cpu | $sm | $shown | $st | $q | $c | $x |" >> "$rows"
                 ;;
         esac
     done < "$out/raw/converge-$name.out"
     if [ "$row_rc" -ne 0 ]; then
         failed=1
         why=$(first_err "$out/raw/converge-$name.err")
-        echo "| $name | | $row_load | FAILED (exit $row_rc): $(cell "$why") | | | | | | | | | |" >> "$rows"
+        echo "| $name | | $row_load | FAILED (exit $row_rc): $(cell "$why") | | | | | | | | | | | |" >> "$rows"
     fi
 done <<EOF_SCENES
 $scenes
@@ -86,13 +87,17 @@ EOF_SCENES
     echo "independent halves with their own seeds; for \`exact\` (in parentheses) it measures another surface"
     echo "(no hypertexture), so only its time compares. \`ref residual\` estimates how far the reference itself is"
     echo "from converged (the halves' mean difference / 2): a row's error includes it, roughly in quadrature."
+    echo "\`sampler\`: the frames' samples (docs/renderer.md): \`sobol\` (the default), \`independent\` (a hash per"
+    echo "draw, as before the Sobol sampler), \`adaptive:E\` (Sobol, render.adaptive.error E, min_spp 16; spp is then"
+    echo "the most a pixel gets, and \`mean spp\` what the frame took). The exact rows use the first sampler; the"
+    echo "reference uses the scene's (Sobol)."
     echo
-    echo "| scene | size | windows | object pixels | ref spp | ref seconds | ref halves' CIEDE2000 | ref residual | smallest spp with error <= 2 | its seconds | marched / exact seconds at each spp |"
-    echo "|---|---|---|---|---|---|---|---|---|---|---|"
+    echo "| scene | size | sampler | windows | object pixels | ref spp | ref seconds | ref halves' CIEDE2000 | ref residual | smallest spp with error <= 2 | its seconds | marched / exact seconds at each spp |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
     cat "$sums"
     echo
-    echo "| scene | size | load | variant | spp | seconds | CPU seconds | s/Mpix/spp | mean CIEDE2000 (windows) | steps/sample | queries/sample | by clipping | out of steps |"
-    echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    echo "| scene | size | load | variant | sampler | spp | mean spp | seconds | CPU seconds | s/Mpix/spp | mean CIEDE2000 (windows) | steps/sample | queries/sample | by clipping | out of steps |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     cat "$rows"
     echo
     echo "Commands:"

@@ -703,6 +703,24 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
  *    crossing from outside is a hit.
  * Returns 1 on a hit, 0 on a miss, 2 when the ray ran out of steps before
  * it left the marched boxes (counted by the caller, not a silent miss). */
+#ifndef IRID_MARCH_RELAX
+#define IRID_MARCH_RELAX 1.6f
+#endif
+
+/* A relaxed skip that its check refused: back to its safe end (where the
+ * next step starts, from relax_t as the bracket's outside end), and no more
+ * relaxation on this ray.  Returns the new t. */
+IRID_FN float relax_back(float *relax_t, float relax_r, int *relax_on, float *t_prev, float *Hprev,
+                         float relax_H)
+{
+    float t = *relax_t + relax_r;
+    *t_prev = *relax_t;
+    *Hprev = relax_H;
+    *relax_t = -1.0f;
+    *relax_on = 0;
+    return t;
+}
+
 IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h, int any)
 {
     if (s->mps.count == 0)
@@ -717,20 +735,40 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     /* H at t_prev where it was queried there (for false position), else
      * NaN: the refinement then starts by bisection */
     float Hprev = NAN;
+    /* over-relaxed skips (Keinert et al. 2014, "Enhanced Sphere Tracing"):
+     * a skip of safe length r goes IRID_MARCH_RELAX r instead; at the next
+     * point, unless the two unbounding balls (radius r at relax_t, its own
+     * safe radius here) overlap, the ray goes back to relax_t + r and skips
+     * without relaxation from then on (relax_on 0): so no surface is passed,
+     * and a ray that approaches a surface wastes one query at most.  Rays
+     * that leave a surface (shadow and bounce rays) grow their skips by
+     * about 1 + 1.6 sin(angle) per step instead of 1 + sin(angle). */
+    float relax_t = -1.0f, relax_r = 0.0f, relax_H = 0.0f;
+    int relax_on = 1;
     irid_bz_dist dq;
     int obj;
     irid_bz_hint hint;
     irid_bz_hint_init(&hint);
     for (int i = 0; i < IRID_RENDER_MARCH_MAX_STEPS; i++) {
-        if (!(t < tmax))
+        if (!(t < tmax)) {
+            if (relax_t >= 0.0f) { /* a relaxed skip past tmax: its end is unchecked */
+                t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
+                continue;
+            }
             return 0;
+        }
         s->st->steps++;
         irid_v3 p = irid_v3_add(o, irid_v3_scale(d, t));
         /* outside every shell by the patches' boxes: skip without a distance query */
         float mshell = s->objects[IRID_OBJ_MSHELL];
         int nearest;
         float lb = march_lower_bound(s, p, mshell, -1, &nearest);
+        if (relax_t >= 0.0f && lb >= mshell && relax_r + (lb - mshell) < t - relax_t) {
+            t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
+            continue;
+        }
         if (lb >= mshell) {
+            relax_t = -1.0f;
             leaving = 0;
             float tn = t + (lb - mshell) + ulp_floor(t) + 1e-3f * mshell;
             float te;
@@ -747,14 +785,31 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         float floor_t = ulp_floor(t);
         if (dq.patch < 0)
             return 0;
+        if (relax_t >= 0.0f) {
+            if (relax_r + fmax(dq.dist - reach, 0.0f) < t - relax_t) {
+                t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
+                continue;
+            }
+            relax_t = -1.0f;
+        }
         if (dq.dist >= reach) { /* beyond where the surface can be: skip to there, or to the next box */
             leaving = 0;
-            float tn = t + fmax(dq.dist - reach, 0.0f) + fmax(tol, floor_t);
+            float r = fmax(dq.dist - reach, 0.0f);
+            float tn = t + r + fmax(tol, floor_t);
             t_prev = t;
             Hprev = H;
             if (dq.dist + (tn - t) < ob[IRID_OBJ_SOFT]) {
                 /* still within the shell of the closest piece, so inside its
-                 * inflated box: no box search needed */
+                 * inflated box: no box search needed (and a relaxed skip is
+                 * checked at the next point, in the same box) */
+                float tr = tn + (IRID_MARCH_RELAX - 1.0f) * r;
+                if (relax_on && dq.dist + (tr - t) < ob[IRID_OBJ_SOFT]) {
+                    relax_t = t;
+                    relax_r = r + fmax(tol, floor_t);
+                    relax_H = H;
+                    t = tr;
+                    continue;
+                }
                 t = tn;
                 continue;
             }

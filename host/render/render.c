@@ -683,9 +683,10 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
     if (d.any_march) {
         size_t n = strlen(opts);
         snprintf(opts + n, sizeof opts - n,
-                 " -DIRID_RENDER_MARCH_MAX_STEPS=%d -DIRID_RENDER_NORMAL=%d"
+                 " -DIRID_RENDER_MARCH_MAX_STEPS=%d -DIRID_RENDER_NORMAL=%d -DIRID_MARCH_RELAX=%.3ff"
                  " -DIRID_RENDER_MARCH_HINT=%d%s%s",
                  job->march_max_steps > 0 ? job->march_max_steps : 512, job->normal_method,
+                 job->march_relax >= 1.0 ? job->march_relax : 1.6,
                  hint > 0, hint == 2 ? " -DIRID_BZ_HINT_VERIFY=1" : hint == 3 ? " -DIRID_RENDER_VERIFY_OTHERS=1" : "",
                  job->shape_code ? " -DIRID_RENDER_HAVE_SHAPE=1" : "");
     }

@@ -96,6 +96,7 @@ typedef struct irid_render_job {
     int spp, wavelengths, max_depth, tile;
     int march_max_steps; /* per marched ray segment */
     int normal_method;   /* marched normals: 2 chain rule at the closest point, 1 central, 0 one-sided differences */
+    double march_relax;  /* over-relaxed skips of the march (1: off; 0 taken as the default 1.6) */
     int march_hint;      /* distance queries in the march: 0 clipping from scratch, 1 seeded
                             by the previous step (Newton), 2 seeded and verified */
     unsigned seed;

@@ -158,6 +158,7 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
     job->normal_method = r->normal == IRID_NORMAL_CHAIN     ? 2
                          : r->normal == IRID_NORMAL_CENTRAL ? 1
                                                             : 0;
+    job->march_relax = r->march_relax;
     job->march_hint = r->march_distance == IRID_MARCH_DIST_CLIP       ? 0
                       : r->march_distance == IRID_MARCH_DIST_VERIFIED ? 2
                                                                       : 1;

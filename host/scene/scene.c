@@ -1437,7 +1437,7 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     static const char *const adaptive_keys[] = {"error", "min_spp", "comment", NULL};
     static const char *const samplers[] = {"sobol", "independent", NULL};
     static const char *const march_keys[] = {"mode", "step", "tolerance", "max_steps",
-                                             "distance", "split", "comment", NULL};
+                                             "distance", "split", "relax", "comment", NULL};
     static const char *const dists[] = {"seeded", "verified", "clip", NULL};
     static const char *const modes[] = {"lipschitz", "fixed", NULL};
     static const char *const normals[] = {"central", "one_sided", "chain", NULL};
@@ -1482,10 +1482,16 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
             get_number(c, jm, mp, "tolerance", NONNEG, &r->march_tolerance) < 0 ||
             get_int(c, jm, mp, "max_steps", 1, 1000000, &r->march_max_steps) < 0 ||
             get_number(c, jm, mp, "split", NONNEG, &r->march_split) < 0 ||
+            get_number(c, jm, mp, "relax", NONNEG, &r->march_relax) < 0 ||
             get_enum(c, jm, mp, "distance", dists, "march distance method", &dist) < 0)
             return -1;
         r->march_mode = (irid_march_mode)mode;
         r->march_distance = (irid_march_distance)dist;
+        if (r->march_relax < 1.0 || r->march_relax > 1.9)
+            return fail(c, "render.march.relax",
+                        "%g is out of range: must be in 1..1.9 (1: no over-relaxation; 2 or more could skip "
+                        "past a surface)",
+                        r->march_relax);
     }
     return 0;
 }
@@ -1522,6 +1528,7 @@ void irid_scene_defaults(irid_scene *s)
     r->march_split = -1.0; /* automatic */
     r->march_max_steps = 1024;
     r->march_distance = IRID_MARCH_DIST_SEEDED;
+    r->march_relax = 1.6;
     r->normal = IRID_NORMAL_CHAIN;
     r->tile = 64;
     r->sampler = IRID_SAMPLER_SOBOL;

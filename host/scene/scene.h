@@ -229,6 +229,7 @@ typedef struct irid_scene_render {
     double march_split;     /* largest piece of a split marched patch, scene units; 0: no split;
                              * < 0 (the default when absent): automatic */
     irid_march_distance march_distance; /* default seeded */
+    double march_relax;     /* over-relaxed skips, 1..1.9 (1: off); default 1.6 */
     irid_normal_mode normal; /* default central */
     int tile;          /* square tile edge in pixels, 1..4096; default 64 */
     irid_sampler sampler; /* default sobol */
