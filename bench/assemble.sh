@@ -27,6 +27,7 @@ title() {
         march) echo "Hypertexture: marching against the exact surface" ;;
         converge) echo "Hypertexture goal: full frames to a mean CIEDE2000 of 2" ;;
         peers) echo "Peers: tmm, PoCL against native, fraction of peak" ;;
+        mitsuba) echo "Mitsuba 3 as a peer: time against error on the plates and the seashell" ;;
         stability) echo "Numerical stability" ;;
         robustness) echo "Robustness" ;;
     esac
@@ -34,7 +35,7 @@ title() {
 anchor() { title "$1" | tr 'A-Z' 'a-z' | sed 's/[^a-z0-9 -]//g; s/ /-/g'; }
 rc_of() { cat "$out/$1.rc" 2>/dev/null || echo "not run"; }
 failed_list=
-for f in machine film distance render march converge peers stability robustness; do
+for f in machine film distance render march converge peers mitsuba stability robustness; do
     [ "$(rc_of "$f")" = 0 ] || failed_list="$failed_list $f"
 done
 for r in "$out"/plot-*.rc; do
@@ -51,6 +52,8 @@ plots() {
         render) names=$(for r in "$out"/plot-render-*.rc; do
                             if [ -e "$r" ]; then basename "$r" .rc | sed 's/^plot-//'; fi
                         done) ;;
+        mitsuba) [ -e "$out/plot-mitsuba.rc" ] || return 0  # no rows: Mitsuba unavailable, said in the section
+                 names=mitsuba ;;
         *) return 0 ;;
     esac
     if [ -e "$out/plots.missing" ]; then
@@ -105,14 +108,14 @@ plots() {
     echo "benchmark measures it, the work per CPU-second of the process (all its threads), which is steadier."
     echo
     echo "Contents:"
-    for f in machine film distance render march converge peers stability robustness; do
+    for f in machine film distance render march converge peers mitsuba stability robustness; do
         s=ok
         [ "$(rc_of "$f")" = 0 ] || s=FAILED
         echo "- [$(title "$f")](#$(anchor "$f"))$( [ $s = ok ] || echo " (**FAILED**)")"
     done
     echo "- [Run times](#run-times)"
     echo
-    for f in machine film distance render march converge peers stability robustness; do
+    for f in machine film distance render march converge peers mitsuba stability robustness; do
         echo "## $(title "$f")"
         echo
         rc=$(rc_of "$f")
@@ -137,7 +140,7 @@ plots() {
     echo
     echo "| section | script | exit code | seconds |"
     echo "|---|---|---|---|"
-    for f in machine film distance render march converge peers stability robustness; do
+    for f in machine film distance render march converge peers mitsuba stability robustness; do
         echo "| $(title "$f") | \`bench/$f.sh\` | $(rc_of "$f") | $(cat "$out/$f.secs" 2>/dev/null || echo "-") |"
     done
     echo "| all, with plots and this report | \`bench/run.sh$( [ "$quick" = 1 ] && echo " --quick")\` | | $(cat "$out/total.secs" 2>/dev/null || echo "-") |"

@@ -37,7 +37,7 @@ else
 fi
 
 status=0
-for f in machine film distance render march converge peers stability robustness; do
+for f in machine film distance render march converge peers mitsuba stability robustness; do
     t0=$(date +%s)
     echo "bench: == $f (load $(cut -d' ' -f1 /proc/loadavg))"
     # The family's progress goes to the terminal and to its log.
@@ -70,6 +70,8 @@ if command -v gnuplot > /dev/null 2>&1; then
     [ -s "$out/film-plot.csv" ] && plot film film
     [ -s "$out/distance-plot.csv" ] && plot distance distance
     [ -s "$out/distance-scaling.csv" ] && plot distance-scaling distance-scaling
+    # the Mitsuba peer draws its plot only when it has rows (it may be unavailable)
+    if [ -s "$out/mitsuba.csv" ] && [ "$(wc -l < "$out/mitsuba.csv")" -gt 1 ]; then plot mitsuba mitsuba; fi
     if [ -s "$out/render-plot.csv" ]; then
         for s in $(cut -d, -f4 "$out/render-plot.csv" | awk '!seen[$0]++'); do
             size=$(awk -F, -v s="$s" '$1 == s && $2 != "" { print " (" $2 ")"; exit }' "$out/render.csv")
