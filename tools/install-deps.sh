@@ -20,6 +20,7 @@ packages=(
   python3             # scenes/tools/gen_patches.py (the scene patch generator)
   python3-venv        # make bench: a venv for the tmm peer when python3 lacks it
   gnuplot-nox         # make bench: the plots (pngcairo terminal)
+  libllvm19           # make bench: the LLVM of Mitsuba 3's Dr.Jit (bench/mitsuba.sh; Debian 12's libLLVM-15 crashes it)
 )
 
 missing=()

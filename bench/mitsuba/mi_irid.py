@@ -936,7 +936,7 @@ def translate(sc, workdir, width, height, tess=96, sampler="independent", max_de
                     "film": {"type": "hdrfilm", "width": width, "height": height, "pixel_format": "xyz",
                              "component_format": "float32", "rfilter": {"type": "box"},
                              "sample_border": False},
-                    "sampler": {"type": sampler, "sample_count": 1}}}
+                    "sampler": {"type": sampler, "sample_count": 4}}}  # mi.render sets the spp
     # extent of the scene, for the environment's far points
     far = 1e3
     env = sc.get("environment")

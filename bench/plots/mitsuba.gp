@@ -20,11 +20,11 @@ set offsets graph 0.05, graph 0.15, graph 0.1, graph 0.1
 set multiplot layout 1,2 title sprintf("irid against Mitsuba 3 (llvm\\_ad\\_spectral): time against error, %s mode", mode)
 do for [i = 1:words(scenes)] {
     sc = word(scenes, i)
-    stats data using ((strcol(1) eq sc) ? 1 : 0) nooutput
-    sz = ""
     set title sprintf("%s", sc) noenhanced
-    plot data using ((strcol(1) eq sc && strcol(3) eq "irid") ? $7 : NaN):6 with linespoints pt 7 ps 1.4 lw 2 lc rgb "#0072b2" title "irid", \
-         data using ((strcol(1) eq sc && strcol(3) eq "mitsuba") ? $7 : NaN):6 with linespoints pt 5 ps 1.3 lw 2 lc rgb "#d55e00" title "Mitsuba 3", \
+    # each renderer's rows of this scene, in the order rendered (spp rising)
+    rows(r) = sprintf("< awk -F, '$1 == \"%s\" && $3 == \"%s\"' '%s'", sc, r, data)
+    plot rows("irid") using 7:6 with linespoints pt 7 ps 1.4 lw 2 lc rgb "#0072b2" title "irid (32 wavelengths per sample)", \
+         rows("mitsuba") using 7:6 with linespoints pt 5 ps 1.3 lw 2 lc rgb "#d55e00" title "Mitsuba 3 (4 wavelengths per sample)", \
          data using ((strcol(1) eq sc) ? $7 : NaN):6:(sprintf(" %s spp", strcol(4))) with labels left offset 0.5,0.4 font "sans,9" notitle
 }
 unset multiplot
