@@ -441,7 +441,8 @@ class Film:
                     qa1 = dr.select(c, q[j][1], qa1)
                     Na0 = dr.select(c, N2[j][0], Na0)
                     Na1 = dr.select(c, N2[j][1], Na1)
-                return (qa0, qa1), (Na0, Na1)
+                Sp = mi.Spectrum  # one type for the loop state, whatever the selects return
+                return (Sp(qa0), Sp(qa1)), (Sp(Na0), Sp(Na1))
 
             def body(b, gs0, gs1, gp0, gp1, ts0, ts1, tp0, tp1, qb0, qb1, Nb0, Nb1):
                 qb, Nb = (qb0, qb1), (Nb0, Nb1)
@@ -465,12 +466,14 @@ class Film:
                 den = cadd((one, zero), cmul(r_p, ge))
                 tp_n = cdiv(cmul(cmul(t_p, (tp0, tp1)), e), den)
                 gp_n = cdiv(cadd(r_p, ge), den)
-                return (b - 1, gs_n[0], gs_n[1], gp_n[0], gp_n[1], ts_n[0], ts_n[1], tp_n[0], tp_n[1],
-                        qa[0], qa[1], Na[0], Na[1])
+                return (b - 1,) + tuple(mi.Spectrum(x) for x in (
+                    gs_n[0], gs_n[1], gp_n[0], gp_n[1], ts_n[0], ts_n[1], tp_n[0], tp_n[1],
+                    qa[0], qa[1], Na[0], Na[1]))
 
             mlast = mats[M - 2]
-            state = (mi.UInt32(M - 2), rs[0], rs[1], rp[0], rp[1], ts[0], ts[1], tp[0], tp[1],
-                     q[mlast][0], q[mlast][1], N2[mlast][0], N2[mlast][1])
+            state = (mi.UInt32(M - 2),) + tuple(mi.Spectrum(x) for x in (
+                rs[0], rs[1], rp[0], rp[1], ts[0], ts[1], tp[0], tp[1],
+                q[mlast][0], q[mlast][1], N2[mlast][0], N2[mlast][1]))
             out = dr.while_loop(state, lambda b, *rest: b >= 1, body)
             rs, rp, ts, tp = (out[1], out[2]), (out[3], out[4]), (out[5], out[6]), (out[7], out[8])
         R = 0.5 * (cabs2(rs) + cabs2(rp))
@@ -978,10 +981,12 @@ def translate(sc, workdir, width, height, tess=96, sampler="independent", max_de
         if stack is not None and mat.get("thicken_nm"):
             stack.thicken(float(mat["thicken_nm"]))
         base = mat.get("base", {"type": "black"})
+        # a clear base's index: given, or the substrate's real index at 560 nm (scenes/README.md)
+        base_n = base.get("n", float(stack.nk(len(stack.mat) - 1, np.array([560.0]))[0][0]) if stack else 1.5)
         key = f"object{i}"
         _REGISTRY[key] = {"film": Film(stack, ob.get("film")) if stack is not None else None,
                           "base": base.get("type", "black"), "albedo": base.get("albedo", {"constant": 1.0}),
-                          "base_n": base.get("n", 1.5), "roughness": mat.get("roughness", 0.0),
+                          "base_n": base_n, "roughness": mat.get("roughness", 0.0),
                           "one_sided": mat.get("one_sided", False)}
         d[key] = {"type": "ply", "filename": ply, "face_normals": False,
                   "bsdf": {"type": "iridfilm", "key": key}}

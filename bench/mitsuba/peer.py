@@ -3,7 +3,8 @@
 
     peer.py --scene SCENE.json --irid BUILD/irid --work DIR [--width W --height H]
             [--spps 4,16,64] [--mitsuba-spps 256] [--ref-spp 256] [--agree-spp N]
-            [--variant llvm_ad_spectral] [--sampler ldsampler] [--tess 96] [--check-only]
+            [--variant llvm_ad_spectral] [--sampler ldsampler] [--tess 96] [--set KEY=VALUE]...
+            [--check-only]
 
 Both renderers render the same scene (camera, lights, environment, objects,
 films, bases; size and samples per pixel given here) with irid's model:
@@ -67,9 +68,31 @@ def read_piece(path):
     return np.stack([ch["sum.X"] / N, ch["sum.Y"] / N, ch["sum.Z"] / N], -1)
 
 
+def apply_set(sc, kv_):
+    """`irid render --set KEY=VALUE` on the loaded scene: KEY a dotted path
+    (numbers index arrays), VALUE JSON or a bare word (a string)."""
+    import json
+    key, _, val = kv_.partition("=")
+    try:
+        v = json.loads(val)
+    except ValueError:
+        v = val
+    parts = key.split(".")
+    node = sc
+    for k in parts[:-1]:
+        node = node[int(k)] if isinstance(node, list) else node.setdefault(k, {})
+    last = parts[-1]
+    if isinstance(node, list):
+        node[int(last)] = v
+    else:
+        node[last] = v
+
+
 def run_irid(args, out, spp, seed, width, height):
     cmd = [args.irid, "render", args.scene, "-o", out, "--piece", "--width", str(width), "--height", str(height),
            "--spp", str(spp), "--seed", str(seed)]
+    for s in args.set:
+        cmd += ["--set", s]
     ld = load1()
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
@@ -130,9 +153,13 @@ def main():
     ap.add_argument("--sampler", default="ldsampler")
     ap.add_argument("--tess", type=int, default=96)
     ap.add_argument("--check-only", action="store_true")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="override a value of the scene in both renderers (irid render --set)")
     args = ap.parse_args()
     os.makedirs(args.work, exist_ok=True)
     sc = S.load_scene(args.scene)
+    for s in args.set:
+        apply_set(sc, s)
     W = args.width or int(sc["camera"].get("width", 640))
     H = args.height or int(sc["camera"].get("height", 360))
     name = os.path.splitext(os.path.basename(args.scene))[0]
@@ -286,6 +313,11 @@ def main():
 if __name__ == "__main__":
     try:
         sys.exit(main())
-    except Exception as exc:  # the family reports the message
-        print(f"peer.py: {type(exc).__name__}: {exc}", file=sys.stderr)
+    except Exception as exc:  # the family reports the message (the cause of a chained one first)
+        import traceback
+        traceback.print_exc(file=sys.stderr)
+        cause = exc
+        while cause.__cause__ is not None or cause.__context__ is not None:
+            cause = cause.__cause__ or cause.__context__
+        print(f"peer.py: {type(cause).__name__}: {cause}", file=sys.stderr)
         sys.exit(1)
