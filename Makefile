@@ -58,7 +58,7 @@ gallery: build
 	sh tools/gallery.sh ./$(BUILD)/irid
 
 # Every benchmark: bench/REPORT.md and bench/plots/*.png (bench/README.md;
-# about 30 minutes on 2 cores). bench-quick: the same with small settings.
+# about 30 minutes on 2 cores, plus about 40 for converge and 20 for the Mitsuba peer). bench-quick: the same with small settings.
 bench: build
 	sh bench/run.sh $(BUILD)
 
