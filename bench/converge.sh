@@ -20,8 +20,8 @@ if [ "$quick" = 1 ]; then
 seashell:--width 48 --height 27 --spps 2,4 --ref-spp 16 --windows 2 --window 8 --force-march
 plates-uniform:--width 48 --height 27 --spps 2,4 --ref-spp 16 --windows 2 --window 8 --force-march"
 else
-    scenes="beetle:--width 640 --height 480 --spps 32,64 --ref-spp 1024 --windows 8 --window 32 --samplers sobol,independent,adaptive:1,adaptive:2
-seashell:--width 480 --height 270 --spps 16,32 --ref-spp 512 --windows 4 --window 32 --force-march --samplers sobol,adaptive:1
+    scenes="beetle:--width 640 --height 480 --spps 48,64 --ref-spp 1024 --windows 8 --window 32 --samplers sobol,independent,adaptive:1.5
+seashell:--width 480 --height 270 --spps 16,32 --ref-spp 512 --windows 4 --window 32 --force-march --samplers sobol,independent
 plates-uniform:--width 640 --height 360 --spps 16,64 --ref-spp 512 --windows 4 --window 32 --force-march"
 fi
 csv=$out/converge.csv.tmp
@@ -35,9 +35,24 @@ echo "scene,size,sampler,windows,window,window_object_pixels,ref_spp,ref_seconds
 : > "$sums"
 cmds=
 failed=0
+# CONVERGE_ONLY=beetle,seashell (optional): run only those scenes and take the
+# others' rows from this OUT_DIR's earlier run (raw/converge-NAME.out and
+# .rc), as the report's rerun notes say.
+only=${CONVERGE_ONLY:-}
 while IFS=: read -r name args; do
-    # shellcheck disable=SC2086
-    run_row "converge-$name" "$irid_bench" converge "scenes/$name.json" $args
+    if [ -n "$only" ] && ! printf ',%s,' "$only" | grep -q ",$name,"; then
+        if [ ! -s "$out/raw/converge-$name.out" ]; then
+            echo "converge: CONVERGE_ONLY leaves out $name, but $out/raw/converge-$name.out holds no earlier rows" >&2
+            exit 1
+        fi
+        row_rc=$(cat "$out/raw/converge-$name.rc" 2>/dev/null || echo 0)
+        row_load="(earlier run)"
+        echo "bench: converge-$name: the earlier run's rows ($(date -u -r "$out/raw/converge-$name.out" '+%Y-%m-%d %H:%M UTC'))" >&2
+    else
+        # shellcheck disable=SC2086
+        run_row "converge-$name" "$irid_bench" converge "scenes/$name.json" $args
+        echo "$row_rc" > "$out/raw/converge-$name.rc"
+    fi
     cmds="$cmds
 - \`$bench_shown converge scenes/$name.json $args\`"
     win=; nwin=; ref_spp=; ref_s=; halves=; resid=; refpix=

@@ -111,6 +111,8 @@ typedef struct rscene {
     __global const float *mat_n550;
     __global const float *stack_n0;
     __global const float2 *stack_under; /* per front stack and nm: mean underside R, substrate n^2 */
+    __global const int *stack_tab;      /* per stack: film table offset (-1: none), cos and nm counts */
+    __global const float2 *film_tab;    /* the film tables: (R, T) per node */
     __global const float *lights;
     int nlights;
     __global const float *env;
@@ -206,8 +208,8 @@ IRID_FN cplx mat_A(const rscene *s, int mat, float dn, rvec lam, rvec n0v)
  * wavelength, modulated at (x, u, v).  Index modulation (eqs. 9, 21) is a
  * shift of each material's whole curve: the scene's chain maps the
  * material's n at 550 nm, and the difference is added at every wavelength. */
-IRID_FN void film_rt(const rscene *s, int stack, float cos_i, float sin_t, float n_amb, irid_v3 x, float u,
-                     float v, const rvec *lam, rvec *R, rvec *T)
+IRID_FN void film_rt_direct(const rscene *s, int stack, float cos_i, float sin_t, float n_amb, irid_v3 x,
+                            float u, float v, const rvec *lam, rvec *R, rvec *T)
 {
     __global const int *sd = s->stacks + IRID_STACK_INTS * stack;
     int first = sd[0], nm = sd[1], lossless = sd[2], mfirst = sd[3], nmat = sd[4];
@@ -278,6 +280,79 @@ IRID_FN void film_rt(const rscene *s, int stack, float cos_i, float sin_t, float
         R[g] = IRID_SEL(evanescent, RV(1), RV(0.5f) * (rt.Rs + rt.Rp));
         T[g] = IRID_SEL(evanescent, RV(0), RV(0.5f) * (rt.Ts + rt.Tp));
     }
+}
+
+#ifndef IRID_RENDER_FILM_TABLES
+#define IRID_RENDER_FILM_TABLES 0
+#endif
+
+/* Catmull-Rom weights of nodes i-1 .. i+2 at fraction f of [i, i+1] (the
+ * cubic through the four that has the central differences as slopes). */
+IRID_FN float4 catmull_rom(float f)
+{
+    float f2 = f * f, f3 = f2 * f;
+    return (float4)(-0.5f * f3 + f2 - 0.5f * f, 1.5f * f3 - 2.5f * f2 + 1.0f, -1.5f * f3 + 2.0f * f2 + 0.5f * f,
+                    0.5f * f3 - 0.5f * f2);
+}
+
+/* A film table (host/render/render.c builds it with film_table_build and
+ * checks it with film_table_check): (R, T) at nc cosines j / (nc - 1) and
+ * nl wavelengths 380 + 400 i / (nl - 1), row by row in cos, interpolated by
+ * Catmull-Rom cubics in both (the node beyond an end extrapolated
+ * linearly): the fringes of a thick stack oscillate in the wavelength and
+ * in the angle alike, and R and T have non-zero slopes at grazing
+ * incidence and at the range's ends. */
+/* Row r of a table at wavelength node position i + w (Catmull-Rom weights
+ * wl): the nodes i-1 .. i+2, a missing end node extrapolated linearly from
+ * the two inside it (so that the ends keep the cubic's accuracy). */
+IRID_FN float2 film_table_row(__global const float2 *row, int nl, int i, float4 wl)
+{
+    float2 a = row[i], b = row[i + 1];
+    float2 p = i > 0 ? row[i - 1] : 2.0f * a - b;
+    float2 q = i + 2 < nl ? row[i + 2] : 2.0f * b - a;
+    return wl.x * p + wl.y * a + wl.z * b + wl.w * q;
+}
+
+IRID_FN void film_table_rt(__global const float2 *tab, int nc, int nl, float cos_i, const rvec *lam, rvec *R,
+                           rvec *T)
+{
+    float c = clamp(cos_i, 0.0f, 1.0f) * (float)(nc - 1);
+    int j = min((int)c, nc - 2);
+    float4 wc = catmull_rom(c - (float)j);
+    const float sl = (float)(nl - 1) / 400.0f;
+    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+        float la[IRID_WIDTH], r[IRID_WIDTH], t[IRID_WIDTH];
+        IRID_VSTORE(lam[g], 0, la);
+        for (int l = 0; l < IRID_WIDTH; l++) {
+            float xl = clamp((la[l] - (float)IRID_SPEC_FIRST) * sl, 0.0f, (float)(nl - 1));
+            int i = min((int)xl, nl - 2);
+            float4 wl = catmull_rom(xl - (float)i);
+            float2 a = film_table_row(tab + j * nl, nl, i, wl), b = film_table_row(tab + (j + 1) * nl, nl, i, wl);
+            float2 p = j > 0 ? film_table_row(tab + (j - 1) * nl, nl, i, wl) : 2.0f * a - b;
+            float2 q = j + 2 < nc ? film_table_row(tab + (j + 2) * nl, nl, i, wl) : 2.0f * b - a;
+            float2 v = wc.x * p + wc.y * a + wc.z * b + wc.w * q;
+            r[l] = clamp(v.x, 0.0f, 1.0f);
+            t[l] = clamp(v.y, 0.0f, 1.0f);
+        }
+        R[g] = IRID_VLOAD(0, r);
+        T[g] = IRID_VLOAD(0, t);
+    }
+}
+
+/* The film of stack `stack` at incidence cos_i: from its table where the
+ * host built one (an unmodulated stack: R and T depend on the angle and the
+ * wavelength only), else evaluated (film_rt_direct). */
+IRID_FN void film_rt(const rscene *s, int stack, float cos_i, float sin_t, float n_amb, irid_v3 x, float u,
+                     float v, const rvec *lam, rvec *R, rvec *T)
+{
+#if IRID_RENDER_FILM_TABLES
+    __global const int *tb = s->stack_tab + 4 * stack;
+    if (tb[0] >= 0) {
+        film_table_rt(s->film_tab + tb[0], tb[1], tb[2], cos_i, lam, R, T);
+        return;
+    }
+#endif
+    film_rt_direct(s, stack, cos_i, sin_t, n_amb, x, u, v, lam, R, T);
 }
 
 /* The diffuse base under a film (docs/renderer.md): light the film lets
@@ -1132,11 +1207,81 @@ IRID_FN void rscene_init(rscene *S RSCENE_PARAMS)
     S->mat_n550 = mat_n550;
     S->stack_n0 = stack_n0;
     S->stack_under = stack_under;
+    S->stack_tab = stack_tab;
+    S->film_tab = film_tab;
     S->lights = lights;
     S->nlights = nlights;
     S->env = env;
     S->spec = spec;
     S->envmap = envmap;
+}
+
+/* The film table of stack `stack` (n_amb: the ambient index its side is
+ * entered with, as film_side passes it): work item = one cos node j and one
+ * run of IRID_RENDER_GROUPS * IRID_WIDTH wavelength nodes, evaluated by
+ * film_rt_direct; out gets (R, T) at node (j, i) in out[off + j * nl + i]. */
+__kernel void film_table_build(float n_amb RSCENE_PARAMS, int stack, int nc, int nl, int off,
+                               __global float2 *out)
+{
+    const int run = IRID_RENDER_GROUPS * IRID_WIDTH, runs = (nl + run - 1) / run;
+    int gid = (int)get_global_id(0);
+    if (gid >= nc * runs)
+        return;
+    rscene S;
+    rscene_init(&S RSCENE_ARGS);
+    int j = gid / runs, i0 = (gid % runs) * run;
+    float c = (float)j / (float)(nc - 1), sn = sqrt(fmax(1.0f - c * c, 0.0f));
+    rvec lam[IRID_RENDER_GROUPS], R[IRID_RENDER_GROUPS], T[IRID_RENDER_GROUPS];
+    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+        rvec idx = fmin(RV((float)(i0 + g * IRID_WIDTH)) + lane_iota(), RV((float)(nl - 1)));
+        lam[g] = RV((float)IRID_SPEC_FIRST) + idx * RV(400.0f / (float)(nl - 1));
+    }
+    film_rt_direct(&S, stack, c, sn, n_amb, irid_v3_make(0.0f, 0.0f, 0.0f), 0.0f, 0.0f, lam, R, T);
+    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+        float r[IRID_WIDTH], t[IRID_WIDTH];
+        IRID_VSTORE(R[g], 0, r);
+        IRID_VSTORE(T[g], 0, t);
+        for (int l = 0; l < IRID_WIDTH; l++) {
+            int i = i0 + g * IRID_WIDTH + l;
+            if (i < nl)
+                out[off + j * nl + i] = (float2)(r[l], t[l]);
+        }
+    }
+}
+
+/* The table's error at npts points (a fixed hash stream of cos in (0, 1] and
+ * wavelengths in 380..780): out[p] = the largest |R_table - R| and
+ * |T_table - T| over the point's IRID_RENDER_GROUPS * IRID_WIDTH wavelengths,
+ * against film_rt_direct. */
+__kernel void film_table_check(float n_amb RSCENE_PARAMS, int stack, int npts, __global float *out)
+{
+    int p = (int)get_global_id(0);
+    if (p >= npts)
+        return;
+    rscene S;
+    rscene_init(&S RSCENE_ARGS);
+    irid_rng rng = irid_rng_make((uint)p, 0x7ab1eu, (uint)stack);
+    float c = 1.0f - irid_rand(&rng), sn = sqrt(fmax(1.0f - c * c, 0.0f));
+    rvec lam[IRID_RENDER_GROUPS], R[IRID_RENDER_GROUPS], T[IRID_RENDER_GROUPS], Rt[IRID_RENDER_GROUPS],
+        Tt[IRID_RENDER_GROUPS];
+    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+        float la[IRID_WIDTH];
+        for (int l = 0; l < IRID_WIDTH; l++)
+            la[l] = (float)IRID_SPEC_FIRST + 400.0f * irid_rand(&rng);
+        lam[g] = IRID_VLOAD(0, la);
+    }
+    irid_v3 o = irid_v3_make(0.0f, 0.0f, 0.0f);
+    film_rt_direct(&S, stack, c, sn, n_amb, o, 0.0f, 0.0f, lam, R, T);
+    __global const int *tb = S.stack_tab + 4 * stack;
+    film_table_rt(S.film_tab + tb[0], tb[1], tb[2], c, lam, Rt, Tt);
+    float e = 0.0f;
+    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+        float a[IRID_WIDTH];
+        IRID_VSTORE(fmax(fabs(Rt[g] - R[g]), fabs(Tt[g] - T[g])), 0, a);
+        for (int l = 0; l < IRID_WIDTH; l++)
+            e = fmax(e, a[l]);
+    }
+    out[p] = e;
 }
 
 /* Scene hits for a list of rays (origin xyz, direction xyz): t (-1 on a

@@ -21,6 +21,7 @@
 #include "kernels/render_layout.h"
 #include "colour/spectrum.h"
 #include "film/film_eval.h"
+#include "base/log.h"
 
 /* Kernel time aimed at per launch: long enough to amortise the launch, short
  * enough that no launch runs for long (GPU watchdogs, responsiveness). */
@@ -93,6 +94,9 @@ typedef struct render_data {
     float *mat_n550;
     float *stack_n0;
     float *stack_under; /* 2 per front stack and nm: mean underside R, substrate n^2 */
+    int *stack_tab;     /* 4 per stack (front, then back): film table offset or -1, nc, nl, 0 */
+    float *film_tab;    /* 2 per table node (R, T), filled on the device (film_tables_build) */
+    size_t film_tab_nodes;
     int nmedia, nmat;
     float lights[IRID_RENDER_MAX_LIGHTS * IRID_LIGHT_FLOATS];
     int nlights; /* the job's, and the sky's sun */
@@ -120,6 +124,53 @@ static void render_data_free(render_data *d)
     free(d->mat_n550);
     free(d->stack_n0);
     free(d->stack_under);
+    free(d->stack_tab);
+    free(d->film_tab);
+}
+
+/* Film tables (kernels/render.cl, film_table_rt): the nodes of one, and the
+ * error a table must stay within at random points (else its stack is
+ * evaluated directly). */
+#define FILM_TAB_NC 1025
+#define FILM_TAB_NL 801
+#define FILM_TAB_MAX_ERR 1e-4
+#define FILM_TAB_CHECK_POINTS 2048
+#define FILM_TAB_MAX_TABLES 16 /* at most this many (6.6 MB each); further stacks are evaluated directly */
+
+/* Which stacks get a table: those whose films no object modulates (every
+ * object on the stack film_uniform), front and, where some object shows it
+ * (through a clear base), back. */
+static int film_tables_layout(const irid_render_job *job, render_data *d, irid_err *err)
+{
+    int ns = 2 * job->nstacks;
+    d->stack_tab = malloc(sizeof(int) * 4 * (size_t)(ns > 0 ? ns : 1));
+    if (!d->stack_tab)
+        return irid_fail(err, "out of memory");
+    size_t nodes = 0;
+    for (int s = 0; s < ns; s++) {
+        int front = s % job->nstacks, used = 0, uniform = !job->film_direct;
+        for (int o = 0; o < job->nobjects; o++)
+            if (job->objects[o].stack == front) {
+                uniform &= job->objects[o].film_uniform;
+                /* the back is seen only through a clear base (kernels/render.cl, render_tile) */
+                const float *of = d->objects + IRID_OBJ_FLOATS * o;
+                used |= s < job->nstacks || (of[IRID_OBJ_STACK_BACK] == (float)s && of[IRID_OBJ_ONESIDED] == 0.0f &&
+                                             job->objects[o].base == IRID_RBASE_DIELECTRIC);
+            }
+        int *t = d->stack_tab + 4 * s;
+        int room = nodes < (size_t)FILM_TAB_MAX_TABLES * FILM_TAB_NC * FILM_TAB_NL;
+        t[0] = uniform && used && room ? (int)nodes : -1;
+        t[1] = FILM_TAB_NC;
+        t[2] = FILM_TAB_NL;
+        t[3] = 0;
+        if (t[0] >= 0)
+            nodes += (size_t)FILM_TAB_NC * FILM_TAB_NL;
+    }
+    d->film_tab_nodes = nodes;
+    d->film_tab = calloc(2 * (nodes > 0 ? nodes : 1), sizeof(float));
+    if (!d->film_tab)
+        return irid_fail(err, "out of memory for the film tables (%zu nodes)", nodes);
+    return 0;
 }
 
 static void v3_sub(const double *a, const double *b, double *o)
@@ -459,6 +510,8 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     }
     d->nmedia = 2 * nmedia;
     d->nmat = nmat;
+    if (film_tables_layout(job, d, err) != 0)
+        return -1;
 
     /* lights and environment */
     if (job->nlights < 0 || job->nlights > IRID_RENDER_MAX_LIGHTS)
@@ -578,6 +631,8 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_mat_n550: return (rb_src){d->mat_n550, (size_t)d->nmat};
     case RBUF_stack_n0: return (rb_src){d->stack_n0, 2 * (size_t)job->nstacks};
     case RBUF_stack_under: return (rb_src){d->stack_under, 2 * IRID_SPEC_COUNT * (size_t)job->nstacks};
+    case RBUF_stack_tab: return (rb_src){d->stack_tab, 4 * 2 * (size_t)job->nstacks};
+    case RBUF_film_tab: return (rb_src){d->film_tab, d->film_tab_nodes};
     case RBUF_lights: return (rb_src){d->lights, sizeof d->lights / sizeof d->lights[0]};
     case RBUF_env: return (rb_src){d->env, IRID_ENV_FLOATS + IRID_ENV_TABLE_FLOATS};
     case RBUF_spec: return (rb_src){d->spec, 4 * IRID_SPEC_COUNT};
@@ -640,6 +695,97 @@ static void ctx_close(render_ctx *c)
     memset(c, 0, sizeof *c);
 }
 
+/* Fill the film tables on the device (film_table_build), check each at
+ * FILM_TAB_CHECK_POINTS random points against direct evaluation
+ * (film_table_check) and give up any whose error exceeds FILM_TAB_MAX_ERR
+ * (its stack is then evaluated directly); the outcome is appended to
+ * features (--verbose) and logged. */
+static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *job, char *features,
+                             size_t fcap, irid_err *err)
+{
+    render_data *d = &c->d;
+    cl_int rc;
+    int status = -1, ns = 2 * job->nstacks, changed = 0, ntab = 0, ndrop = 0;
+    double worst = 0;
+    float *e = malloc(sizeof(float) * FILM_TAB_CHECK_POINTS);
+    cl_mem eb = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, sizeof(float) * FILM_TAB_CHECK_POINTS, NULL, &rc);
+    cl_kernel kb = NULL, kc = NULL;
+    if (rc != CL_SUCCESS || !e) {
+        irid_cl_fail(err, "clCreateBuffer", rc);
+        goto out;
+    }
+    kb = clCreateKernel(c->prog.program, "film_table_build", &rc);
+    if (rc == CL_SUCCESS)
+        kc = clCreateKernel(c->prog.program, "film_table_check", &rc);
+    if (rc != CL_SUCCESS) {
+        irid_cl_fail(err, "clCreateKernel", rc);
+        goto out;
+    }
+    for (int s = 0; s < ns; s++) {
+        int *t = d->stack_tab + 4 * s;
+        if (t[0] < 0)
+            continue;
+        /* both sides are entered with the front stack's ambient index (film_side) */
+        cl_float n_amb = d->stack_n0[s % job->nstacks];
+        cl_int stack = s, nc = t[1], nl = t[2], off = t[0], npts = FILM_TAB_CHECK_POINTS;
+        cl_uint a = 0;
+        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof n_amb, &n_amb));
+        if (set_scene_args(kb, &a, d, c->bufs, job, err) != 0)
+            goto out;
+        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof stack, &stack));
+        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nc, &nc));
+        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nl, &nl));
+        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof off, &off));
+        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof(cl_mem), &c->bufs[RBUF_film_tab]));
+        /* nc x nl work items at most (each takes a run of the kernel's lanes; the rest return) */
+        size_t local = 16, global = ((size_t)nc * (size_t)nl + local - 1) / local * local;
+        IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kb, 1, NULL, &global, &local, 0, NULL, NULL));
+        a = 0;
+        IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof n_amb, &n_amb));
+        if (set_scene_args(kc, &a, d, c->bufs, job, err) != 0)
+            goto out;
+        IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof stack, &stack));
+        IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof npts, &npts));
+        IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof(cl_mem), &eb));
+        global = ((size_t)npts + local - 1) / local * local;
+        IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kc, 1, NULL, &global, &local, 0, NULL, NULL));
+        IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, eb, CL_TRUE, 0, sizeof(float) * npts, e, 0, NULL, NULL));
+        double m = 0;
+        for (int p = 0; p < npts; p++)
+            m = !(e[p] <= m) ? e[p] : m; /* a NaN counts as too large */
+        if (!(m <= FILM_TAB_MAX_ERR)) {
+            irid_logf(IRID_LOG_VERBOSE,
+                      "render: stack %d (%s): its %d x %d film table is off by %.3g at %d random points "
+                      "(more than %.0e): evaluated at every hit instead",
+                      s % job->nstacks, s < job->nstacks ? "front" : "back", nc, nl, m, npts, FILM_TAB_MAX_ERR);
+            t[0] = -1;
+            changed = 1;
+            ndrop++;
+        } else {
+            ntab++;
+            worst = m > worst ? m : worst;
+        }
+    }
+    if (changed)
+        IRID_CL_TRY(err, clEnqueueWriteBuffer(cl->queue, c->bufs[RBUF_stack_tab], CL_TRUE, 0,
+                                              sizeof(int) * 4 * (size_t)ns, d->stack_tab, 0, NULL, NULL));
+    size_t fl = strlen(features);
+    snprintf(features + fl, fcap - fl,
+             "; film tables (%d x %d nodes in cos and wavelength, cubic): %d stack sides tabulated (largest "
+             "error %.2g at %d random points each), %d evaluated directly (error above %.0e)",
+             FILM_TAB_NC, FILM_TAB_NL, ntab, worst, FILM_TAB_CHECK_POINTS, ndrop, FILM_TAB_MAX_ERR);
+    status = 0;
+out:
+    if (kb)
+        clReleaseKernel(kb);
+    if (kc)
+        clReleaseKernel(kc);
+    if (eb)
+        clReleaseMemObject(eb);
+    free(e);
+    return status;
+}
+
 /* Build the data, the specialised program and the device buffers. */
 static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char *features,
                     size_t fcap, irid_err *err)
@@ -673,8 +819,10 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
     if (!bicubic) /* the general-degree Bezier code only when a model needs it */
         snprintf(general, sizeof general, " -DIRID_BZ_GENERAL=%d", maxdeg);
     snprintf(opts, sizeof opts,
-             "-DIRID_WIDTH=%d -DIRID_RENDER_GROUPS=%d -DIRID_FILM_TRANSMIT=%d -DIRID_RNG_LDS=%d%s%s%s", w,
-             groups, d.any_base, !job->independent_samples, job->modulation_code ? " -DIRID_RENDER_HAVE_MOD=1" : "", general,
+             "-DIRID_WIDTH=%d -DIRID_RENDER_GROUPS=%d -DIRID_FILM_TRANSMIT=%d -DIRID_RNG_LDS=%d%s%s%s%s", w,
+             groups, d.any_base, !job->independent_samples,
+             d.film_tab_nodes > 0 ? " -DIRID_RENDER_FILM_TABLES=1" : "",
+             job->modulation_code ? " -DIRID_RENDER_HAVE_MOD=1" : "", general,
              d.any_march ? " -DIRID_RENDER_MARCH=1" : "");
     if (job->spectral && job->spectral_bins > 1) {
         size_t n = strlen(opts);
@@ -733,9 +881,20 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
         goto done;
     for (int b = 0; b < RBUF_COUNT; b++) {
         rb_src src = scene_buffer(dp, job, (rb_slot)b);
+        if (b == RBUF_film_tab) { /* written on the device, by film_table_build */
+            bufs[b] = clCreateBuffer(cl->context, CL_MEM_READ_WRITE,
+                                     2 * sizeof(float) * (src.count ? src.count : 1), NULL, &rc);
+            if (rc != CL_SUCCESS) {
+                irid_cl_fail(err, "clCreateBuffer", rc);
+                goto done;
+            }
+            continue;
+        }
         if (upload(cl, src.data, src.count * rb_elem[b], &bufs[b], err) != 0)
             goto done;
     }
+    if (d.film_tab_nodes > 0 && film_tables_build(c, cl, job, features, fcap, err) != 0)
+        goto done;
 #undef d
     return 0;
 done:

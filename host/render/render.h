@@ -52,6 +52,10 @@ typedef struct irid_render_object {
      * control-net boxes are at most this wide; 0: automatic (4 softness
      * radii, at least 1/64 of the object's diagonal); < 0: not split */
     double split_extent;
+    /* 1 (set by irid_specialize_scene): no chain modulates its films, so R and T
+     * depend on the angle and the wavelength only and the renderer may tabulate
+     * its stack (job->film_direct 0); 0: evaluated at every hit */
+    int film_uniform;
 } irid_render_object;
 
 /* Progress of irid_render_run, called after each finished tile (the last
@@ -100,6 +104,8 @@ typedef struct irid_render_job {
     int march_hint;      /* distance queries in the march: 0 clipping from scratch, 1 seeded
                             by the previous step (Newton), 2 seeded and verified */
     unsigned seed;
+    int film_direct;         /* 1: no film tables (render.film "direct"); 0: tables for the stacks
+                              * of unmodulated films (irid_render_object.film_uniform) */
     int independent_samples; /* 0 (default): scrambled Sobol pairs for a sample's first draws
                               * (kernels/rng.h); 1: a hash per draw */
     double adaptive_error; /* > 0: adaptive sampling (irid_render_run_region): a pixel stops at its

@@ -168,6 +168,7 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
     job->tile = r->tile;
     job->seed = r->seed;
     job->independent_samples = r->sampler == IRID_SAMPLER_INDEPENDENT;
+    job->film_direct = r->film_direct;
     job->adaptive_error = r->adaptive_error;
     job->adaptive_min_spp = r->adaptive_min_spp;
     return 0;

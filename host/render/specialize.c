@@ -160,6 +160,7 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
         }
         /* shape: the marched objects */
         irid_render_object *ro = &job->objects[o];
+        ro->film_uniform = so->film.nthickness == 0 && so->film.nindex == 0;
         const irid_scene_hypertexture *ht = &so->hypertexture;
         if (ht->enabled && ht->shape.chain) {
             char fn[64];

@@ -233,6 +233,7 @@ typedef struct irid_scene_render {
     irid_normal_mode normal; /* default central */
     int tile;          /* square tile edge in pixels, 1..4096; default 64 */
     irid_sampler sampler; /* default sobol */
+    int film_direct;      /* render.film "direct": no film tables; default 0 ("auto") */
     double adaptive_error; /* render.adaptive.error: a pixel stops once its estimated error (about
                             * CIEDE2000 units) is below it; 0 (the default): every pixel gets spp */
     int adaptive_min_spp;  /* render.adaptive.min_spp: samples every pixel gets first; default 16 */
