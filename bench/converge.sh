@@ -20,7 +20,7 @@ if [ "$quick" = 1 ]; then
 seashell:--width 48 --height 27 --spps 2,4 --ref-spp 16 --windows 2 --window 8 --force-march
 plates-uniform:--width 48 --height 27 --spps 2,4 --ref-spp 16 --windows 2 --window 8 --force-march"
 else
-    scenes="beetle:--width 640 --height 480 --spps 48,64 --ref-spp 1024 --windows 8 --window 32 --samplers sobol,independent,adaptive:1.5
+    scenes="beetle:--width 640 --height 480 --spps 64,80 --ref-spp 1024 --windows 8 --window 32 --samplers adaptive:1.5,sobol,independent
 seashell:--width 480 --height 270 --spps 16,32 --ref-spp 512 --windows 4 --window 32 --force-march --samplers sobol,independent
 plates-uniform:--width 640 --height 360 --spps 16,64 --ref-spp 512 --windows 4 --window 32 --force-march"
 fi
@@ -55,12 +55,15 @@ while IFS=: read -r name args; do
     fi
     cmds="$cmds
 - \`$bench_shown converge scenes/$name.json $args\`"
-    win=; nwin=; ref_spp=; ref_s=; halves=; resid=; refpix=
+    win=; nwin=; ref_spp=; ref_s=; halves=; resid=; refpix=; first_smp=
     while read -r l; do
         case $l in
             *" summary "*)
                 gspp=$(kv goal_spp "$l"); gs=$(kv goal_seconds "$l"); size=$(kv size "$l"); smp=$(kv sampler "$l")
                 ratios=$(printf '%s\n' "$l" | tr ' ' '\n' | sed -n 's/^ratio_spp\([0-9]*\)=\(.*\)/\1: \2/p' | paste -sd ';' - | sed 's/;/; /g')
+                # the exact rows are rendered with the first sampler only: no ratio for the others
+                [ -z "${first_smp:-}" ] && first_smp=$smp
+                [ "$smp" = "$first_smp" ] || ratios="- (the exact rows use $first_smp)"
                 echo "$name,$size,$smp,$nwin,$win,$refpix,$ref_spp,$ref_s,$halves,$resid,$gspp,$gs,$(cell "$ratios")" >> "$scsv"
                 echo "| $name | $size | $smp | $nwin x ${win}x$win | $refpix | $ref_spp | $ref_s | $halves | $resid | $gspp | $gs | $ratios |" >> "$sums"
                 ;;

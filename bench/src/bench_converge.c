@@ -497,7 +497,7 @@ int irid_bench_converge(const irid_bench_opts *cli, int argc, char **argv)
         snprintf(goal, sizeof goal, "goal_spp=%d goal_seconds=%.3f", spps[best], marched_s[best]);
     printf("scene=%s size=%dx%d summary sampler=%s goal_ciede2000=%.1f %s ref_residual=%.3f", path, w, h,
            samplings[cf].name, GOAL_DE, goal, halves / 2);
-    for (int s = 0; s < nspp; s++)
+    for (int s = 0; s < nspp && cf == 0; s++) /* the exact rows are the first configuration's */
         printf(" ratio_spp%d=%.3g", spps[s], exact_s[s] > 0 ? marched_s[s] / exact_s[s] : 0.0);
     printf("\n");
     }
