@@ -69,6 +69,22 @@ static void mean(const float *a, double xyz[3])
         xyz[c] = a[3] > 0 ? (double)a[c] / a[3] : 0.0;
 }
 
+/* The mean CIEDE2000 of image a against ref over the pixels marked in obj. */
+static double mean_de(const float *a, const float *ref, const unsigned char *obj, const double white[3])
+{
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < NPIX; i++)
+        if (obj[i]) {
+            double x[3], r[3];
+            mean(a + 4 * i, x);
+            mean(ref + 4 * i, r);
+            sum += irid_ciede2000_xyz(x, r, white);
+            n++;
+        }
+    return n ? sum / n : 0.0;
+}
+
 int main(void)
 {
     irid_cl cl;
@@ -146,18 +162,7 @@ int main(void)
                        "the reference (worst %.4f)", E, bg_worst);
 
     /* accuracy over the plates */
-    double e_uni = 0, e_ada = 0;
-    for (int i = 0; i < NPIX; i++)
-        if (obj[i]) {
-            double a[3], b[3], r[3];
-            mean(uni + 4 * i, a);
-            mean(ada + 4 * i, b);
-            mean(ref + 4 * i, r);
-            e_uni += irid_ciede2000_xyz(a, r, white);
-            e_ada += irid_ciede2000_xyz(b, r, white);
-        }
-    e_uni /= nobj;
-    e_ada /= nobj;
+    double e_uni = mean_de(uni, ref, obj, white), e_ada = mean_de(ada, ref, obj, white);
     printf("mean CIEDE2000 over the plates against %d spp: uniform %d spp %.4f, adaptive %.4f\n", REF, SPP,
            e_uni, e_ada);
     CHECK(e_ada <= 1.1 * e_uni + 0.02, "adaptive within 10%% (+0.02) of uniform at the same spp (%.4f, %.4f)",
@@ -209,20 +214,9 @@ int main(void)
 
     /* Sobol against independent samples at 16 spp, the same reference */
     {
-        double e_sob = 0, e_ind = 0;
         if (render(&cl, path, 16, 0, 0, MIN, 0, 64, NULL, uni, NULL) == 0 &&
             render(&cl, path, 16, 0, 0, MIN, 1, 64, NULL, other, NULL) == 0) {
-            for (int i = 0; i < NPIX; i++)
-                if (obj[i]) {
-                    double a[3], b[3], r[3];
-                    mean(uni + 4 * i, a);
-                    mean(other + 4 * i, b);
-                    mean(ref + 4 * i, r);
-                    e_sob += irid_ciede2000_xyz(a, r, white);
-                    e_ind += irid_ciede2000_xyz(b, r, white);
-                }
-            e_sob /= nobj;
-            e_ind /= nobj;
+            double e_sob = mean_de(uni, ref, obj, white), e_ind = mean_de(other, ref, obj, white);
             printf("16 spp, mean CIEDE2000 over the plates: sobol %.4f, independent %.4f\n", e_sob, e_ind);
             CHECK(e_sob < e_ind, "the Sobol sampler's error is below the independent one's (%.4f, %.4f)", e_sob,
                   e_ind);
