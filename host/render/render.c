@@ -699,9 +699,10 @@ static void ctx_close(render_ctx *c)
  * FILM_TAB_CHECK_POINTS random points against direct evaluation
  * (film_table_check) and give up any whose error exceeds FILM_TAB_MAX_ERR
  * (its stack is then evaluated directly); the outcome is appended to
- * features (--verbose) and logged. */
-static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *job, char *features,
-                             size_t fcap, irid_err *err)
+ * features (--verbose) and logged.  lanes: the kernel's wavelengths per
+ * evaluation (IRID_RENDER_GROUPS x IRID_WIDTH). */
+static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *job, int lanes,
+                             char *features, size_t fcap, irid_err *err)
 {
     render_data *d = &c->d;
     cl_int rc;
@@ -737,8 +738,9 @@ static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *
         IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nl, &nl));
         IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof off, &off));
         IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof(cl_mem), &c->bufs[RBUF_film_tab]));
-        /* nc x nl work items at most (each takes a run of the kernel's lanes; the rest return) */
-        size_t local = 16, global = ((size_t)nc * (size_t)nl + local - 1) / local * local;
+        /* a work item per cos node and run of the kernel's lanes (wavelengths) */
+        size_t items = (size_t)nc * (size_t)((nl + lanes - 1) / lanes);
+        size_t local = 16, global = (items + local - 1) / local * local;
         IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kb, 1, NULL, &global, &local, 0, NULL, NULL));
         a = 0;
         IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof n_amb, &n_amb));
@@ -893,7 +895,7 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
         if (upload(cl, src.data, src.count * rb_elem[b], &bufs[b], err) != 0)
             goto done;
     }
-    if (d.film_tab_nodes > 0 && film_tables_build(c, cl, job, features, fcap, err) != 0)
+    if (d.film_tab_nodes > 0 && film_tables_build(c, cl, job, groups * w, features, fcap, err) != 0)
         goto done;
 #undef d
     return 0;
