@@ -41,7 +41,7 @@ set(IRID_GEOM_SOURCES   geom/patches.c geom/patches_bpt.c geom/patches_json.c
                         geom/patches_models.c geom/patch_split.c geom/patch_pieces.c geom/bvh.c geom/bezier_device.c
                         geom/bezier_ref.c)
 set(IRID_SCENE_SOURCES  scene/scene.c scene/modulation.c scene/env_map.c)
-set(IRID_RENDER_SOURCES render/render.c render/render_scene.c render/specialize.c
+set(IRID_RENDER_SOURCES render/render.c render/render_scene.c render/specialize.c render/film_slices.c
                         render/merge.c render/render_sky.c)
 
 add_library(irid STATIC

@@ -51,10 +51,12 @@
     /* per front stack and nm: the film's underside reflectance averaged over the hemisphere in     \
      * the substrate (total reflection included) and the substrate's n^2 (the diffuse base) */     \
     BUF(float2, stack_under)                                                                       \
-    /* per stack (front, then back): the film table's offset in film_tab (-1: direct evaluation),   \
-     * its cos and wavelength counts; the tables, (R, T) at each (cos, wavelength) node */          \
+    /* per stack side (front, then back): its film tables (IRID_FILM_TAB_INTS each, render.cl      \
+     * film_rt); the tables, (R, T) at each (cos, wavelength) node; their keys (the parameters of  \
+     * a modulated stack each holds) */                                                            \
     BUF(int, stack_tab)                                                                            \
     BUF(float2, film_tab)                                                                          \
+    BUF(float, film_key)                                                                           \
     BUF(float, lights)                                                                             \
     VAL(int, nlights)                                                                              \
     BUF(float, env)                                                                                \

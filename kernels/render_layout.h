@@ -18,6 +18,15 @@
  *          d_nm, global layer index (for irid_mod_d), 0; the media of a
  *          stack run from the ambient down to the substrate.
  * mat_n550 float per material: n at 550 nm (the input of index chains).
+ * stack_tab int[IRID_FILM_TAB_INTS] per stack side (front stacks, then
+ *          their reversed ones): the offset of its first film table in
+ *          film_tab in nodes (-1: the film is evaluated at every hit), the
+ *          tables' cos and wavelength node counts, the number of tables,
+ *          the offset of their keys in film_key and a key's length (0: one
+ *          table, the stack is unmodulated), 0, 0 (render.cl, film_rt).
+ * film_tab float2 (R, T) per node of the film tables, row by row in cos.
+ * film_key float per key entry: a table's film parameters (modulated
+ *          thicknesses of the films, then index shifts of the materials).
  * stack_n0 float per stack: the ambient's (real) index.
  * mat_nk   float[2] (n, k) per material per nm, IRID_SPEC_COUNT entries from
  *          IRID_SPEC_FIRST.
@@ -87,6 +96,21 @@ typedef enum irid_renv {
 
 #define IRID_CAM_FLOATS 16
 #define IRID_STACK_INTS 8
+#define IRID_FILM_TAB_INTS 8
+/* counters per pixel (render_tile's stats): distance queries, those answered
+ * by clipping, march steps, marched segments out of steps, film evaluations
+ * from a table, film evaluations layer by layer, 0, 0 */
+#define IRID_RSTAT_COUNT 8
+/* the kernel keeps the modulated thicknesses of a stack's first
+ * IRID_RENDER_MAX_LAYERS films and the index shifts of its first
+ * IRID_RENDER_MAX_MAT materials (render.cl, film_params); a film table's key
+ * (stack_tab) covers a stack only within both */
+#ifndef IRID_RENDER_MAX_LAYERS
+#define IRID_RENDER_MAX_LAYERS 128
+#endif
+#ifndef IRID_RENDER_MAX_MAT
+#define IRID_RENDER_MAX_MAT 8
+#endif
 
 #define IRID_OBJ_STACK 0     /* stack index */
 #define IRID_OBJ_BASE 1      /* an irid_rbase */

@@ -461,6 +461,11 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
                     "and were taken as misses; raise max_steps or the step\n",
                     st.march_exhausted, job.march_max_steps);
     }
+    if (cli->verbose && st.film_tabulated + st.film_evaluated > 0)
+        fprintf(stderr, "irid: film: %.3g evaluations per sample, %.1f%% read from film tables\n",
+                (double)(st.film_tabulated + st.film_evaluated) /
+                    (st.samples > 0 ? (double)st.samples : (double)rw * rh * (reg.sample1 - reg.sample0)),
+                100.0 * (double)st.film_tabulated / (double)(st.film_tabulated + st.film_evaluated));
     if (cli->verbose)
         fprintf(stderr,
                 "irid: timing: scene load %.1f ms, OpenCL set-up %.1f ms, render %.1f ms (the kernel "

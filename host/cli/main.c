@@ -41,7 +41,8 @@ static void usage(FILE *f)
         fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].help);
     fprintf(f, "\nenvironment: IRID_DEVICE (device number), IRID_KERNEL_DIR (load kernels from\n"
                "disk), IRID_CACHE_DIR (compiled-kernel cache, 'off' to disable), IRID_WIDTH\n"
-               "(lane width override)\n");
+               "(lane width override), IRID_FILM_TABLE_NODES (NC,NL: the film tables' cosine\n"
+               "and wavelength nodes, for studies of their error; default 1025,801)\n");
 }
 
 /* "irid: MESSAGE" on stderr; verbose notes only with --verbose */

@@ -94,9 +94,11 @@ typedef struct render_data {
     float *mat_n550;
     float *stack_n0;
     float *stack_under; /* 2 per front stack and nm: mean underside R, substrate n^2 */
-    int *stack_tab;     /* 4 per stack (front, then back): film table offset or -1, nc, nl, 0 */
+    int *stack_tab;     /* IRID_FILM_TAB_INTS per stack side (front, then back): its film tables
+                           (kernels/render_layout.h) */
     float *film_tab;    /* 2 per table node (R, T), filled on the device (film_tables_build) */
     size_t film_tab_nodes;
+    size_t film_key_count; /* floats of the tables' keys, written on the device too */
     int nmedia, nmat;
     float lights[IRID_RENDER_MAX_LIGHTS * IRID_LIGHT_FLOATS];
     int nlights; /* the job's, and the sky's sun */
@@ -133,40 +135,76 @@ static void render_data_free(render_data *d)
  * evaluated directly). */
 #define FILM_TAB_NC 1025
 #define FILM_TAB_NL 801
+
+/* The tables' node counts: FILM_TAB_NC x FILM_TAB_NL, or IRID_FILM_TABLE_NODES
+ * ("NC,NL", for studies of the tables' error: docs/renderer.md) when it
+ * holds two counts in range; anything else there is ignored with a log line. */
+static void film_tab_nodes(int *nc, int *nl)
+{
+    *nc = FILM_TAB_NC;
+    *nl = FILM_TAB_NL;
+    const char *e = getenv("IRID_FILM_TABLE_NODES");
+    if (!e || !e[0])
+        return;
+    int a, b;
+    char end;
+    if (sscanf(e, "%d,%d%c", &a, &b, &end) == 2 && a >= 4 && a <= 4097 && b >= 4 && b <= 6401) {
+        *nc = a;
+        *nl = b;
+    } else
+        irid_logf(IRID_LOG_WARN, "IRID_FILM_TABLE_NODES=%s ignored: expected NC,NL with NC in 4..4097 and NL "
+                                 "in 4..6401",
+                  e);
+}
 #define FILM_TAB_MAX_ERR 1e-4
 #define FILM_TAB_CHECK_POINTS 2048
-#define FILM_TAB_MAX_TABLES 16 /* at most this many (6.6 MB each); further stacks are evaluated directly */
+#define FILM_TAB_MAX_TABLES 16 /* at most this many tables of the default size (6.6 MB each) in all; further stacks are evaluated directly */
 
-/* Which stacks get a table: those whose films no object modulates (every
- * object on the stack film_uniform), front and, where some object shows it
- * (through a clear base), back. */
+/* Which stacks get tables: those whose films no object modulates (one
+ * table: every object on the stack film_uniform), and modulated ones with
+ * slices (irid_render_object.film_slice, a table and a key each), front and,
+ * where some object shows it (through a clear base), back.  Each object has
+ * its own stack (render_scene.c), so a stack's slices are its object's. */
 static int film_tables_layout(const irid_render_job *job, render_data *d, irid_err *err)
 {
     int ns = 2 * job->nstacks;
-    d->stack_tab = malloc(sizeof(int) * 4 * (size_t)(ns > 0 ? ns : 1));
+    d->stack_tab = calloc((size_t)IRID_FILM_TAB_INTS * (size_t)(ns > 0 ? ns : 1), sizeof(int));
     if (!d->stack_tab)
         return irid_fail(err, "out of memory");
-    size_t nodes = 0;
+    int tnc, tnl;
+    film_tab_nodes(&tnc, &tnl);
+    size_t nodes = 0, keys = 0, per = (size_t)tnc * (size_t)tnl;
     for (int s = 0; s < ns; s++) {
-        int front = s % job->nstacks, used = 0, uniform = !job->film_direct;
+        int front = s % job->nstacks, used = 0, uniform = !job->film_direct, slices = 0;
         for (int o = 0; o < job->nobjects; o++)
             if (job->objects[o].stack == front) {
                 uniform &= job->objects[o].film_uniform;
+                slices = job->objects[o].film_uniform ? 0 : job->objects[o].film_nslices;
                 /* the back is seen only through a clear base (kernels/render.cl, render_tile) */
                 const float *of = d->objects + IRID_OBJ_FLOATS * o;
                 used |= s < job->nstacks || (of[IRID_OBJ_STACK_BACK] == (float)s && of[IRID_OBJ_ONESIDED] == 0.0f &&
                                              job->objects[o].base == IRID_RBASE_DIELECTRIC);
             }
-        int *t = d->stack_tab + 4 * s;
-        int room = nodes < (size_t)FILM_TAB_MAX_TABLES * FILM_TAB_NC * FILM_TAB_NL;
-        t[0] = uniform && used && room ? (int)nodes : -1;
-        t[1] = FILM_TAB_NC;
-        t[2] = FILM_TAB_NL;
-        t[3] = 0;
-        if (t[0] >= 0)
-            nodes += (size_t)FILM_TAB_NC * FILM_TAB_NL;
+        const irid_stack *st = job->stacks[front];
+        int nkey = st->nmedia - 2 + st->nmaterials;
+        if (job->film_direct || st->nmedia - 2 > IRID_RENDER_MAX_LAYERS || st->nmaterials > IRID_RENDER_MAX_MAT)
+            slices = 0;
+        int ntab = uniform ? 1 : slices;
+        int *t = d->stack_tab + IRID_FILM_TAB_INTS * s;
+        int room = nodes + (size_t)ntab * per <= (size_t)FILM_TAB_MAX_TABLES * FILM_TAB_NC * FILM_TAB_NL;
+        t[0] = ntab > 0 && used && room ? (int)nodes : -1;
+        t[1] = tnc;
+        t[2] = tnl;
+        t[3] = t[0] >= 0 ? ntab : 0;
+        t[4] = (int)keys;
+        t[5] = uniform ? 0 : nkey;
+        if (t[0] >= 0) {
+            nodes += (size_t)ntab * per;
+            keys += uniform ? 0 : (size_t)ntab * (size_t)nkey;
+        }
     }
     d->film_tab_nodes = nodes;
+    d->film_key_count = keys;
     d->film_tab = calloc(2 * (nodes > 0 ? nodes : 1), sizeof(float));
     if (!d->film_tab)
         return irid_fail(err, "out of memory for the film tables (%zu nodes)", nodes);
@@ -631,8 +669,9 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_mat_n550: return (rb_src){d->mat_n550, (size_t)d->nmat};
     case RBUF_stack_n0: return (rb_src){d->stack_n0, 2 * (size_t)job->nstacks};
     case RBUF_stack_under: return (rb_src){d->stack_under, 2 * IRID_SPEC_COUNT * (size_t)job->nstacks};
-    case RBUF_stack_tab: return (rb_src){d->stack_tab, 4 * 2 * (size_t)job->nstacks};
+    case RBUF_stack_tab: return (rb_src){d->stack_tab, IRID_FILM_TAB_INTS * 2 * (size_t)job->nstacks};
     case RBUF_film_tab: return (rb_src){d->film_tab, d->film_tab_nodes};
+    case RBUF_film_key: return (rb_src){NULL, d->film_key_count};
     case RBUF_lights: return (rb_src){d->lights, sizeof d->lights / sizeof d->lights[0]};
     case RBUF_env: return (rb_src){d->env, IRID_ENV_FLOATS + IRID_ENV_TABLE_FLOATS};
     case RBUF_spec: return (rb_src){d->spec, 4 * IRID_SPEC_COUNT};
@@ -706,7 +745,7 @@ static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *
 {
     render_data *d = &c->d;
     cl_int rc;
-    int status = -1, ns = 2 * job->nstacks, changed = 0, ntab = 0, ndrop = 0;
+    int status = -1, ns = 2 * job->nstacks, changed = 0, ntab = 0, ndrop = 0, nslice = 0;
     double worst = 0;
     float *e = malloc(sizeof(float) * FILM_TAB_CHECK_POINTS);
     cl_mem eb = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, sizeof(float) * FILM_TAB_CHECK_POINTS, NULL, &rc);
@@ -723,59 +762,100 @@ static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *
         goto out;
     }
     for (int s = 0; s < ns; s++) {
-        int *t = d->stack_tab + 4 * s;
+        int *t = d->stack_tab + IRID_FILM_TAB_INTS * s;
         if (t[0] < 0)
             continue;
+        const irid_render_object *ob = NULL;
+        for (int o = 0; o < job->nobjects; o++)
+            if (job->objects[o].stack == s % job->nstacks)
+                ob = &job->objects[o];
         /* both sides are entered with the front stack's ambient index (film_side) */
         cl_float n_amb = d->stack_n0[s % job->nstacks];
-        cl_int stack = s, nc = t[1], nl = t[2], off = t[0], npts = FILM_TAB_CHECK_POINTS;
-        cl_uint a = 0;
-        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof n_amb, &n_amb));
-        if (set_scene_args(kb, &a, d, c->bufs, job, err) != 0)
-            goto out;
-        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof stack, &stack));
-        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nc, &nc));
-        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nl, &nl));
-        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof off, &off));
-        IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof(cl_mem), &c->bufs[RBUF_film_tab]));
-        /* a work item per cos node and run of the kernel's lanes (wavelengths) */
-        size_t items = (size_t)nc * (size_t)((nl + lanes - 1) / lanes);
-        size_t local = 16, global = (items + local - 1) / local * local;
-        IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kb, 1, NULL, &global, &local, 0, NULL, NULL));
-        a = 0;
-        IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof n_amb, &n_amb));
-        if (set_scene_args(kc, &a, d, c->bufs, job, err) != 0)
-            goto out;
-        IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof stack, &stack));
-        IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof npts, &npts));
-        IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof(cl_mem), &eb));
-        global = ((size_t)npts + local - 1) / local * local;
-        IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kc, 1, NULL, &global, &local, 0, NULL, NULL));
-        IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, eb, CL_TRUE, 0, sizeof(float) * npts, e, 0, NULL, NULL));
-        double m = 0;
-        for (int p = 0; p < npts; p++)
-            m = !(e[p] <= m) ? e[p] : m; /* a NaN counts as too large */
-        if (!(m <= FILM_TAB_MAX_ERR)) {
+        double worst_s = 0;
+        for (int k = 0; k < t[3]; k++) {
+            /* a slice's table is built where its parameters were found; an
+             * unmodulated stack's anywhere */
+            const double *q = t[5] > 0 && ob ? ob->film_slice[k] : NULL;
+            cl_float px = q ? (float)q[0] : 0.0f, py = q ? (float)q[1] : 0.0f, pz = q ? (float)q[2] : 0.0f;
+            cl_float pu = q ? (float)q[3] : 0.0f, pv = q ? (float)q[4] : 0.0f;
+            cl_int stack = s, nc = t[1], nl = t[2], off = t[0] + k * t[1] * t[2], npts = FILM_TAB_CHECK_POINTS;
+            cl_int nkey = t[5], key_off = t[4] + k * t[5];
+            cl_uint a = 0;
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof n_amb, &n_amb));
+            if (set_scene_args(kb, &a, d, c->bufs, job, err) != 0)
+                goto out;
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof stack, &stack));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nc, &nc));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nl, &nl));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof off, &off));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof px, &px));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof py, &py));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof pz, &pz));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof pu, &pu));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof pv, &pv));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nkey, &nkey));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof key_off, &key_off));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof(cl_mem), &c->bufs[RBUF_film_tab]));
+            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof(cl_mem), &c->bufs[RBUF_film_key]));
+            /* a work item per cos node and run of the kernel's lanes (wavelengths) */
+            size_t items = (size_t)nc * (size_t)((nl + lanes - 1) / lanes);
+            size_t local = 16, global = (items + local - 1) / local * local;
+            IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kb, 1, NULL, &global, &local, 0, NULL, NULL));
+            a = 0;
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof n_amb, &n_amb));
+            if (set_scene_args(kc, &a, d, c->bufs, job, err) != 0)
+                goto out;
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof stack, &stack));
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof nc, &nc));
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof nl, &nl));
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof off, &off));
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof px, &px));
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof py, &py));
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof pz, &pz));
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof pu, &pu));
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof pv, &pv));
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof npts, &npts));
+            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof(cl_mem), &eb));
+            global = ((size_t)npts + local - 1) / local * local;
+            IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kc, 1, NULL, &global, &local, 0, NULL, NULL));
+            IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, eb, CL_TRUE, 0, sizeof(float) * npts, e, 0, NULL, NULL));
+            double m = 0;
+            for (int p = 0; p < npts; p++)
+                m = !(e[p] <= m) ? e[p] : m; /* a NaN counts as too large */
+            worst_s = m > worst_s || m != m ? m : worst_s;
+        }
+        if (!(worst_s <= FILM_TAB_MAX_ERR)) {
             irid_logf(IRID_LOG_VERBOSE,
-                      "render: stack %d (%s): its %d x %d film table is off by %.3g at %d random points "
+                      "render: stack %d (%s): its %d x %d film table%s off by %.3g at %d random points "
                       "(more than %.0e): evaluated at every hit instead",
-                      s % job->nstacks, s < job->nstacks ? "front" : "back", nc, nl, m, npts, FILM_TAB_MAX_ERR);
+                      s % job->nstacks, s < job->nstacks ? "front" : "back", t[1], t[2],
+                      t[3] > 1 ? "s are" : " is", worst_s, FILM_TAB_CHECK_POINTS, FILM_TAB_MAX_ERR);
             t[0] = -1;
             changed = 1;
             ndrop++;
         } else {
-            ntab++;
-            worst = m > worst ? m : worst;
+            if (t[5] > 0) {
+                nslice += t[3];
+                irid_logf(IRID_LOG_VERBOSE,
+                          "render: stack %d (%s): its modulated film is tabulated at %d parameter set%s that "
+                          "recur over regions of its object (%s)",
+                          s % job->nstacks, s < job->nstacks ? "front" : "back", t[3], t[3] > 1 ? "s" : "",
+                          "host/render/film_slices.c");
+            } else
+                ntab++;
+            worst = worst_s > worst ? worst_s : worst;
         }
     }
     if (changed)
         IRID_CL_TRY(err, clEnqueueWriteBuffer(cl->queue, c->bufs[RBUF_stack_tab], CL_TRUE, 0,
-                                              sizeof(int) * 4 * (size_t)ns, d->stack_tab, 0, NULL, NULL));
+                                              sizeof(int) * IRID_FILM_TAB_INTS * (size_t)ns, d->stack_tab, 0,
+                                              NULL, NULL));
     size_t fl = strlen(features);
     snprintf(features + fl, fcap - fl,
-             "; film tables (%d x %d nodes in cos and wavelength, cubic): %d stack sides tabulated (largest "
-             "error %.2g at %d random points each), %d evaluated directly (error above %.0e)",
-             FILM_TAB_NC, FILM_TAB_NL, ntab, worst, FILM_TAB_CHECK_POINTS, ndrop, FILM_TAB_MAX_ERR);
+             "; film tables (%d x %d nodes in cos and wavelength, cubic): %d stack sides tabulated and %d "
+             "tables at the recurring parameters of modulated ones (largest error %.2g at %d random points "
+             "each), %d evaluated directly (error above %.0e)",
+             d->stack_tab[1], d->stack_tab[2], ntab, nslice, worst, FILM_TAB_CHECK_POINTS, ndrop, FILM_TAB_MAX_ERR);
     status = 0;
 out:
     if (kb)
@@ -883,9 +963,9 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
         goto done;
     for (int b = 0; b < RBUF_COUNT; b++) {
         rb_src src = scene_buffer(dp, job, (rb_slot)b);
-        if (b == RBUF_film_tab) { /* written on the device, by film_table_build */
+        if (b == RBUF_film_tab || b == RBUF_film_key) { /* written on the device, by film_table_build */
             bufs[b] = clCreateBuffer(cl->context, CL_MEM_READ_WRITE,
-                                     2 * sizeof(float) * (src.count ? src.count : 1), NULL, &rc);
+                                     rb_elem[b] * (src.count ? src.count : 1), NULL, &rc);
             if (rc != CL_SUCCESS) {
                 irid_cl_fail(err, "clCreateBuffer", rc);
                 goto done;
@@ -1318,7 +1398,7 @@ static int region_tile(irid_cl *cl, cl_kernel k, render_ctx *c, const irid_rende
         IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, b->spec, &zero, sizeof zero, 0,
                                              sizeof(float) * 2 * nbins * npx, 0, NULL, NULL));
     IRID_CL_TRY(err, clEnqueueFillBuffer(cl->queue, b->stats, &uzero, sizeof uzero, 0,
-                                         sizeof(cl_uint) * 4 * npx, 0, NULL, NULL));
+                                         sizeof(cl_uint) * IRID_RSTAT_COUNT * npx, 0, NULL, NULL));
     int rc;
     if (job->adaptive_error > 0) {
         double white[3];
@@ -1359,7 +1439,7 @@ static int region_tile(irid_cl *cl, cl_kernel k, render_ctx *c, const irid_rende
     }
     IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, b->accum, CL_TRUE, 0, sizeof(float) * 4 * npx, acc, 0,
                                          NULL, NULL));
-    IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, b->stats, CL_TRUE, 0, sizeof(cl_uint) * 4 * npx, sta, 0,
+    IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, b->stats, CL_TRUE, 0, sizeof(cl_uint) * IRID_RSTAT_COUNT * npx, sta, 0,
                                          NULL, NULL));
     if (nbins) { /* the spectral image: per bin, the radiance sum over its sample count */
         IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, b->spec, CL_TRUE, 0, sizeof(float) * 2 * nbins * npx,
@@ -1412,7 +1492,7 @@ static void *region_work(void *arg)
         b.spec = clCreateBuffer(cl->context, CL_MEM_READ_WRITE,
                                 sizeof(float) * 2 * (size_t)(nbins ? nbins : 1) * tpx, NULL, &rc);
     if (rc == CL_SUCCESS)
-        b.stats = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(cl_uint) * 4 * tpx, NULL, &rc);
+        b.stats = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(cl_uint) * IRID_RSTAT_COUNT * tpx, NULL, &rc);
     if (rc == CL_SUCCESS)
         b.accum_sq = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, sizeof(float) * 4 * tpx, NULL, &rc);
     if (rc == CL_SUCCESS)
@@ -1420,7 +1500,7 @@ static void *region_work(void *arg)
     acc = malloc(sizeof(float) * 4 * tpx);
     acc_sq = malloc(sizeof(float) * 4 * tpx);
     act = malloc(sizeof(int) * tpx);
-    sta = malloc(sizeof(cl_uint) * 4 * tpx);
+    sta = malloc(sizeof(cl_uint) * IRID_RSTAT_COUNT * tpx);
     sacc = nbins ? malloc(sizeof(float) * 2 * (size_t)nbins * tpx) : NULL;
     if (rc != CL_SUCCESS || !acc || !acc_sq || !act || !sta || (nbins && !sacc)) {
         irid_cl_fail(&w->err, "clCreateBuffer", rc);
@@ -1467,10 +1547,13 @@ static void *region_work(void *arg)
                 goto done;
             }
             for (int i = 0; i < tw * th; i++) {
-                w->st.march_queries += sta[4 * i];
-                w->st.march_clipped += sta[4 * i + 1];
-                w->st.march_steps += sta[4 * i + 2];
-                w->st.march_exhausted += sta[4 * i + 3];
+                const cl_uint *si = sta + IRID_RSTAT_COUNT * i;
+                w->st.march_queries += si[0];
+                w->st.march_clipped += si[1];
+                w->st.march_steps += si[2];
+                w->st.march_exhausted += si[3];
+                w->st.film_tabulated += si[4];
+                w->st.film_evaluated += si[5];
             }
         }
         w->tiles++;
@@ -1619,6 +1702,8 @@ int irid_render_run_region_resume(irid_cl *cls, int ncl, const irid_render_job *
         st->march_clipped += w[i].st.march_clipped;
         st->march_steps += w[i].st.march_steps;
         st->march_exhausted += w[i].st.march_exhausted;
+        st->film_tabulated += w[i].st.film_tabulated;
+        st->film_evaluated += w[i].st.film_evaluated;
         if (tiles_per_device)
             tiles_per_device[i] = w[i].tiles;
     }

@@ -29,6 +29,8 @@ typedef struct irid_render_light {
     int two_sided;               /* a rect: 1 emits from both faces */
 } irid_render_light;
 
+#define IRID_RENDER_FILM_SLICES 4 /* film tables of a modulated stack, at most */
+
 typedef struct irid_render_object {
     irid_patch_model patches; /* world space */
     int stack;                /* index into irid_render_job.stacks */
@@ -56,6 +58,13 @@ typedef struct irid_render_object {
      * depend on the angle and the wavelength only and the renderer may tabulate
      * its stack (job->film_direct 0); 0: evaluated at every hit */
     int film_uniform;
+    /* a modulated film (film_uniform 0): the points of the object whose film
+     * parameters recur over regions of it (host/render/film_slices.c), each
+     * with the share of the patch samples that had them; the renderer
+     * tabulates the film at each (kernels/render.cl, film_rt) */
+    int film_nslices;
+    double film_slice[IRID_RENDER_FILM_SLICES][5]; /* x, y, z, u, v */
+    int film_slice_count[IRID_RENDER_FILM_SLICES], film_slice_samples;
 } irid_render_object;
 
 /* Progress of irid_render_run, called after each finished tile (the last
@@ -150,6 +159,8 @@ typedef struct irid_render_stats {
      * rather than from a seed, march steps, and marched ray segments that
      * ran out of steps (render.march.max_steps) and were taken as misses */
     long long march_queries, march_clipped, march_steps, march_exhausted;
+    /* film evaluations read from a table and evaluated layer by layer */
+    long long film_tabulated, film_evaluated;
     char features[1024]; /* the kernel specialisation, explained */
 } irid_render_stats;
 

@@ -161,6 +161,10 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
         /* shape: the marched objects */
         irid_render_object *ro = &job->objects[o];
         ro->film_uniform = so->film.nthickness == 0 && so->film.nindex == 0;
+        if (!ro->film_uniform && !sc->render.film_direct && irid_film_slices(so, ro) != 0) {
+            irid_fail(err, "out of memory");
+            goto done;
+        }
         const irid_scene_hypertexture *ht = &so->hypertexture;
         if (ht->enabled && ht->shape.chain) {
             char fn[64];

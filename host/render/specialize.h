@@ -23,4 +23,10 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
  * soft) is D0; the softness where no such bound helps. */
 double irid_shell_reach(const irid_mod_chain *c, double thr, double soft, int linear);
 
+/* The points of object `so` (its patches in ro->patches) where its
+ * modulated film takes the parameter sets it keeps over whole regions (the
+ * plateaus of a band): ro->film_nslices and ro->film_slice
+ * (host/render/film_slices.c).  -1 when out of memory. */
+int irid_film_slices(const irid_scene_object *so, irid_render_object *ro);
+
 #endif
