@@ -231,4 +231,119 @@ IRID_FN int irid_bvh_ray_enter(const irid_bvh *b, const irid_ray *r, real tmin, 
     return hit;
 }
 
+/* ------------------------------------------------ a ray's leaf spans */
+/* The union of the leaf boxes' intervals along a ray within [tmin, tmax],
+ * as at most IRID_BVH_SPANS disjoint spans in increasing t: one traversal
+ * of every node the ray meets, after which "where does the ray next enter
+ * a leaf box" (irid_bvh_ray_enter) is a scan of a few spans.  A ray marcher
+ * asks that at nearly every step it takes outside the shells; from the root
+ * each time, that was most of its box tests.  When a further span would not
+ * fit, the new interval joins its nearest neighbour over the gap between
+ * them: the spans then cover more than the boxes, which costs a marcher
+ * steps, never a box. */
+#ifndef IRID_BVH_SPANS
+#define IRID_BVH_SPANS 8
+#endif
+
+typedef struct irid_bvh_spans {
+    real t0[IRID_BVH_SPANS], t1[IRID_BVH_SPANS];
+    int n;
+    int widened; /* 1: a span was widened over a gap (the spans cover more than the boxes) */
+} irid_bvh_spans;
+
+IRID_FN void irid_bvh_spans_add(irid_bvh_spans *sp, real a, real b)
+{
+    int i = 0;
+    while (i < sp->n && sp->t1[i] < a)
+        i++;
+    if (i < sp->n && sp->t0[i] <= b) { /* overlaps span i: join it and any it reaches */
+        sp->t0[i] = fmin(sp->t0[i], a);
+        sp->t1[i] = fmax(sp->t1[i], b);
+        int j = i + 1;
+        while (j < sp->n && sp->t0[j] <= sp->t1[i]) {
+            sp->t1[i] = fmax(sp->t1[i], sp->t1[j]);
+            j++;
+        }
+        int k = i + 1;
+        for (int m = j; m < sp->n; m++, k++) {
+            sp->t0[k] = sp->t0[m];
+            sp->t1[k] = sp->t1[m];
+        }
+        sp->n = k;
+        return;
+    }
+    if (sp->n == IRID_BVH_SPANS) { /* full: widen the nearer neighbour over the gap */
+        real gl = i > 0 ? a - sp->t1[i - 1] : IRID_R(3.0e38);
+        real gr = i < sp->n ? sp->t0[i] - b : IRID_R(3.0e38);
+        if (gl <= gr)
+            sp->t1[i - 1] = b;
+        else
+            sp->t0[i] = a;
+        sp->widened = 1;
+        return;
+    }
+    for (int m = sp->n; m > i; m--) {
+        sp->t0[m] = sp->t0[m - 1];
+        sp->t1[m] = sp->t1[m - 1];
+    }
+    sp->t0[i] = a;
+    sp->t1[i] = b;
+    sp->n++;
+}
+
+/* The slab test of irid_box_ray with both ends of the interval. */
+IRID_FN int irid_box_ray_span(IRID_GLOBAL const float *b, const irid_ray *r, real tmin, real tmax,
+                              real *tenter, real *texit)
+{
+    real t0x = ((real)b[0] - r->o.x) * r->inv.x, t1x = ((real)b[3] - r->o.x) * r->inv.x;
+    real t0y = ((real)b[1] - r->o.y) * r->inv.y, t1y = ((real)b[4] - r->o.y) * r->inv.y;
+    real t0z = ((real)b[2] - r->o.z) * r->inv.z, t1z = ((real)b[5] - r->o.z) * r->inv.z;
+    real tn = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), tmin));
+    real tf = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmin(fmax(t0z, t1z), tmax));
+    real slack = IRID_R(1e-6) * fmax(fabs(tn), fabs(tf)) + IRID_R(1e-30);
+    *tenter = tn;
+    *texit = fmax(tf + slack, tn);
+    return tn <= tf + slack;
+}
+
+IRID_FN void irid_bvh_spans_make(irid_bvh_spans *sp, const irid_bvh *b, const irid_ray *r, real tmin, real tmax)
+{
+    sp->n = 0;
+    sp->widened = 0;
+    if (b->nodes <= 0)
+        return;
+    int stack[IRID_BVH_STACK];
+    int top = 0, node = 0;
+    for (;;) {
+        real a, c;
+        if (irid_box_ray_span(b->box + IRID_BOX_FLOATS * node, r, tmin, tmax, &a, &c)) {
+            int first = b->link[IRID_BVH_LINK_INTS * node];
+            int count = b->link[IRID_BVH_LINK_INTS * node + 1];
+            if (count > 0) {
+                irid_bvh_spans_add(sp, a, c);
+            } else if (top < IRID_BVH_STACK) { /* one sibling per level: never full (bvh.h) */
+                stack[top++] = first + 1;
+                node = first;
+                continue;
+            }
+        }
+        if (top == 0)
+            break;
+        node = stack[--top];
+    }
+}
+
+/* irid_bvh_ray_enter from the spans: the smallest t >= tmin inside one, 0
+ * when none starts before tmax. */
+IRID_FN int irid_bvh_spans_enter(const irid_bvh_spans *sp, real tmin, real tmax, real *tenter)
+{
+    for (int i = 0; i < sp->n; i++)
+        if (sp->t1[i] >= tmin) {
+            real t = fmax(sp->t0[i], tmin);
+            *tenter = t;
+            return t <= tmax;
+        }
+    return 0;
+}
+
 #endif /* IRID_BVH_H */

@@ -847,7 +847,11 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         return 0;
     irid_ray ray = irid_ray_make(o, d);
     float t;
-    if (!irid_bvh_ray_enter(&s->mbvh, &ray, tmin, tmax, &t))
+    /* the leaf boxes along the ray, found once (bvh.h); the march asks
+     * where it next enters one at most of its steps outside the shells */
+    irid_bvh_spans spans;
+    irid_bvh_spans_make(&spans, &s->mbvh, &ray, tmin, tmax);
+    if (!irid_bvh_spans_enter(&spans, tmin, tmax, &t))
         return 0;
     int leaving = t <= tmin; /* the ray starts in a marched box: it may start inside */
     t = fmax(t, tmin);
@@ -892,7 +896,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             leaving = 0;
             float tn = t + (lb - mshell) + ulp_floor(t) + 1e-3f * mshell;
             float te;
-            if (!irid_bvh_ray_enter(&s->mbvh, &ray, tn, tmax, &te))
+            if (!irid_bvh_spans_enter(&spans, tn, tmax, &te))
                 return 0;
             t_prev = t;
             Hprev = NAN;
@@ -934,7 +938,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
                 continue;
             }
             float te;
-            if (!irid_bvh_ray_enter(&s->mbvh, &ray, tn, tmax, &te))
+            if (!irid_bvh_spans_enter(&spans, tn, tmax, &te))
                 return 0;
             t = fmax(tn, te);
             continue;

@@ -290,7 +290,7 @@ static void test_bvh(void)
     CHECK(irid_bvh_bytes(&bv) <= 68 * (size_t)pb.count, "BVH bytes per patch %.1f", (double)irid_bvh_bytes(&bv) / pb.count);
     /* traversal: with a bound, every patch whose box is within it, once */
     irid_bvh b = irid_bvh_make(bv.box, bv.link, bv.prim, bv.nodes);
-    int bad = 0, *seen = calloc((size_t)pb.count, sizeof(int));
+    int bad = 0, bad_spans = 0, nspan_q = 0, nwidened = 0, *seen = calloc((size_t)pb.count, sizeof(int));
     for (int trial = 0; trial < 50 && seen; trial++) {
         irid_v3 q = irid_v3_make(40 * unit() - 4, 40 * unit() - 4, 2 * sym());
         double r2 = trial % 5 == 0 ? INFINITY : 4 * unit() * unit();
@@ -323,8 +323,54 @@ static void test_bvh(void)
         }
         int hit = irid_bvh_ray_enter(&b, &ray, 0, tb, &got);
         bad += hit != (want < INFINITY) || (hit && got != want);
+        /* the ray's leaf spans answer the same from any later start; widened
+         * spans (more than IRID_BVH_SPANS disjoint ones) may answer earlier,
+         * never later */
+        irid_bvh_spans sp;
+        irid_bvh_spans_make(&sp, &b, &ray, 0, tb);
+        nwidened += sp.widened;
+        for (int k = 0; k < 20; k++) {
+            double t0 = k == 0 ? 0 : 30 * unit() * unit(), gs, gr;
+            int hs = irid_bvh_spans_enter(&sp, t0, tb, &gs), hr = irid_bvh_ray_enter(&b, &ray, t0, tb, &gr);
+            if (sp.widened)
+                bad_spans += hr && (!hs || gs > gr);
+            else
+                bad_spans += hs != hr || (hs && gs != gr);
+            nspan_q++;
+        }
     }
     CHECK(bad == 0, "point and ray traversal hand out every patch within the bound once, ray entry is the first (%d bad)", bad);
+    printf("leaf spans: %d queries, %d rays with widened spans\n", nspan_q, nwidened);
+    /* more disjoint intervals than spans, in random order: the spans stay
+     * sorted and disjoint, cover every interval, and say they were widened */
+    int bad_add = 0, widened_all = 1;
+    for (int trial = 0; trial < 200; trial++) {
+        irid_bvh_spans sp;
+        sp.n = 0;
+        sp.widened = 0;
+        double iv[2 * 24];
+        int m = 1 + trial % 24;
+        for (int k = 0; k < m; k++) {
+            iv[2 * k] = 100 * unit();
+            iv[2 * k + 1] = iv[2 * k] + (trial % 2 ? 0.5 : 10) * unit();
+            irid_bvh_spans_add(&sp, iv[2 * k], iv[2 * k + 1]);
+        }
+        for (int k = 0; k + 1 < sp.n; k++)
+            bad_add += !(sp.t0[k] <= sp.t1[k] && sp.t1[k] < sp.t0[k + 1]);
+        for (int k = 0; k < m; k++) {
+            int in = 0;
+            for (int j = 0; j < sp.n; j++)
+                in |= sp.t0[j] <= iv[2 * k] && iv[2 * k + 1] <= sp.t1[j];
+            bad_add += !in;
+        }
+        if (m > IRID_BVH_SPANS && trial % 2)
+            widened_all &= sp.widened;
+        bad_add += sp.n > IRID_BVH_SPANS;
+    }
+    CHECK(bad_add == 0 && widened_all, "leaf spans: sorted, disjoint, at most %d, covering every interval added (%d bad)",
+          IRID_BVH_SPANS, bad_add);
+    CHECK(bad_spans == 0 && nspan_q == 1000, "a ray's leaf spans give irid_bvh_ray_enter's entry from %d starts (%d bad)",
+          nspan_q, bad_spans);
     free(seen);
     irid_bvh_free(&bv);
     /* margin: every node box grows by at least the margin */
