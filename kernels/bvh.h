@@ -306,31 +306,53 @@ IRID_FN int irid_box_ray_span(IRID_GLOBAL const float *b, const irid_ray *r, rea
     return tn <= tf + slack;
 }
 
+/* The leaves whose boxes a ray meets within [tmin, tmax], depth first, as
+ * an iterator: irid_bvh_leaves_next returns the next such leaf node with
+ * the ray's interval in its box, or -1. */
+typedef struct irid_bvh_leaf_iter {
+    int stack[IRID_BVH_STACK];
+    int top, node;
+} irid_bvh_leaf_iter;
+
+IRID_FN void irid_bvh_leaves_begin(irid_bvh_leaf_iter *it, const irid_bvh *b)
+{
+    it->top = 0;
+    it->node = b->nodes > 0 ? 0 : -1;
+}
+
+IRID_FN int irid_bvh_leaves_next(irid_bvh_leaf_iter *it, const irid_bvh *b, const irid_ray *r, real tmin,
+                                 real tmax, real *tenter, real *texit)
+{
+    while (it->node >= 0) {
+        int node = it->node;
+        real a, c;
+        int hit = irid_box_ray_span(b->box + IRID_BOX_FLOATS * node, r, tmin, tmax, &a, &c);
+        int first = b->link[IRID_BVH_LINK_INTS * node];
+        int count = b->link[IRID_BVH_LINK_INTS * node + 1];
+        if (hit && count == 0 && it->top < IRID_BVH_STACK) { /* one sibling per level: never full */
+            it->stack[it->top++] = first + 1;
+            it->node = first;
+            continue;
+        }
+        it->node = it->top > 0 ? it->stack[--it->top] : -1;
+        if (hit && count > 0) {
+            *tenter = a;
+            *texit = c;
+            return node;
+        }
+    }
+    return -1;
+}
+
 IRID_FN void irid_bvh_spans_make(irid_bvh_spans *sp, const irid_bvh *b, const irid_ray *r, real tmin, real tmax)
 {
     sp->n = 0;
     sp->widened = 0;
-    if (b->nodes <= 0)
-        return;
-    int stack[IRID_BVH_STACK];
-    int top = 0, node = 0;
-    for (;;) {
-        real a, c;
-        if (irid_box_ray_span(b->box + IRID_BOX_FLOATS * node, r, tmin, tmax, &a, &c)) {
-            int first = b->link[IRID_BVH_LINK_INTS * node];
-            int count = b->link[IRID_BVH_LINK_INTS * node + 1];
-            if (count > 0) {
-                irid_bvh_spans_add(sp, a, c);
-            } else if (top < IRID_BVH_STACK) { /* one sibling per level: never full (bvh.h) */
-                stack[top++] = first + 1;
-                node = first;
-                continue;
-            }
-        }
-        if (top == 0)
-            break;
-        node = stack[--top];
-    }
+    irid_bvh_leaf_iter it;
+    irid_bvh_leaves_begin(&it, b);
+    real a, c;
+    while (irid_bvh_leaves_next(&it, b, r, tmin, tmax, &a, &c) >= 0)
+        irid_bvh_spans_add(sp, a, c);
 }
 
 /* irid_bvh_ray_enter from the spans: the smallest t >= tmin inside one, 0

@@ -309,41 +309,46 @@ IRID_FN float4 catmull_rom(float f)
 }
 
 /* A film table (host/render/render.c builds it with film_table_build and
- * checks it with film_table_check): (R, T) at nc cosines j / (nc - 1) and
- * nl wavelengths 380 + 400 i / (nl - 1), row by row in cos, interpolated by
- * Catmull-Rom cubics in both (the node beyond an end extrapolated
- * linearly): the fringes of a thick stack oscillate in the wavelength and
- * in the angle alike, and R and T have non-zero slopes at grazing
- * incidence and at the range's ends. */
-/* Row r of a table at wavelength node position i + w (Catmull-Rom weights
- * wl): the nodes i-1 .. i+2, a missing end node extrapolated linearly from
- * the two inside it (so that the ends keep the cubic's accuracy). */
-IRID_FN float2 film_table_row(__global const float2 *row, int nl, int i, float4 wl)
+ * film_table_ghosts, and checks it with film_table_check): (R, T) at nc
+ * cosines j / (nc - 1) and nl wavelengths 380 + 400 i / (nl - 1), row by
+ * row in cos, interpolated by Catmull-Rom cubics in both: the fringes of a
+ * thick stack oscillate in the wavelength and in the angle alike, and R and
+ * T have non-zero slopes at grazing incidence and at the range's ends.  The
+ * table is stored with a ghost node around it, (nc + 2) rows of nl + 2,
+ * node (j, i) at (j + 1) (nl + 2) + i + 1: each ghost extrapolates linearly
+ * from the two nodes inside it (so that the ends keep the cubic's
+ * accuracy), and a lookup reads its 4 x 4 nodes without a test. */
+/* Four nodes of a row from q, weighted by wl. */
+IRID_FN float2 film_table_row(__global const float2 *q, float4 wl)
 {
-    float2 a = row[i], b = row[i + 1];
-    float2 p = i > 0 ? row[i - 1] : 2.0f * a - b;
-    float2 q = i + 2 < nl ? row[i + 2] : 2.0f * b - a;
-    return wl.x * p + wl.y * a + wl.z * b + wl.w * q;
+    return wl.x * q[0] + wl.y * q[1] + wl.z * q[2] + wl.w * q[3];
 }
 
 IRID_FN void film_table_rt(__global const float2 *tab, int nc, int nl, float cos_i, const rvec *lam, rvec *R,
                            rvec *T)
 {
     float c = clamp(cos_i, 0.0f, 1.0f) * (float)(nc - 1);
-    int j = min((int)c, nc - 2);
+    int j = min((int)c, nc - 2), stride = nl + 2;
     float4 wc = catmull_rom(c - (float)j);
+    __global const float2 *rows = tab + j * stride; /* row j - 1 (a ghost when j = 0) */
     const float sl = (float)(nl - 1) / 400.0f;
     for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
-        float la[IRID_WIDTH], r[IRID_WIDTH], t[IRID_WIDTH];
+        /* the lanes' nodes and weights first, so that the loads of the
+         * second loop, most of them cache misses, overlap across lanes */
+        float la[IRID_WIDTH], f[IRID_WIDTH], r[IRID_WIDTH], t[IRID_WIDTH];
+        int at[IRID_WIDTH];
         IRID_VSTORE(lam[g], 0, la);
         for (int l = 0; l < IRID_WIDTH; l++) {
             float xl = clamp((la[l] - (float)IRID_SPEC_FIRST) * sl, 0.0f, (float)(nl - 1));
             int i = min((int)xl, nl - 2);
-            float4 wl = catmull_rom(xl - (float)i);
-            float2 a = film_table_row(tab + j * nl, nl, i, wl), b = film_table_row(tab + (j + 1) * nl, nl, i, wl);
-            float2 p = j > 0 ? film_table_row(tab + (j - 1) * nl, nl, i, wl) : 2.0f * a - b;
-            float2 q = j + 2 < nc ? film_table_row(tab + (j + 2) * nl, nl, i, wl) : 2.0f * b - a;
-            float2 v = wc.x * p + wc.y * a + wc.z * b + wc.w * q;
+            at[l] = i;
+            f[l] = xl - (float)i;
+        }
+        for (int l = 0; l < IRID_WIDTH; l++) {
+            __global const float2 *q = rows + at[l]; /* node (j - 1, i - 1) */
+            float4 wl = catmull_rom(f[l]);
+            float2 v = wc.x * film_table_row(q, wl) + wc.y * film_table_row(q + stride, wl) +
+                       wc.z * film_table_row(q + 2 * stride, wl) + wc.w * film_table_row(q + 3 * stride, wl);
             r[l] = clamp(v.x, 0.0f, 1.0f);
             t[l] = clamp(v.y, 0.0f, 1.0f);
         }
@@ -387,7 +392,8 @@ IRID_FN void film_rt(const rscene *s, int stack, float cos_i, float sin_t, float
             }
             if (same) {
                 s->st->film_tab++;
-                film_table_rt(s->film_tab + tb[0] + k * tb[1] * tb[2], tb[1], tb[2], cos_i, lam, R, T);
+                film_table_rt(s->film_tab + tb[0] + k * (tb[1] + 2) * (tb[2] + 2), tb[1], tb[2], cos_i, lam, R,
+                              T);
                 return;
             }
         }
@@ -528,6 +534,66 @@ IRID_FN float piece_lb2(const rscene *s, int q, irid_v3 p)
     float l1 = fmax(fabs(o[1].x * p.x + o[1].y * p.y + o[1].z * p.z + o[1].w) - h.y, 0.0f);
     float l2 = fmax(fabs(o[2].x * p.x + o[2].y * p.y + o[2].z * p.z + o[2].w) - h.z, 0.0f);
     return fmax(irid_box_dist2(s->mps.pbox + IRID_BOX_FLOATS * q, p), l0 * l0 + l1 * l1 + l2 * l2);
+}
+
+/* The interval of the ray within [tmin, tmax] where piece q's boxes, each
+ * grown by `grow`, both hold it: wherever piece_lb2 < grow^2, the point is
+ * in there (widened by a little for rounding).  Returns 0 when empty. */
+IRID_FN int piece_ray_span(const rscene *s, int q, const irid_ray *r, float grow, float tmin, float tmax,
+                           float *tenter, float *texit)
+{
+    __global const float *bx = s->mps.pbox + IRID_BOX_FLOATS * q;
+    float o3[3] = {r->o.x, r->o.y, r->o.z}, d3[3] = {r->d.x, r->d.y, r->d.z}, i3[3] = {r->inv.x, r->inv.y, r->inv.z};
+    float t0 = tmin, t1 = tmax;
+    for (int k = 0; k < 3; k++) {
+        float ta = (bx[k] - grow - o3[k]) * i3[k], tb = (bx[3 + k] + grow - o3[k]) * i3[k];
+        t0 = fmax(t0, fmin(ta, tb));
+        t1 = fmin(t1, fmax(ta, tb));
+    }
+    __global const float4 *ob = s->mpiece_obb + IRID_PIECE_OBB_FLOATS / 4 * q;
+    float4 h = ob[3];
+    float hh[3] = {h.x, h.y, h.z};
+    for (int k = 0; k < 3; k++) {
+        float4 pl = ob[k];
+        float num = pl.x * o3[0] + pl.y * o3[1] + pl.z * o3[2] + pl.w, den = pl.x * d3[0] + pl.y * d3[1] + pl.z * d3[2];
+        float H = hh[k] + grow;
+        if (fabs(den) < 1e-20f) {
+            if (fabs(num) > H)
+                return 0;
+            continue;
+        }
+        float ta = (-H - num) / den, tb = (H - num) / den;
+        t0 = fmax(t0, fmin(ta, tb));
+        t1 = fmin(t1, fmax(ta, tb));
+    }
+    float slack = 1e-5f * fmax(fabs(t0), fabs(t1)) + 1e-5f * grow;
+    *tenter = fmax(t0 - slack, tmin);
+    *texit = t1 + slack;
+    return t0 <= t1 + slack;
+}
+
+/* Where along a ray the marched pieces' shells may be: the union of
+ * piece_ray_span over the pieces of the leaves the ray meets, each grown by
+ * the largest shell (objects[IRID_OBJ_MSHELL]).  Outside these spans every
+ * piece's boxes are at least that far (march_lower_bound would say so), so
+ * the march jumps from span to span. */
+IRID_FN void march_spans(const rscene *s, const irid_ray *r, float tmin, float tmax, irid_bvh_spans *sp)
+{
+    sp->n = 0;
+    sp->widened = 0;
+    float grow = s->objects[IRID_OBJ_MSHELL];
+    irid_bvh_leaf_iter it;
+    irid_bvh_leaves_begin(&it, &s->mbvh);
+    float a, c;
+    int leaf;
+    while ((leaf = irid_bvh_leaves_next(&it, &s->mbvh, r, tmin, tmax, &a, &c)) >= 0) {
+        int first = s->mbvh.link[IRID_BVH_LINK_INTS * leaf], count = s->mbvh.link[IRID_BVH_LINK_INTS * leaf + 1];
+        for (int k = 0; k < count; k++) {
+            float pa, pc;
+            if (piece_ray_span(s, s->mbvh.prim[first + k], r, grow, fmax(a, tmin), fmin(c, tmax), &pa, &pc))
+                irid_bvh_spans_add(sp, pa, pc);
+        }
+    }
 }
 
 /* A lower bound of the distance from p to the marched patches other than
@@ -802,7 +868,9 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
 }
 
 /* Ray marching through the inflated boxes of the marched objects only
- * (paper 3.2.2): where no surface can be (farther from the patches than
+ * (paper 3.2.2): the ray first finds, once, the spans of t where some
+ * piece's boxes grown by the largest shell hold it (march_spans) and jumps
+ * from span to span; inside them, where no surface can be (farther from the patches than
  * the object's reach: the shell, or less where the shape chain's range
  * keeps H below the threshold) the ray skips by the distance to the reach
  * (the distance is 1-Lipschitz), by the pieces' boxes alone where they
@@ -850,7 +918,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     /* the leaf boxes along the ray, found once (bvh.h); the march asks
      * where it next enters one at most of its steps outside the shells */
     irid_bvh_spans spans;
-    irid_bvh_spans_make(&spans, &s->mbvh, &ray, tmin, tmax);
+    march_spans(s, &ray, tmin, tmax, &spans);
     if (!irid_bvh_spans_enter(&spans, tmin, tmax, &t))
         return 0;
     int leaving = t <= tmin; /* the ray starts in a marched box: it may start inside */
@@ -873,6 +941,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     int obj;
     irid_bz_hint hint;
     irid_bz_hint_init(&hint);
+    float q_t = -1.0f, q_d = 0.0f; /* where the last distance query was (t) and its answer */
     for (int i = 0; i < IRID_RENDER_MARCH_MAX_STEPS; i++) {
         if (!(t < tmax)) {
             if (relax_t >= 0.0f) { /* a relaxed skip past tmax: its end is unchecked */
@@ -881,12 +950,39 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             }
             return 0;
         }
+        /* between the pieces' spans no shell is near: on to the next span,
+         * after checking a relaxed skip that led here (a span that begins
+         * in its unchecked part may hold a surface: back) */
+        float tin;
+        int more = irid_bvh_spans_enter(&spans, t, tmax, &tin);
+        if (!more || tin > t) {
+            if (relax_t >= 0.0f) {
+                float tc;
+                if (irid_bvh_spans_enter(&spans, relax_t + relax_r, t, &tc)) {
+                    t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
+                    continue;
+                }
+                relax_t = -1.0f;
+            }
+            if (!more)
+                return 0;
+            leaving = 0;
+            t_prev = t;
+            Hprev = NAN;
+            t = tin;
+            continue;
+        }
         s->st->steps++;
         irid_v3 p = irid_v3_add(o, irid_v3_scale(d, t));
-        /* outside every shell by the patches' boxes: skip without a distance query */
+        /* outside every shell by the patches' boxes: skip without a distance
+         * query.  The last query's distance (to a point on the patches) plus
+         * the way since bounds the distance here from above: below the shell
+         * no lower bound can say "outside", so none is computed */
         float mshell = s->objects[IRID_OBJ_MSHELL];
         int nearest;
-        float lb = march_lower_bound(s, p, mshell, -1, &nearest);
+        float lb = q_t >= 0.0f && q_d + fabs(t - q_t) < 0.999f * mshell
+                       ? -1.0f
+                       : march_lower_bound(s, p, mshell, -1, &nearest);
         if (relax_t >= 0.0f && lb >= mshell && relax_r + (lb - mshell) < t - relax_t) {
             t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
             continue;
@@ -909,6 +1005,8 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         float floor_t = ulp_floor(t);
         if (dq.patch < 0)
             return 0;
+        q_t = t;
+        q_d = dq.dist;
         if (relax_t >= 0.0f) {
             if (relax_r + fmax(dq.dist - reach, 0.0f) < t - relax_t) {
                 t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
@@ -1270,7 +1368,7 @@ IRID_FN void rscene_init(rscene *S RSCENE_PARAMS)
  * entered with, as film_side passes it), the film's parameters those at
  * (px, py, pz, pu, pv): work item = one cos node j and one run of
  * IRID_RENDER_GROUPS * IRID_WIDTH wavelength nodes, evaluated by
- * film_rt_params; out gets (R, T) at node (j, i) in out[off + j * nl + i],
+ * film_rt_params; out gets (R, T) at node (j, i) (film_table_rt's layout),
  * and item 0 writes the parameters (the table's key: film_rt) to
  * key[key_off .. key_off + nkey - 1]. */
 __kernel void film_table_build(float n_amb RSCENE_PARAMS, int stack, int nc, int nl, int off, float px,
@@ -1306,8 +1404,30 @@ __kernel void film_table_build(float n_amb RSCENE_PARAMS, int stack, int nc, int
         for (int l = 0; l < IRID_WIDTH; l++) {
             int i = i0 + g * IRID_WIDTH + l;
             if (i < nl)
-                out[off + j * nl + i] = (float2)(r[l], t[l]);
+                out[off + (j + 1) * (nl + 2) + i + 1] = (float2)(r[l], t[l]);
         }
+    }
+}
+
+/* The ghost nodes of table `off` (film_table_rt), after film_table_build:
+ * pass 0, one work item per row j, the ghosts before and after the row's
+ * wavelengths; pass 1, one per column of the padded rows, the ghost rows
+ * before the first cosine and after the last. */
+__kernel void film_table_ghosts(int nc, int nl, int off, int pass, __global float2 *out)
+{
+    int g = (int)get_global_id(0), stride = nl + 2;
+    __global float2 *t = out + off;
+    if (pass == 0) {
+        if (g >= nc)
+            return;
+        __global float2 *row = t + (g + 1) * stride;
+        row[0] = 2.0f * row[1] - row[2];
+        row[nl + 1] = 2.0f * row[nl] - row[nl - 1];
+    } else {
+        if (g >= stride)
+            return;
+        t[g] = 2.0f * t[stride + g] - t[2 * stride + g];
+        t[(nc + 1) * stride + g] = 2.0f * t[nc * stride + g] - t[(nc - 1) * stride + g];
     }
 }
 

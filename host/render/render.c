@@ -158,7 +158,7 @@ static void film_tab_nodes(int *nc, int *nl)
 }
 #define FILM_TAB_MAX_ERR 1e-4
 #define FILM_TAB_CHECK_POINTS 2048
-#define FILM_TAB_MAX_TABLES 16 /* at most this many tables of the default size (6.6 MB each) in all; further stacks are evaluated directly */
+#define FILM_TAB_MAX_TABLES 16 /* room for this many tables of the default size (6.6 MB each); further stacks are evaluated directly */
 
 /* Which stacks get tables: those whose films no object modulates (one
  * table: every object on the stack film_uniform), and modulated ones with
@@ -173,7 +173,8 @@ static int film_tables_layout(const irid_render_job *job, render_data *d, irid_e
         return irid_fail(err, "out of memory");
     int tnc, tnl;
     film_tab_nodes(&tnc, &tnl);
-    size_t nodes = 0, keys = 0, per = (size_t)tnc * (size_t)tnl;
+    /* each table is stored with a ghost node around it (kernels/render.cl, film_table_rt) */
+    size_t nodes = 0, keys = 0, per = (size_t)(tnc + 2) * (size_t)(tnl + 2);
     for (int s = 0; s < ns; s++) {
         int front = s % job->nstacks, used = 0, uniform = !job->film_direct, slices = 0;
         for (int o = 0; o < job->nobjects; o++)
@@ -191,7 +192,7 @@ static int film_tables_layout(const irid_render_job *job, render_data *d, irid_e
             slices = 0;
         int ntab = uniform ? 1 : slices;
         int *t = d->stack_tab + IRID_FILM_TAB_INTS * s;
-        int room = nodes + (size_t)ntab * per <= (size_t)FILM_TAB_MAX_TABLES * FILM_TAB_NC * FILM_TAB_NL;
+        int room = nodes + (size_t)ntab * per <= (size_t)FILM_TAB_MAX_TABLES * (FILM_TAB_NC + 2) * (FILM_TAB_NL + 2);
         t[0] = ntab > 0 && used && room ? (int)nodes : -1;
         t[1] = tnc;
         t[2] = tnl;
@@ -749,7 +750,7 @@ static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *
     double worst = 0;
     float *e = malloc(sizeof(float) * FILM_TAB_CHECK_POINTS);
     cl_mem eb = clCreateBuffer(cl->context, CL_MEM_WRITE_ONLY, sizeof(float) * FILM_TAB_CHECK_POINTS, NULL, &rc);
-    cl_kernel kb = NULL, kc = NULL;
+    cl_kernel kb = NULL, kc = NULL, kg = NULL;
     if (rc != CL_SUCCESS || !e) {
         irid_cl_fail(err, "clCreateBuffer", rc);
         goto out;
@@ -757,6 +758,8 @@ static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *
     kb = clCreateKernel(c->prog.program, "film_table_build", &rc);
     if (rc == CL_SUCCESS)
         kc = clCreateKernel(c->prog.program, "film_table_check", &rc);
+    if (rc == CL_SUCCESS)
+        kg = clCreateKernel(c->prog.program, "film_table_ghosts", &rc);
     if (rc != CL_SUCCESS) {
         irid_cl_fail(err, "clCreateKernel", rc);
         goto out;
@@ -778,7 +781,8 @@ static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *
             const double *q = t[5] > 0 && ob ? ob->film_slice[k] : NULL;
             cl_float px = q ? (float)q[0] : 0.0f, py = q ? (float)q[1] : 0.0f, pz = q ? (float)q[2] : 0.0f;
             cl_float pu = q ? (float)q[3] : 0.0f, pv = q ? (float)q[4] : 0.0f;
-            cl_int stack = s, nc = t[1], nl = t[2], off = t[0] + k * t[1] * t[2], npts = FILM_TAB_CHECK_POINTS;
+            cl_int stack = s, nc = t[1], nl = t[2], off = t[0] + k * (t[1] + 2) * (t[2] + 2);
+            cl_int npts = FILM_TAB_CHECK_POINTS;
             cl_int nkey = t[5], key_off = t[4] + k * t[5];
             cl_uint a = 0;
             IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof n_amb, &n_amb));
@@ -801,6 +805,16 @@ static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *
             size_t items = (size_t)nc * (size_t)((nl + lanes - 1) / lanes);
             size_t local = 16, global = (items + local - 1) / local * local;
             IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kb, 1, NULL, &global, &local, 0, NULL, NULL));
+            for (cl_int pass = 0; pass < 2; pass++) { /* the ghost nodes: row ends, then the end rows */
+                a = 0;
+                IRID_CL_TRY(err, clSetKernelArg(kg, a++, sizeof nc, &nc));
+                IRID_CL_TRY(err, clSetKernelArg(kg, a++, sizeof nl, &nl));
+                IRID_CL_TRY(err, clSetKernelArg(kg, a++, sizeof off, &off));
+                IRID_CL_TRY(err, clSetKernelArg(kg, a++, sizeof pass, &pass));
+                IRID_CL_TRY(err, clSetKernelArg(kg, a++, sizeof(cl_mem), &c->bufs[RBUF_film_tab]));
+                size_t gn = pass == 0 ? (size_t)nc : (size_t)nl + 2, gg = (gn + local - 1) / local * local;
+                IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kg, 1, NULL, &gg, &local, 0, NULL, NULL));
+            }
             a = 0;
             IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof n_amb, &n_amb));
             if (set_scene_args(kc, &a, d, c->bufs, job, err) != 0)
@@ -862,6 +876,8 @@ out:
         clReleaseKernel(kb);
     if (kc)
         clReleaseKernel(kc);
+    if (kg)
+        clReleaseKernel(kg);
     if (eb)
         clReleaseMemObject(eb);
     free(e);
