@@ -20,7 +20,7 @@ if [ "$quick" = 1 ]; then
 seashell:--width 48 --height 27 --spps 2,4 --ref-spp 16 --windows 2 --window 8 --force-march
 plates-uniform:--width 48 --height 27 --spps 2,4 --ref-spp 16 --windows 2 --window 8 --force-march"
 else
-    scenes="beetle:--width 640 --height 480 --spps 64,80 --ref-spp 1024 --windows 8 --window 32 --samplers adaptive:1.4,adaptive:1.5,sobol
+    scenes="beetle:--width 640 --height 480 --spps 64,72,80 --ref-spp 1024 --windows 8 --window 32 --samplers adaptive:1.5,sobol
 seashell:--width 480 --height 270 --spps 16,32 --ref-spp 512 --windows 4 --window 32 --force-march --samplers sobol,independent
 plates-uniform:--width 640 --height 360 --spps 16,64 --ref-spp 512 --windows 4 --window 32 --force-march"
 fi
