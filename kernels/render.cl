@@ -574,7 +574,7 @@ IRID_FN int piece_ray_span(const rscene *s, int q, const irid_ray *r, float grow
 
 /* Where along a ray the marched pieces' shells may be: the union of
  * piece_ray_span over the pieces of the leaves the ray meets, each grown by
- * the largest shell (objects[IRID_OBJ_MSHELL]).  Outside these spans every
+ * the largest reach of the marched objects (objects[IRID_OBJ_MSHELL]).  Outside these spans every
  * piece's boxes are at least that far (march_lower_bound would say so), so
  * the march jumps from span to span. */
 IRID_FN void march_spans(const rscene *s, const irid_ray *r, float tmin, float tmax, irid_bvh_spans *sp)
@@ -869,7 +869,7 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
 
 /* Ray marching through the inflated boxes of the marched objects only
  * (paper 3.2.2): the ray first finds, once, the spans of t where some
- * piece's boxes grown by the largest shell hold it (march_spans) and jumps
+ * piece's boxes grown by the largest reach hold it (march_spans) and jumps
  * from span to span; inside them, where no surface can be (farther from the patches than
  * the object's reach: the shell, or less where the shape chain's range
  * keeps H below the threshold) the ray skips by the distance to the reach
@@ -1001,7 +1001,11 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         }
         float H = hyper(s, p, &dq, &obj, &hint);
         __global const float *ob = s->objects + IRID_OBJ_FLOATS * obj;
-        float reach = ob[IRID_OBJ_REACH], thr = ob[IRID_OBJ_THRESHOLD], tol = ob[IRID_OBJ_TOL];
+        /* the largest reach of any marched object, not the closest one's: within
+         * a skip another object's patches may become the closest, and its
+         * surface may lie farther out (one marched object, or several alike:
+         * the same) */
+        float reach = mshell, thr = ob[IRID_OBJ_THRESHOLD], tol = ob[IRID_OBJ_TOL];
         float floor_t = ulp_floor(t);
         if (dq.patch < 0)
             return 0;
@@ -1461,7 +1465,7 @@ __kernel void film_table_check(float n_amb RSCENE_PARAMS, int stack, int nc, int
         float a[IRID_WIDTH];
         IRID_VSTORE(fmax(fabs(Rt[g] - R[g]), fabs(Tt[g] - T[g])), 0, a);
         for (int l = 0; l < IRID_WIDTH; l++)
-            e = fmax(e, a[l]);
+            e = isnan(a[l]) ? INFINITY : fmax(e, a[l]); /* fmax would drop a NaN */
     }
     out[p] = e;
 }

@@ -363,7 +363,12 @@ static void test_bvh(void)
                 in |= sp.t0[j] <= iv[2 * k] && iv[2 * k + 1] <= sp.t1[j];
             bad_add += !in;
         }
-        if (m > IRID_BVH_SPANS && trial % 2)
+        /* more than IRID_BVH_SPANS pairwise disjoint intervals cannot fit unwidened */
+        int disjoint = 1;
+        for (int k = 0; k < m; k++)
+            for (int j = k + 1; j < m; j++)
+                disjoint &= iv[2 * k + 1] < iv[2 * j] || iv[2 * j + 1] < iv[2 * k];
+        if (m > IRID_BVH_SPANS && disjoint)
             widened_all &= sp.widened;
         bad_add += sp.n > IRID_BVH_SPANS;
     }

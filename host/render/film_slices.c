@@ -55,7 +55,7 @@ static void params_at(const irid_scene_object *so, const double x[3], double u, 
         double d = st->media[j].d_nm;
         if (fm)
             d = fmax(irid_mod_eval(fm->chain.chain, d, x, u, v), 0.0);
-        p[j - 1] = (float)d;
+        p[j - 1] = (float)d + 0.0f; /* -0 as +0 */
     }
     for (int m = 0; m < st->nmaterials; m++)
         p[nf + m] = 0.0f;
@@ -67,7 +67,7 @@ static void params_at(const irid_scene_object *so, const double x[3], double u, 
             if (irid_material_nk(&st->materials[m], 550, &n, &k, NULL) != 0)
                 n = 1;
             n = (float)n;
-            p[nf + m] = (float)(irid_mod_eval(fm->chain.chain, n, x, u, v) - n);
+            p[nf + m] = (float)(irid_mod_eval(fm->chain.chain, n, x, u, v) - n) + 0.0f; /* -0 as +0 */
         }
     }
 }

@@ -192,7 +192,15 @@ static int film_tables_layout(const irid_render_job *job, render_data *d, irid_e
             slices = 0;
         int ntab = uniform ? 1 : slices;
         int *t = d->stack_tab + IRID_FILM_TAB_INTS * s;
-        int room = nodes + (size_t)ntab * per <= (size_t)FILM_TAB_MAX_TABLES * (FILM_TAB_NC + 2) * (FILM_TAB_NL + 2);
+        /* room for 16 tables of the default size, or 3 of a larger one
+         * (IRID_FILM_TABLE_NODES studies) */
+        size_t cap = (size_t)FILM_TAB_MAX_TABLES * (FILM_TAB_NC + 2) * (FILM_TAB_NL + 2);
+        cap = cap > 3 * per ? cap : 3 * per;
+        int room = nodes + (size_t)ntab * per <= cap;
+        if (ntab > 0 && used && !room)
+            irid_logf(IRID_LOG_VERBOSE, "render: stack %d (%s): no room left for its film table%s (%zu nodes in "
+                                        "use): evaluated at every hit",
+                      front, s < job->nstacks ? "front" : "back", ntab > 1 ? "s" : "", nodes);
         t[0] = ntab > 0 && used && room ? (int)nodes : -1;
         t[1] = tnc;
         t[2] = tnl;
@@ -834,8 +842,8 @@ static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *
             IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kc, 1, NULL, &global, &local, 0, NULL, NULL));
             IRID_CL_TRY(err, clEnqueueReadBuffer(cl->queue, eb, CL_TRUE, 0, sizeof(float) * npts, e, 0, NULL, NULL));
             double m = 0;
-            for (int p = 0; p < npts; p++)
-                m = !(e[p] <= m) ? e[p] : m; /* a NaN counts as too large */
+            for (int p = 0; p < npts && m == m; p++)
+                m = !(e[p] <= m) ? e[p] : m; /* a NaN counts as too large, and stays */
             worst_s = m > worst_s || m != m ? m : worst_s;
         }
         if (!(worst_s <= FILM_TAB_MAX_ERR)) {
