@@ -52,10 +52,10 @@ IRID_FN irid_ray irid_ray_make(irid_v3 o, irid_v3 d)
 }
 
 /* Slab test: the ray's parameter interval inside the box, clipped to
- * [tmin, tmax].  Returns 1 with the entry t in *tenter when it is not
- * empty. */
-IRID_FN int irid_box_ray(IRID_GLOBAL const float *b, const irid_ray *r, real tmin, real tmax,
-                         real *tenter)
+ * [tmin, tmax].  Returns 1 with the entry t in *tenter and the exit in
+ * *texit when it is not empty. */
+IRID_FN int irid_box_ray_span(IRID_GLOBAL const float *b, const irid_ray *r, real tmin, real tmax,
+                              real *tenter, real *texit)
 {
     real t0x = ((real)b[0] - r->o.x) * r->inv.x, t1x = ((real)b[3] - r->o.x) * r->inv.x;
     real t0y = ((real)b[1] - r->o.y) * r->inv.y, t1y = ((real)b[4] - r->o.y) * r->inv.y;
@@ -66,7 +66,16 @@ IRID_FN int irid_box_ray(IRID_GLOBAL const float *b, const irid_ray *r, real tmi
      * of a flat box (a planar patch has a box of zero thickness) must pass. */
     real slack = IRID_R(1e-6) * fmax(fabs(tn), fabs(tf)) + IRID_R(1e-30);
     *tenter = tn;
+    *texit = fmax(tf + slack, tn);
     return tn <= tf + slack;
+}
+
+/* The same with the entry t only. */
+IRID_FN int irid_box_ray(IRID_GLOBAL const float *b, const irid_ray *r, real tmin, real tmax,
+                         real *tenter)
+{
+    real texit;
+    return irid_box_ray_span(b, r, tmin, tmax, tenter, &texit);
 }
 
 typedef struct irid_bvh_iter {
@@ -187,55 +196,11 @@ IRID_FN int irid_bvh_ray_next(irid_bvh_iter *it, const irid_bvh *b, const irid_r
     }
 }
 
-/* The smallest t >= tmin at which the ray is inside some leaf box (boxes as
- * stored, so inflated by the build margin): where a ray marcher may start.
- * Returns 0 when the ray meets no leaf box before tmax. */
-IRID_FN int irid_bvh_ray_enter(const irid_bvh *b, const irid_ray *r, real tmin, real tmax, real *tenter)
-{
-    irid_bvh_iter it;
-    irid_bvh_ray_begin(&it, b, r, tmin, tmax);
-    real best = tmax;
-    int hit = 0;
-    while (it.top > 0) {
-        it.top--;
-        int node = it.node[it.top];
-        if (it.key[it.top] > best || (hit && it.key[it.top] >= best))
-            continue;
-        int first = b->link[IRID_BVH_LINK_INTS * node];
-        int count = b->link[IRID_BVH_LINK_INTS * node + 1];
-        real te;
-        if (!irid_box_ray(b->box + IRID_BOX_FLOATS * node, r, tmin, best, &te))
-            continue;
-        if (count > 0) {
-            best = te;
-            hit = 1;
-            if (best <= tmin)
-                break; /* inside a leaf box already: nothing comes sooner */
-            continue;
-        }
-        real t0, t1;
-        int h0 = irid_box_ray(b->box + IRID_BOX_FLOATS * first, r, tmin, best, &t0);
-        int h1 = irid_box_ray(b->box + IRID_BOX_FLOATS * (first + 1), r, tmin, best, &t1);
-        /* Push the farther child first so the nearer one is popped next. */
-        if (h0 && h1 && t0 <= t1) {
-            irid_bvh_iter_push(&it, first + 1, t1);
-            irid_bvh_iter_push(&it, first, t0);
-        } else {
-            if (h0)
-                irid_bvh_iter_push(&it, first, t0);
-            if (h1)
-                irid_bvh_iter_push(&it, first + 1, t1);
-        }
-    }
-    *tenter = best;
-    return hit;
-}
-
 /* ------------------------------------------------ a ray's leaf spans */
 /* The union of the leaf boxes' intervals along a ray within [tmin, tmax],
  * as at most IRID_BVH_SPANS disjoint spans in increasing t: one traversal
  * of every node the ray meets, after which "where does the ray next enter
- * a leaf box" (irid_bvh_ray_enter) is a scan of a few spans.  A ray marcher
+ * a leaf box" is a scan of a few spans (irid_bvh_spans_enter).  A ray marcher
  * asks that at nearly every step it takes outside the shells; from the root
  * each time, that was most of its box tests.  When a further span would not
  * fit, the new interval joins its nearest neighbour over the gap between
@@ -291,21 +256,6 @@ IRID_FN void irid_bvh_spans_add(irid_bvh_spans *sp, real a, real b)
     sp->n++;
 }
 
-/* The slab test of irid_box_ray with both ends of the interval. */
-IRID_FN int irid_box_ray_span(IRID_GLOBAL const float *b, const irid_ray *r, real tmin, real tmax,
-                              real *tenter, real *texit)
-{
-    real t0x = ((real)b[0] - r->o.x) * r->inv.x, t1x = ((real)b[3] - r->o.x) * r->inv.x;
-    real t0y = ((real)b[1] - r->o.y) * r->inv.y, t1y = ((real)b[4] - r->o.y) * r->inv.y;
-    real t0z = ((real)b[2] - r->o.z) * r->inv.z, t1z = ((real)b[5] - r->o.z) * r->inv.z;
-    real tn = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), tmin));
-    real tf = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmin(fmax(t0z, t1z), tmax));
-    real slack = IRID_R(1e-6) * fmax(fabs(tn), fabs(tf)) + IRID_R(1e-30);
-    *tenter = tn;
-    *texit = fmax(tf + slack, tn);
-    return tn <= tf + slack;
-}
-
 /* The leaves whose boxes a ray meets within [tmin, tmax], depth first, as
  * an iterator: irid_bvh_leaves_next returns the next such leaf node with
  * the ray's interval in its box, or -1. */
@@ -355,8 +305,8 @@ IRID_FN void irid_bvh_spans_make(irid_bvh_spans *sp, const irid_bvh *b, const ir
         irid_bvh_spans_add(sp, a, c);
 }
 
-/* irid_bvh_ray_enter from the spans: the smallest t >= tmin inside one, 0
- * when none starts before tmax. */
+/* Where the ray next enters a leaf box, from the spans: the smallest
+ * t >= tmin inside one, 0 when none starts before tmax. */
 IRID_FN int irid_bvh_spans_enter(const irid_bvh_spans *sp, real tmin, real tmax, real *tenter)
 {
     for (int i = 0; i < sp->n; i++)

@@ -941,7 +941,6 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     int obj;
     irid_bz_hint hint;
     irid_bz_hint_init(&hint);
-    float q_t = -1.0f, q_d = 0.0f; /* where the last distance query was (t) and its answer */
     for (int i = 0; i < IRID_RENDER_MARCH_MAX_STEPS; i++) {
         if (!(t < tmax)) {
             if (relax_t >= 0.0f) { /* a relaxed skip past tmax: its end is unchecked */
@@ -974,15 +973,10 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         }
         s->st->steps++;
         irid_v3 p = irid_v3_add(o, irid_v3_scale(d, t));
-        /* outside every shell by the patches' boxes: skip without a distance
-         * query.  The last query's distance (to a point on the patches) plus
-         * the way since bounds the distance here from above: below the shell
-         * no lower bound can say "outside", so none is computed */
+        /* outside every shell by the patches' boxes: skip without a distance query */
         float mshell = s->objects[IRID_OBJ_MSHELL];
         int nearest;
-        float lb = q_t >= 0.0f && q_d + fabs(t - q_t) < 0.999f * mshell
-                       ? -1.0f
-                       : march_lower_bound(s, p, mshell, -1, &nearest);
+        float lb = march_lower_bound(s, p, mshell, -1, &nearest);
         if (relax_t >= 0.0f && lb >= mshell && relax_r + (lb - mshell) < t - relax_t) {
             t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
             continue;
@@ -1009,8 +1003,6 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         float floor_t = ulp_floor(t);
         if (dq.patch < 0)
             return 0;
-        q_t = t;
-        q_d = dq.dist;
         if (relax_t >= 0.0f) {
             if (relax_r + fmax(dq.dist - reach, 0.0f) < t - relax_t) {
                 t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);

@@ -314,24 +314,20 @@ static void test_bvh(void)
             double te;
             bad += irid_box_ray(pb.pbox + 6 * k, &ray, 0, tb, &te) && !seen[k];
         }
-        /* the first entry into any leaf box, against every leaf */
-        double want = INFINITY, got;
-        for (int n = 0; n < bv.nodes; n++) {
-            double te;
-            if (bv.link[2 * n + 1] > 0 && irid_box_ray(bv.box + 6 * n, &ray, 0, tb, &te))
-                want = fmin(want, te);
-        }
-        int hit = irid_bvh_ray_enter(&b, &ray, 0, tb, &got);
-        bad += hit != (want < INFINITY) || (hit && got != want);
-        /* the ray's leaf spans answer the same from any later start; widened
-         * spans (more than IRID_BVH_SPANS disjoint ones) may answer earlier,
-         * never later */
+        /* the ray's leaf spans give the first entry into any leaf box (against
+         * every leaf) from any later start; widened spans (more than
+         * IRID_BVH_SPANS disjoint ones) may answer earlier, never later */
         irid_bvh_spans sp;
         irid_bvh_spans_make(&sp, &b, &ray, 0, tb);
         nwidened += sp.widened;
         for (int k = 0; k < 20; k++) {
-            double t0 = k == 0 ? 0 : 30 * unit() * unit(), gs, gr;
-            int hs = irid_bvh_spans_enter(&sp, t0, tb, &gs), hr = irid_bvh_ray_enter(&b, &ray, t0, tb, &gr);
+            double t0 = k == 0 ? 0 : 30 * unit() * unit(), gs = INFINITY, gr = INFINITY;
+            for (int n = 0; n < bv.nodes; n++) {
+                double te;
+                if (bv.link[2 * n + 1] > 0 && irid_box_ray(bv.box + 6 * n, &ray, t0, tb, &te))
+                    gr = fmin(gr, te);
+            }
+            int hs = irid_bvh_spans_enter(&sp, t0, tb, &gs), hr = gr < INFINITY;
             if (sp.widened)
                 bad_spans += hr && (!hs || gs > gr);
             else
@@ -339,7 +335,7 @@ static void test_bvh(void)
             nspan_q++;
         }
     }
-    CHECK(bad == 0, "point and ray traversal hand out every patch within the bound once, ray entry is the first (%d bad)", bad);
+    CHECK(bad == 0, "point and ray traversal hand out every patch within the bound once (%d bad)", bad);
     printf("leaf spans: %d queries, %d rays with widened spans\n", nspan_q, nwidened);
     /* more disjoint intervals than spans, in random order: the spans stay
      * sorted and disjoint, cover every interval, and say they were widened */
@@ -374,7 +370,7 @@ static void test_bvh(void)
     }
     CHECK(bad_add == 0 && widened_all, "leaf spans: sorted, disjoint, at most %d, covering every interval added (%d bad)",
           IRID_BVH_SPANS, bad_add);
-    CHECK(bad_spans == 0 && nspan_q == 1000, "a ray's leaf spans give irid_bvh_ray_enter's entry from %d starts (%d bad)",
+    CHECK(bad_spans == 0 && nspan_q == 1000, "a ray's leaf spans give the first leaf-box entry from %d starts (%d bad)",
           nspan_q, bad_spans);
     free(seen);
     irid_bvh_free(&bv);

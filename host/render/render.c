@@ -743,6 +743,28 @@ static void ctx_close(render_ctx *c)
     memset(c, 0, sizeof *c);
 }
 
+/* The arguments film_table_build and film_table_check share, from the
+ * first: the ambient index, the scene, the stack, the table's node counts
+ * and offset, and the point (x, y, z, u, v) whose film it holds (q; NULL:
+ * the origin, an unmodulated stack's film is the same everywhere). */
+static int table_args(cl_kernel k, cl_uint *a, cl_float n_amb, const render_data *d, const cl_mem *bufs,
+                      const irid_render_job *job, cl_int stack, cl_int nc, cl_int nl, cl_int off, const double *q,
+                      irid_err *err)
+{
+    IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof n_amb, &n_amb));
+    if (set_scene_args(k, a, d, bufs, job, err) != 0)
+        return -1;
+    IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof stack, &stack));
+    IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof nc, &nc));
+    IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof nl, &nl));
+    IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof off, &off));
+    for (int i = 0; i < 5; i++) {
+        cl_float v = q ? (float)q[i] : 0.0f;
+        IRID_CL_TRY(err, clSetKernelArg(k, (*a)++, sizeof v, &v));
+    }
+    return 0;
+}
+
 /* Fill the film tables on the device (film_table_build), check each at
  * FILM_TAB_CHECK_POINTS random points against direct evaluation
  * (film_table_check) and give up any whose error exceeds FILM_TAB_MAX_ERR
@@ -787,24 +809,12 @@ static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *
             /* a slice's table is built where its parameters were found; an
              * unmodulated stack's anywhere */
             const double *q = t[5] > 0 && ob ? ob->film_slice[k] : NULL;
-            cl_float px = q ? (float)q[0] : 0.0f, py = q ? (float)q[1] : 0.0f, pz = q ? (float)q[2] : 0.0f;
-            cl_float pu = q ? (float)q[3] : 0.0f, pv = q ? (float)q[4] : 0.0f;
             cl_int stack = s, nc = t[1], nl = t[2], off = t[0] + k * (t[1] + 2) * (t[2] + 2);
             cl_int npts = FILM_TAB_CHECK_POINTS;
             cl_int nkey = t[5], key_off = t[4] + k * t[5];
             cl_uint a = 0;
-            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof n_amb, &n_amb));
-            if (set_scene_args(kb, &a, d, c->bufs, job, err) != 0)
+            if (table_args(kb, &a, n_amb, d, c->bufs, job, stack, nc, nl, off, q, err) != 0)
                 goto out;
-            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof stack, &stack));
-            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nc, &nc));
-            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nl, &nl));
-            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof off, &off));
-            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof px, &px));
-            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof py, &py));
-            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof pz, &pz));
-            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof pu, &pu));
-            IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof pv, &pv));
             IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof nkey, &nkey));
             IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof key_off, &key_off));
             IRID_CL_TRY(err, clSetKernelArg(kb, a++, sizeof(cl_mem), &c->bufs[RBUF_film_tab]));
@@ -824,18 +834,8 @@ static int film_tables_build(render_ctx *c, irid_cl *cl, const irid_render_job *
                 IRID_CL_TRY(err, clEnqueueNDRangeKernel(cl->queue, kg, 1, NULL, &gg, &local, 0, NULL, NULL));
             }
             a = 0;
-            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof n_amb, &n_amb));
-            if (set_scene_args(kc, &a, d, c->bufs, job, err) != 0)
+            if (table_args(kc, &a, n_amb, d, c->bufs, job, stack, nc, nl, off, q, err) != 0)
                 goto out;
-            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof stack, &stack));
-            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof nc, &nc));
-            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof nl, &nl));
-            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof off, &off));
-            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof px, &px));
-            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof py, &py));
-            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof pz, &pz));
-            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof pu, &pu));
-            IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof pv, &pv));
             IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof npts, &npts));
             IRID_CL_TRY(err, clSetKernelArg(kc, a++, sizeof(cl_mem), &eb));
             global = ((size_t)npts + local - 1) / local * local;
