@@ -930,6 +930,18 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
              d.film_tab_nodes > 0 ? " -DIRID_RENDER_FILM_TABLES=1" : "",
              job->modulation_code ? " -DIRID_RENDER_HAVE_MOD=1" : "", general,
              d.any_march ? " -DIRID_RENDER_MARCH=1" : "");
+    /* the probe of the branch not taken (render.branches "probe", render.cl):
+     * only where a hit can have two branches (a base under some film) and a
+     * ray that escapes can see light (an environment, a rect light) */
+    int escape_light = d.env[IRID_ENV_INTENSITY] > 0.0f ||
+                       (d.env[IRID_ENV_MAP_W] > 0.0f && d.env[IRID_ENV_MAP_INTENSITY] > 0.0f);
+    for (int l = 0; l < d.nlights; l++)
+        escape_light |= d.lights[IRID_LIGHT_FLOATS * l + IRID_LIGHT_TYPE] == (float)IRID_RLIGHT_RECT;
+    const int probe = !job->branch_one && d.any_base && escape_light;
+    if (probe) {
+        size_t n = strlen(opts);
+        snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_PROBE=1");
+    }
     if (job->spectral && job->spectral_bins > 1) {
         size_t n = strlen(opts);
         snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_SPECTRAL=%d", job->spectral_bins);
@@ -967,6 +979,14 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
                          : "; no ray marching (no shape modulation)",
              bicubic ? "all bicubic (fast path)" : "of general degree",
              job->modulation_code ? "; generated film modulation functions" : "");
+    {
+        size_t fl = strlen(features);
+        snprintf(features + fl, fcap - fl, "; %s",
+                 probe ? "the branch not taken at a hit probed for the light beyond it"
+                       : job->branch_one ? "one branch per hit (render.branches \"one\")"
+                                         : "one branch per hit (nothing to probe: no base under a film, or no "
+                                           "environment or rect light)");
+    }
     char *prelude = NULL;
     size_t pl = (job->modulation_code ? strlen(job->modulation_code) : 0) +
                 (job->shape_code ? strlen(job->shape_code) : 0);

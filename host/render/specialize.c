@@ -1,6 +1,7 @@
 /* irid: specialize.c -- a scene's modulation chains (docs/modulation.md) as
  * the generated OpenCL C functions render.cl calls:
  *   float irid_mod_d(int layer, float d, irid_v3 x, float u, float v)
+ *   int irid_mod_d_key(int layer)  (which thickness chain: -1 none)
  *   float irid_mod_n(int material, float n550, irid_v3 x, float u, float v)
  *   float irid_mod_shape(int object, float D, irid_v3 x, float u, float v)
  * `layer` numbers the films of every object's stack in object order from 1,
@@ -109,12 +110,13 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
                           char **shape_code, irid_err *err)
 {
     *film_code = *shape_code = NULL;
-    irid_strbuf fns, dsw, nsw, ssw;
+    irid_strbuf fns, dsw, ksw, nsw, ssw;
     irid_sb_init(&fns);
     irid_sb_init(&dsw);
+    irid_sb_init(&ksw);
     irid_sb_init(&nsw);
     irid_sb_init(&ssw);
-    int any_film = 0, any_shape = 0, layer0 = 1, mat0 = 0, status = -1;
+    int any_film = 0, any_shape = 0, layer0 = 1, mat0 = 0, status = -1, dkey = 0;
     for (int o = 0; o < sc->nobjects; o++) {
         const irid_scene_object *so = &sc->objects[o];
         const irid_stack *st = &so->material.stack;
@@ -126,9 +128,12 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
             snprintf(fn, sizeof fn, "irid_gen_d_%d_%d", o, e);
             if (emit(&fm->chain, fn, &fns, err) != 0)
                 goto done;
-            for (int k = 0; k < fm->nmedia; k++)
+            for (int k = 0; k < fm->nmedia; k++) {
                 irid_sb_printf(&dsw, "    case %d:\n", layer0 + fm->media[k] - 1);
+                irid_sb_printf(&ksw, "    case %d:\n", layer0 + fm->media[k] - 1);
+            }
             irid_sb_printf(&dsw, "        return %s(d, x3, u, v);\n", fn);
+            irid_sb_printf(&ksw, "        return %d;\n", dkey++);
             any_film = 1;
         }
         /* index: per material */
@@ -235,6 +240,14 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
                        "{\n    float3 x3 = (float3)(x.x, x.y, x.z);\n    switch (layer) {\n%s"
                        "    default:\n        return d;\n    }\n}\n",
                        dsw.data ? dsw.data : "");
+        /* which entry's chain modulates a layer (-1: none): layers with the
+         * same chain and thickness have the same modulated thickness at a point,
+         * computed once (render.cl, film_params) */
+        irid_sb_printf(&out,
+                       "IRID_FN int irid_mod_d_key(int layer)\n"
+                       "{\n    switch (layer) {\n%s"
+                       "    default:\n        return -1;\n    }\n}\n",
+                       ksw.data ? ksw.data : "");
         irid_sb_printf(&out,
                        "IRID_FN float irid_mod_n(int material, float n, irid_v3 x, float u, float v)\n"
                        "{\n    float3 x3 = (float3)(x.x, x.y, x.z);\n    switch (material) {\n%s"
@@ -257,6 +270,7 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
 done:
     irid_sb_free(&fns);
     irid_sb_free(&dsw);
+    irid_sb_free(&ksw);
     irid_sb_free(&nsw);
     irid_sb_free(&ssw);
     return status;

@@ -234,6 +234,7 @@ typedef struct irid_scene_render {
     int tile;          /* square tile edge in pixels, 1..4096; default 64 */
     irid_sampler sampler; /* default sobol */
     int film_direct;      /* render.film "direct": no film tables; default 0 ("auto") */
+    int branch_one;       /* render.branches "one": the branch not taken is not probed; default 0 ("probe") */
     double adaptive_error; /* render.adaptive.error: a pixel stops once its estimated error (about
                             * CIEDE2000 units) is below it; 0 (the default): every pixel gets spp */
     int adaptive_min_spp;  /* render.adaptive.min_spp: samples every pixel gets first; default 16 */

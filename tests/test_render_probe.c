@@ -1,0 +1,183 @@
+/* irid: test_render_probe -- the probe of the branch not taken at a hit
+ * (render.branches "probe", the default; kernels/render.cl render_tile), at
+ * the library level, on scenes/plates-uniform.json (Fig. 6(a): films over
+ * black and diffuse bases and a clear slab, under a gradient sky) and
+ * scenes/seashell.json (a nacre film over a white diffuse base inside a
+ * concave valve), each small:
+ *  - unbiased: at 256 spp the probed render's mean Y over the object's
+ *    pixels is within 0.5% of a 1024-spp render that traces one branch per
+ *    hit (render.branches "one", the path tracer as it was before the probe),
+ *    and its mean CIEDE2000 against it is at most that of a 256-spp
+ *    one-branch render with another seed plus 0.05 (the probe changes the
+ *    noise, not the image);
+ *  - less noise: at 16 spp its mean CIEDE2000 over the object's pixels
+ *    against that reference is below 0.8 times the one-branch render's at
+ *    16 spp (measured at 160x90 and 160x120: plates 0.054 against 0.160,
+ *    seashell 0.83 against 1.20 at 16 spp; at this test's sizes over the
+ *    object's pixels: plates 0.32 against 0.96, seashell 2.97 against 4.18),
+ *    the error measure of issue 13;
+ *  - "one" is the old path tracer: its render and the probed one differ
+ *    (the check can fail), and a scene without an environment or rect light
+ *    (nothing to probe) renders bit for bit the same either way. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "colour/spectrum.h"
+#include "harness.h"
+#include "render/render.h"
+#include "render/render_scene.h"
+#include "scene/scene.h"
+
+typedef struct setup {
+    const char *file;
+    int w, h;
+} setup;
+
+static int render(irid_cl *cl, const char *path, int w, int h, int spp, unsigned seed_xor, int one,
+                  int no_env, float *acc)
+{
+    irid_err err;
+    irid_scene sc;
+    irid_render_job job;
+    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
+        return -1;
+    sc.camera.width = w;
+    sc.camera.height = h;
+    sc.render.spp = spp;
+    sc.render.seed ^= seed_xor;
+    sc.render.branch_one = one;
+    if (no_env)
+        sc.environment.intensity = 0;
+    int rc = -1;
+    if (CHECK(irid_scene_validate(&sc, &err) == 0 && irid_render_job_from_scene(&sc, &job, &err) == 0, "%s: %s",
+              path, err.msg)) {
+        irid_render_region r = irid_render_region_full(&job);
+        irid_render_stats st;
+        rc = irid_render_run_region(cl, 1, &job, &r, acc, &st, NULL, &err);
+        CHECK(rc == 0, "render %s (spp %d, branches %s): %s", path, spp, one ? "one" : "probe", rc ? err.msg : "");
+        irid_render_job_free(&job);
+    }
+    irid_scene_free(&sc);
+    return rc;
+}
+
+static void mean(const float *a, double xyz[3])
+{
+    for (int c = 0; c < 3; c++)
+        xyz[c] = a[3] > 0 ? (double)a[c] / a[3] : 0.0;
+}
+
+static double mean_de(const float *a, const float *ref, const unsigned char *obj, int npix, const double white[3])
+{
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < npix; i++)
+        if (obj[i]) {
+            double x[3], r[3];
+            mean(a + 4 * i, x);
+            mean(ref + 4 * i, r);
+            sum += irid_ciede2000_xyz(x, r, white);
+            n++;
+        }
+    return n ? sum / n : 0.0;
+}
+
+static double mean_y(const float *a, const unsigned char *obj, int npix)
+{
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < npix; i++)
+        if (obj[i]) {
+            double x[3];
+            mean(a + 4 * i, x);
+            sum += x[1];
+            n++;
+        }
+    return n ? sum / n : 0.0;
+}
+
+static void scene_case(irid_cl *cl, const setup *s, const double white[3])
+{
+    const char *src = getenv("IRID_SOURCE_DIR");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/scenes/%s", src ? src : ".", s->file);
+    const int npix = s->w * s->h;
+    enum { REF = 1024, MID = 256, LOW = 16 };
+    float *ref = calloc(4 * (size_t)npix, sizeof(float)), *mid_p = calloc(4 * (size_t)npix, sizeof(float));
+    float *mid_o = calloc(4 * (size_t)npix, sizeof(float)), *low_p = calloc(4 * (size_t)npix, sizeof(float));
+    float *low_o = calloc(4 * (size_t)npix, sizeof(float));
+    unsigned char *obj = calloc((size_t)npix, 1);
+    if (!ref || !mid_p || !mid_o || !low_p || !low_o || !obj) {
+        CHECK(0, "out of memory");
+        goto done;
+    }
+    if (render(cl, path, s->w, s->h, REF, 0x5eed0001u, 1, 0, ref) != 0 ||
+        render(cl, path, s->w, s->h, MID, 0x5eed0002u, 1, 0, mid_o) != 0 ||
+        render(cl, path, s->w, s->h, MID, 0x5eed0003u, 0, 0, mid_p) != 0 ||
+        render(cl, path, s->w, s->h, LOW, 0, 1, 0, low_o) != 0 || render(cl, path, s->w, s->h, LOW, 0, 0, 0, low_p) != 0)
+        goto done;
+    /* the object's pixels: those whose reference differs from the top-left
+     * pixel's (the sky there) by CIEDE2000 > 0.5 */
+    double corner[3];
+    mean(ref, corner);
+    int nobj = 0;
+    for (int i = 0; i < npix; i++) {
+        double a[3];
+        mean(ref + 4 * i, a);
+        obj[i] = irid_ciede2000_xyz(a, corner, white) > 0.5;
+        nobj += obj[i];
+    }
+    CHECK(nobj > npix / 10, "%s: the object covers part of the frame (%d of %d pixels)", s->file, nobj, npix);
+    double y_ref = mean_y(ref, obj, npix), y_p = mean_y(mid_p, obj, npix), y_o = mean_y(mid_o, obj, npix);
+    double e_mid_p = mean_de(mid_p, ref, obj, npix, white), e_mid_o = mean_de(mid_o, ref, obj, npix, white);
+    double e_low_p = mean_de(low_p, ref, obj, npix, white), e_low_o = mean_de(low_o, ref, obj, npix, white);
+    printf("%s (%dx%d, %d object pixels): mean Y against the one-branch %d-spp reference %.6f: probed %d spp "
+           "%.6f (%+.3f%%), one branch %.6f (%+.3f%%); mean CIEDE2000 at %d spp: probed %.4f, one branch %.4f; at "
+           "%d spp: probed %.4f, one branch %.4f\n",
+           s->file, s->w, s->h, nobj, REF, y_ref, MID, y_p, 100 * (y_p / y_ref - 1), y_o, 100 * (y_o / y_ref - 1),
+           MID, e_mid_p, e_mid_o, LOW, e_low_p, e_low_o);
+    CHECK(fabs(y_p / y_ref - 1) < 0.005, "%s: the probed render's mean Y is within 0.5%% of the one-branch "
+                                         "reference (%.6f against %.6f)", s->file, y_p, y_ref);
+    CHECK(e_mid_p <= e_mid_o + 0.05, "%s: at %d spp the probed render is no farther from the reference than a "
+                                     "one-branch render with another seed, +0.05 (%.4f against %.4f)",
+          s->file, MID, e_mid_p, e_mid_o);
+    CHECK(e_low_p < 0.8 * e_low_o, "%s: at %d spp the probe lowers the mean CIEDE2000 below 0.8 times the "
+                                   "one-branch render's (%.4f against %.4f)", s->file, LOW, e_low_p, e_low_o);
+    CHECK(memcmp(low_p, low_o, sizeof(float) * 4 * (size_t)npix) != 0,
+          "%s: the probed and one-branch renders differ", s->file);
+done:
+    free(ref);
+    free(mid_p);
+    free(mid_o);
+    free(low_p);
+    free(low_o);
+    free(obj);
+}
+
+int main(void)
+{
+    irid_cl cl;
+    th_open(&cl);
+    double white[3];
+    irid_d65_white_xyz(white);
+    static const setup cases[] = {{"plates-uniform.json", 64, 36}, {"seashell.json", 48, 36}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
+        scene_case(&cl, &cases[k], white);
+
+    /* nothing to probe without an environment (the seashell's sphere light
+     * alone): the same render either way, bit for bit */
+    {
+        const char *src = getenv("IRID_SOURCE_DIR");
+        char path[1024];
+        snprintf(path, sizeof path, "%s/scenes/seashell.json", src ? src : ".");
+        enum { W = 24, H = 18 };
+        float *a = calloc(4 * W * H, sizeof(float)), *b = calloc(4 * W * H, sizeof(float));
+        if (a && b && render(&cl, path, W, H, 4, 0, 0, 1, a) == 0 && render(&cl, path, W, H, 4, 0, 1, 1, b) == 0)
+            CHECK(memcmp(a, b, sizeof(float) * 4 * W * H) == 0,
+                  "without an environment the probed and one-branch renders are bit-identical");
+        free(a);
+        free(b);
+    }
+    return th_finish("test_render_probe");
+}
