@@ -310,4 +310,33 @@ IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b,
     return h;
 }
 
+/* Whether the ray o + t d meets any patch with tmin < t < tmax (a shadow
+ * ray): the traversal and each patch's clipping are limited to t < tmax from
+ * the start, and the first patch found ends the search, since any hit will
+ * do.  The same hits as irid_bz_intersect's nearest with t < tmax. */
+IRID_FN int irid_bz_occluded(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
+                             real tmax)
+{
+    if (!(irid_v3_dot(d, d) > IRID_R(0)) || !(tmax > tmin))
+        return 0;
+    irid_bz_frame f = irid_bz_frame_make(d);
+    irid_ray ray = irid_ray_make(o, d);
+    real tbest = tmax, u, v, te;
+    if (b->nodes > 0) {
+        irid_bvh_iter it;
+        irid_bvh_ray_begin(&it, b, &ray, tmin, tbest);
+        int p;
+        while ((p = irid_bvh_ray_next(&it, b, &ray, tmin, tbest)) >= 0)
+            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, tbest, &te) &&
+                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, &tbest, &u, &v))
+                return 1;
+    } else {
+        for (int p = 0; p < s->count; p++)
+            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, tbest, &te) &&
+                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, &tbest, &u, &v))
+                return 1;
+    }
+    return 0;
+}
+
 #endif /* IRID_BEZIER_INTERSECT_H */

@@ -1061,13 +1061,17 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             t = fmax(tn, te);
             continue;
         }
-        float L = ob[IRID_OBJ_LIPSCHITZ], fixed = ob[IRID_OBJ_STEP];
+        /* the closest piece's local Lipschitz bound (render.c piece_lipschitz:
+         * the largest over the pieces near it), valid for steps up to the
+         * softness */
+        float L = ob[IRID_OBJ_LIPSCHITZ] > 0.0f ? s->mpiece_obb[4 * dq.patch + 3].w : 0.0f,
+              fixed = ob[IRID_OBJ_STEP], soft = ob[IRID_OBJ_SOFT];
         float least = fmax(fmax(tol, 0.125f * fixed), floor_t);
         if (H > thr) {
             if (leaving) { /* started inside: step on until the ray is out */
                 t_prev = t;
                 Hprev = NAN;
-                t += L > 0.0f ? fmax((H - thr) / L, least) : fmax(fixed, floor_t);
+                t += L > 0.0f ? fmax(fmin((H - thr) / L, soft), least) : fmax(fixed, floor_t);
                 continue;
             }
             if (any) { /* a shadow ray: a crossing before tmax is all it needs */
@@ -1122,7 +1126,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             return 1;
         }
         leaving = 0;
-        float step = L > 0.0f ? fmax((thr - H) / L, least) : fmax(fixed, floor_t);
+        float step = L > 0.0f ? fmax(fmin((thr - H) / L, soft), least) : fmax(fixed, floor_t);
         t_prev = t;
         Hprev = H;
         t += step;
@@ -1167,8 +1171,7 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
  * crossing from outside, without refining it or its normal. */
 IRID_FN int scene_occluded(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax)
 {
-    irid_bz_hit e = irid_bz_intersect(&s->ps, &s->bvh, o, d, tmin);
-    if (e.patch >= 0 && e.t < tmax)
+    if (irid_bz_occluded(&s->ps, &s->bvh, o, d, tmin, tmax))
         return 1;
 #if IRID_RENDER_MARCH
     rhit m;
@@ -1511,6 +1514,26 @@ __kernel void render_probe(float eps RSCENE_PARAMS, __global const float *rays, 
     o[5] = hit ? h.u : 0.0f;
     o[6] = hit ? h.v : 0.0f;
     o[7] = (float)h.exhausted; /* 1: a marched segment ran out of steps */
+}
+
+/* Shadow rays for tests: whether anything lies on ray i between eps and its
+ * tmax (scene_occluded); rays: origin, direction (normalised here), tmax, 7
+ * floats per ray; out: 1 or 0. */
+__kernel void render_occluded(float eps RSCENE_PARAMS, __global const float *rays, int nrays,
+                              __global float *out)
+{
+    int i = (int)get_global_id(0);
+    if (i >= nrays)
+        return;
+    rscene S;
+    rscene_init(&S RSCENE_ARGS);
+    rstats st = {0, 0, 0, 0, 0, 0};
+    S.st = &st;
+    __global const float *r = rays + 7 * i;
+    out[i] = scene_occluded(&S, irid_v3_make(r[0], r[1], r[2]), v3_norm(irid_v3_make(r[3], r[4], r[5])), eps,
+                            r[6])
+                 ? 1.0f
+                 : 0.0f;
 }
 
 /* The film-plane position (pixel units) of sample smp of pixel (px, py) out

@@ -9,6 +9,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include "geom/bezier_ref.h"
 #include "geom/bvh.h"
 #include "geom/patch_pieces.h"
 #include "geom/patch_split.h"
@@ -321,6 +322,85 @@ static int reversed_stack(const irid_render_job *job, int s, render_data *d, int
     return 0;
 }
 
+/* The march's local Lipschitz bounds (render.march.mode "lipschitz",
+ * render.cl march): each marched piece's bound of |grad H| from its own
+ * parameter speeds, |grad H| <= 2 (lip_base + lip_u / |S_u| + lip_v / |S_v|)
+ * with the smallest |S_u|, |S_v| (in its source patch's parameters) on a
+ * 9 x 9 grid over the piece (the 2: |grad u| grows off the surface with
+ * curvature), then the largest of these over the pieces whose boxes lie
+ * within 4 shells (the largest softness s) of its own, into obb[15] of each
+ * piece.  A step of at most s from a point within s of piece p reaches
+ * points whose closest piece lies within d + 2 s <= 3 s of the start, so
+ * within 4 s of p's box: that bound holds along the whole step (render.cl
+ * caps Lipschitz steps at the softness).  A degenerate edge (a collapsed
+ * row, |S_u| -> 0) then slows only the steps near it, where the global bound
+ * slows them everywhere.  An object whose bound was given whole (lip_* 0)
+ * keeps it; one without a bound (fixed steps) gets 0. */
+static int piece_lipschitz(const irid_render_job *job, const irid_patch_model *m, const int *obj,
+                           const float *uv, float *obb, irid_err *err)
+{
+    const int n = m->count;
+    double *L = malloc(sizeof(double) * at_least_one(n)), *box = malloc(sizeof(double) * 6 * at_least_one(n));
+    if (!L || !box) {
+        free(L);
+        free(box);
+        return irid_fail(err, "out of memory");
+    }
+    double soft = 0;
+    int any = 0;
+    for (int p = 0; p < n; p++) {
+        const irid_render_object *ob = &job->objects[obj[p]];
+        soft = fmax(soft, ob->softness);
+        int np = (m->deg[2 * p] + 1) * (m->deg[2 * p + 1] + 1);
+        const double *pt = m->pts + 3 * m->first[p];
+        for (int k = 0; k < 3; k++)
+            box[6 * p + k] = INFINITY, box[6 * p + 3 + k] = -INFINITY;
+        for (int i = 0; i < np; i++)
+            for (int k = 0; k < 3; k++) {
+                box[6 * p + k] = fmin(box[6 * p + k], pt[3 * i + k]);
+                box[6 * p + 3 + k] = fmax(box[6 * p + 3 + k], pt[3 * i + k]);
+            }
+        L[p] = 0;
+        if (!(ob->lipschitz > 0))
+            continue;
+        any = 1;
+        if (!(ob->lip_base + ob->lip_u + ob->lip_v > 0)) {
+            L[p] = ob->lipschitz;
+            continue;
+        }
+        double su = INFINITY, sv = INFINITY;
+        const double h = 1e-4, eu = uv[4 * p + 1], ev = uv[4 * p + 3];
+        for (int i = 0; i <= 8; i++)
+            for (int j = 0; j <= 8; j++) {
+                double s[3], a[3], b[3];
+                irid_ref_eval(m, p, fmin(fmax(i / 8.0, h), 1 - h), fmin(fmax(j / 8.0, h), 1 - h), s, a, b);
+                su = fmin(su, sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) / (eu > 0 ? eu : 1));
+                sv = fmin(sv, sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) / (ev > 0 ? ev : 1));
+            }
+        double l = 2.0 * (ob->lip_base + (ob->lip_u > 0 ? ob->lip_u / su : 0) + (ob->lip_v > 0 ? ob->lip_v / sv : 0));
+        L[p] = isfinite(l) && l > 0 ? l : ob->lipschitz;
+    }
+    for (int p = 0; p < n; p++) {
+        double lm = L[p];
+        for (int q = 0; any && q < n; q++) {
+            if (!(L[q] > lm))
+                continue;
+            double g2 = 0;
+            for (int k = 0; k < 3; k++) {
+                double g = fmax(0.0, fmax(box[6 * q + k] - box[6 * p + 3 + k], box[6 * p + k] - box[6 * q + 3 + k]));
+                g2 += g * g;
+            }
+            if (g2 <= 16.0 * soft * soft)
+                lm = L[q];
+        }
+        float f = (float)lm;
+        obb[IRID_PIECE_OBB_FLOATS * p + 15] = (double)f < lm ? nextafterf(f, INFINITY) : f;
+    }
+    free(L);
+    free(box);
+    return 0;
+}
+
 static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
 {
     memset(d, 0, sizeof *d);
@@ -473,7 +553,9 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
         if (rc == 0) {
             irid_patches_round_to_float(&mf);
             irid_pieces_obb(&mf, d->mpiece_obb);
-            rc = irid_pieces_neighbours(&mf, 1e-6 * (diag > 0 && isfinite(diag) ? diag : 1.0), d->mpiece_nbr,
+            rc = piece_lipschitz(job, &mall, d->mpatch_object, d->mpiece_uv, d->mpiece_obb, err);
+            if (rc == 0)
+                rc = irid_pieces_neighbours(&mf, 1e-6 * (diag > 0 && isfinite(diag) ? diag : 1.0), d->mpiece_nbr,
                                         err);
             irid_patches_free(&mf);
         }
@@ -1152,6 +1234,14 @@ int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays
     static const float none[6] = {0, 0, 0, 0, 0, 1};
     return run_aux_kernel(cl, job, "render_probe", n > 0 ? (const void *)rays : (const void *)none,
                           sizeof(float) * 6 * (size_t)(n > 0 ? n : 1), n, 8, out, probe_args, &n, err);
+}
+
+int irid_render_occluded(irid_cl *cl, const irid_render_job *job, const float *rays, int n, float *out,
+                         irid_err *err)
+{
+    static const float none[7] = {0, 0, 0, 0, 0, 1, 1};
+    return run_aux_kernel(cl, job, "render_occluded", n > 0 ? (const void *)rays : (const void *)none,
+                          sizeof(float) * 7 * (size_t)(n > 0 ? n : 1), n, 1, out, probe_args, &n, err);
 }
 
 long irid_render_peak_rss_kb(void)

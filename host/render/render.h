@@ -46,6 +46,10 @@ typedef struct irid_render_object {
                                  1 - (d/s)^2 (IRID_RDENSITY_QUADRATIC) */
     double threshold;         /* the surface is H = threshold */
     double lipschitz;         /* bound of |grad H| (> 0: sphere tracing), else fixed steps */
+    /* its parts, |grad H| <= lip_base + lip_u |grad u| + lip_v |grad v|
+     * (lip_base = L_in |grad D| + L_x): the host bounds each marched piece
+     * with its own parameter speeds (render.c piece_lipschitz) */
+    double lip_base, lip_u, lip_v;
     double reach;             /* no surface (H = threshold) lies farther than this from the
                                  patches, from the chain's range (<= 0 or above the
                                  softness: the softness); the march skips up to it */
@@ -188,6 +192,12 @@ const char *irid_render_scene_arg_name(int i);
  * per ray: t (-1 on a miss), normal xyz, object, u, v, 0.  For tests. */
 int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays, int n,
                       float *out, irid_err *err);
+
+/* Shadow rays: for n rays (origin xyz, direction xyz, tmax: 7 floats each)
+ * out gets 1 where the scene has a surface between the ray offset and tmax,
+ * else 0 (render.cl scene_occluded).  For tests. */
+int irid_render_occluded(irid_cl *cl, const irid_render_job *job, const float *rays, int n, float *out,
+                         irid_err *err);
 
 /* The process's peak resident set so far, in KB (getrusage). */
 long irid_render_peak_rss_kb(void);

@@ -215,6 +215,9 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
                              lu >= 0 && lv >= 0 && isfinite(L) && su > 0 && sv > 0)
                                 ? 2.0 * L
                                 : 0.0;
+            ro->lip_base = lin * gd + lx;
+            ro->lip_u = lu > 0 ? lu : 0;
+            ro->lip_v = lv > 0 ? lv : 0;
         } else if (ht->enabled) {
             ro->march = 1; /* a hypertexture without a shape chain: H = D */
             ro->softness = ht->softness;
@@ -226,6 +229,8 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
             ro->lipschitz = sc->render.march_mode == IRID_MARCH_LIPSCHITZ
                                 ? 2.0 * (ro->density_linear ? 1.0 : 2.0) / ht->softness
                                 : 0.0;
+            ro->lip_base = (ro->density_linear ? 1.0 : 2.0) / ht->softness;
+            ro->lip_u = ro->lip_v = 0;
         }
         layer0 += nfilms;
         mat0 += st->nmaterials;

@@ -1,4 +1,4 @@
-/* irid: test_render_probe -- the probe of the branch not taken at a hit
+/* irid: test_render_branches -- the probe of the branch not taken at a hit
  * (render.branches "probe", the default; kernels/render.cl render_tile), at
  * the library level, on scenes/plates-uniform.json (Fig. 6(a): films over
  * black and diffuse bases and a clear slab, under a gradient sky) and
@@ -18,7 +18,13 @@
  *    the error measure of issue 13;
  *  - "one" is the old path tracer: its render and the probed one differ
  *    (the check can fail), and a scene without an environment or rect light
- *    (nothing to probe) renders bit for bit the same either way. */
+ *    (nothing to probe) renders bit for bit the same either way;
+ *  - shadow rays (the probe's, the lights'; scene_occluded, the any-hit
+ *    search of kernels/bezier_intersect.h irid_bz_occluded): on 4000 rays
+ *    from points around and inside the seashell in random directions, a ray
+ *    whose nearest hit (render_probe, the nearest-hit search) is at t is
+ *    occluded up to 1.02 t and not up to 0.98 t, and a ray that misses is not
+ *    occluded up to 1e30. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -179,5 +185,73 @@ int main(void)
         free(a);
         free(b);
     }
-    return th_finish("test_render_probe");
+    /* shadow rays against the nearest hits */
+    {
+        const char *src = getenv("IRID_SOURCE_DIR");
+        char path[1024];
+        snprintf(path, sizeof path, "%s/scenes/seashell.json", src ? src : ".");
+        irid_err err;
+        irid_scene sc;
+        irid_render_job job;
+        enum { N = 4000 };
+        float *rays = calloc(6 * N, sizeof(float)), *hits = calloc(8 * N, sizeof(float));
+        float *sr = calloc(7 * 3 * N, sizeof(float)), *occ = calloc(3 * N, sizeof(float));
+        if (rays && hits && sr && occ && CHECK(irid_scene_load(path, &sc, &err) == 0, "%s", err.msg)) {
+            if (CHECK(irid_render_job_from_scene(&sc, &job, &err) == 0, "%s", err.msg)) {
+                unsigned s = 12345u;
+                for (int i = 0; i < N; i++) {
+                    float q[6];
+                    for (int c = 0; c < 6; c++) {
+                        s = s * 1664525u + 1013904223u;
+                        q[c] = (float)((s >> 8) * (1.0 / 16777216.0)) * 2.0f - 1.0f;
+                    }
+                    /* points in the valve's box (about [-1.2, 1.2] x [-0.7, 0.7] x [-0.6, 0.1]) */
+                    rays[6 * i] = 1.2f * q[0];
+                    rays[6 * i + 1] = 0.7f * q[1];
+                    rays[6 * i + 2] = -0.25f + 0.35f * q[2];
+                    rays[6 * i + 3] = q[3];
+                    rays[6 * i + 4] = q[4];
+                    rays[6 * i + 5] = q[5] + (q[3] == 0 && q[4] == 0 && q[5] == 0);
+                }
+                if (CHECK(irid_render_probe(&cl, &job, rays, N, hits, &err) == 0, "probe: %s", err.msg)) {
+                    int nh = 0;
+                    for (int i = 0; i < N; i++) {
+                        float t = hits[8 * i];
+                        nh += t > 0;
+                        const float tm[3] = {t > 0 ? 0.98f * t : 1e30f, t > 0 ? 1.02f * t : 1e30f, 1e30f};
+                        for (int k = 0; k < 3; k++) {
+                            memcpy(sr + 7 * (3 * i + k), rays + 6 * i, sizeof(float) * 6);
+                            sr[7 * (3 * i + k) + 6] = tm[k];
+                        }
+                    }
+                    if (CHECK(irid_render_occluded(&cl, &job, sr, 3 * N, occ, &err) == 0, "occluded: %s",
+                              err.msg)) {
+                        int bad_below = 0, bad_above = 0, bad_miss = 0;
+                        for (int i = 0; i < N; i++) {
+                            if (hits[8 * i] > 0) {
+                                bad_below += occ[3 * i] != 0.0f;
+                                bad_above += occ[3 * i + 1] != 1.0f;
+                            } else {
+                                bad_miss += occ[3 * i] != 0.0f || occ[3 * i + 1] != 0.0f || occ[3 * i + 2] != 0.0f;
+                            }
+                        }
+                        printf("shadow rays: %d of %d rays hit; occluded below 0.98 t: %d, not occluded up to "
+                               "1.02 t: %d, misses occluded: %d\n",
+                               nh, N, bad_below, bad_above, bad_miss);
+                        CHECK(nh > N / 4 && nh < N, "both hits and misses among the rays (%d hits of %d)", nh, N);
+                        CHECK(bad_below == 0, "no ray is occluded before its nearest hit (%d are)", bad_below);
+                        CHECK(bad_above == 0, "every ray is occluded past its nearest hit (%d are not)", bad_above);
+                        CHECK(bad_miss == 0, "no ray that misses is occluded (%d are)", bad_miss);
+                    }
+                }
+                irid_render_job_free(&job);
+            }
+            irid_scene_free(&sc);
+        }
+        free(rays);
+        free(hits);
+        free(sr);
+        free(occ);
+    }
+    return th_finish("test_render_branches");
 }
