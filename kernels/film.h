@@ -317,6 +317,32 @@ IRID_FN void irid_film_push(irid_film_state *st, cplx a, rvec d)
     st->e_below = irid_film_phase(q, d, st->lam, st->inv_lam);
 }
 
+/* What irid_film_push computes for a medium over the one below it: its q,
+ * N^2 and phase factor and the boundary's Fresnel coefficients. */
+typedef struct irid_film_push_cache {
+    irid_fresnel f;
+    cplx q, n2, e;
+} irid_film_push_cache;
+
+/* irid_film_push, keeping what it computed in *c.  With `reuse`, *c already
+ * holds them: the medium and the one below it are the same (material,
+ * thickness, modulation) as two pushes before, as in a periodic stack
+ * (nacre's 14 aragonite-conchiolin pairs), so only the recurrence's step
+ * remains; the result is bit for bit that of irid_film_push. */
+IRID_FN void irid_film_push_keep(irid_film_state *st, cplx a, rvec d, irid_film_push_cache *c, int reuse)
+{
+    if (!reuse) {
+        c->q = irid_film_q(a, st->q02);
+        c->n2 = cplx_make(a.re + st->n02, a.im);
+        c->f = irid_film_fresnel(c->n2, c->q, st->n2_below, st->q_below);
+        c->e = irid_film_phase(c->q, d, st->lam, st->inv_lam);
+    }
+    irid_film_step(st, c->f, st->e_below, st->nboundaries == 0);
+    st->q_below = c->q;
+    st->n2_below = c->n2;
+    st->e_below = c->e;
+}
+
 /* Power reflectance and transmittance (q0 > 0).
  * `lossless` (every medium has k = 0) enables energy conservation, R + T = 1:
  * the smaller of R and T is kept from the recurrence and the other is 1

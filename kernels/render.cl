@@ -295,14 +295,27 @@ IRID_FN void film_rt_params(const rscene *s, int stack, float cos_i, float sin_t
         int ms = (int)s->media[first + nm - 1].x;
         irid_film_begin(&st, ms < nk ? am[ms] : mat_A(s, mfirst + ms, mat_dn(s, mfirst, ms, dn, x, u, v), lam[g], n0v),
                         n0v, q0v, lam[g]);
+        /* a film over the film below that are the same (material, modulated
+         * thickness) as the two films two places deeper, as in a periodic
+         * stack, reuses their boundary and phase (irid_film_push_keep): the
+         * last four pushes' media and thicknesses, the last two's results */
+        irid_film_push_cache pc[2];
+        int pm[4] = {-1, -1, -1, -1};
+        float pd[4] = {0.0f, 0.0f, 0.0f, 0.0f};
         for (int j = nm - 2; j >= 0; j--) {
             float4 md = s->media[first + j];
             int mj = (int)md.x;
-            cplx a = mj < nk ? am[mj] : mat_A(s, mfirst + mj, mat_dn(s, mfirst, mj, dn, x, u, v), lam[g], n0v);
             float dj = j < 1 ? 0.0f
                        : j - 1 < IRID_RENDER_MAX_LAYERS ? dmod[j - 1]
                                                         : fmax(irid_mod_d((int)md.z, md.y, x, u, v), 0.0f);
-            irid_film_push(&st, a, RV(dj));
+            int reuse = j >= 1 && j + 3 <= nm - 2 && mj == pm[(j + 2) & 3] && dj == pd[(j + 2) & 3] &&
+                        pm[(j + 1) & 3] == pm[(j + 3) & 3] && pd[(j + 1) & 3] == pd[(j + 3) & 3];
+            pm[j & 3] = mj;
+            pd[j & 3] = dj;
+            cplx a = reuse ? cplx_real(RV(0))
+                     : mj < nk ? am[mj]
+                               : mat_A(s, mfirst + mj, mat_dn(s, mfirst, mj, dn, x, u, v), lam[g], n0v);
+            irid_film_push_keep(&st, a, RV(dj), &pc[j & 1], reuse);
         }
         irid_film_rt rt = irid_film_finish(&st, lossless);
         R[g] = IRID_SEL(evanescent, RV(1), RV(0.5f) * (rt.Rs + rt.Rp));
