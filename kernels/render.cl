@@ -99,6 +99,7 @@ typedef struct rscene {
     irid_patchset ps;   /* objects hit exactly */
     irid_bvh bvh;
     __global const int *patch_object;
+    __global const float4 *piece_uv; /* each exact piece's rectangle in its source patch */
     irid_patchset mps;  /* shape-modulated objects, ray marched */
     irid_bvh mbvh;      /* over mps, boxes inflated by each object's shell */
     __global const int *mpatch_object;
@@ -1156,9 +1157,10 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
     int found = e.patch >= 0 && e.t < tmax;
     h->exhausted = 0;
     if (found) {
+        float4 m = s->piece_uv[e.patch]; /* the piece's (u, v) in its source patch */
         h->t = e.t;
-        h->u = e.u;
-        h->v = e.v;
+        h->u = m.x + e.u * m.y;
+        h->v = m.z + e.v * m.w;
         h->obj = s->patch_object[e.patch];
         h->n = e.normal;
         h->n_undefined = e.normal_undefined;
@@ -1377,6 +1379,7 @@ IRID_FN void rscene_init(rscene *S RSCENE_PARAMS)
     S->ps = irid_patchset_make(ctrl, table, pbox, npatches);
     S->bvh = irid_bvh_make(bvh_box, bvh_link, bvh_prim, nodes);
     S->patch_object = patch_object;
+    S->piece_uv = piece_uv;
     S->mps = irid_patchset_make(mctrl, mtable, mpbox, mnpatches);
     S->mbvh = irid_bvh_make(mbvh_box, mbvh_link, mbvh_prim, mnodes);
     S->mpatch_object = mpatch_object;

@@ -26,6 +26,8 @@
     BUF(int, bvh_prim)                                                                             \
     VAL(int, nodes)                                                                                \
     BUF(int, patch_object)                                                                         \
+    /* ... each exact piece's rectangle in its source patch: u0, u1 - u0, v0, v1 - v0 */           \
+    BUF(float4, piece_uv)                                                                          \
     /* the ray-marched (shape-modulated) objects: patches, BVH, objects */                          \
     BUF(float, mctrl)                                                                              \
     BUF(int, mtable)                                                                               \

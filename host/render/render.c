@@ -85,6 +85,7 @@ typedef struct render_data {
     irid_bvh_data bvh, mbvh;
     int *patch_object, *mpatch_object;
     float *mpiece_uv; /* 4 per marched piece (kernels/render_buffers.h) */
+    float *piece_uv;  /* 4 per exact piece */
     float *mpiece_obb; /* IRID_PIECE_OBB_FLOATS per marched piece */
     int *mpiece_nbr;   /* 4 per marched piece */
     int any_march;
@@ -118,6 +119,7 @@ static void render_data_free(render_data *d)
     free(d->patch_object);
     free(d->mpatch_object);
     free(d->mpiece_uv);
+    free(d->piece_uv);
     free(d->mpiece_obb);
     free(d->mpiece_nbr);
     free(d->objects);
@@ -430,7 +432,11 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     irid_patch_model all, mall;
     irid_patches_init(&all);
     irid_patches_init(&mall);
-    /* the marched objects' patches split into pieces with tight boxes */
+    /* the marched objects' patches split into pieces with tight boxes; and
+     * the exact objects' curved ones (any degree above 1), into pieces at most
+     * 1/8 of the object's diagonal wide (at most 16 a patch): Bezier clipping
+     * then starts from a small, nearly flat net whose box few rays meet
+     * (seashell 160x120, 16 spp: 3.8 against 5.1 s CPU unsplit) */
     irid_patch_model *split = calloc(at_least_one(job->nobjects), sizeof *split);
     irid_piece_map **maps = calloc(at_least_one(job->nobjects), sizeof *maps);
     if (!split || !maps) {
@@ -449,6 +455,10 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
             irid_split_opts so = {ext, IRID_RENDER_SPLIT_MAX_PIECES};
             rc_split = irid_patches_split(&ob->patches, &so, &split[o], &maps[o], err);
             total += split[o].count;
+        } else if (!ob->march && !job->exact_split_off && irid_patches_max_degree(&ob->patches) > 1) {
+            irid_split_opts so = {irid_patches_diagonal(&ob->patches) / 8.0, 16};
+            rc_split = irid_patches_split(&ob->patches, &so, &split[o], &maps[o], err);
+            total += split[o].count;
         } else {
             total += ob->patches.count;
         }
@@ -456,8 +466,9 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     d->patch_object = malloc(sizeof(int) * at_least_one(total));
     d->mpatch_object = malloc(sizeof(int) * at_least_one(total));
     d->mpiece_uv = malloc(sizeof(float) * 4 * at_least_one(total));
+    d->piece_uv = malloc(sizeof(float) * 4 * at_least_one(total));
     d->objects = calloc(at_least_one(job->nobjects), sizeof(float) * IRID_OBJ_FLOATS);
-    if (rc_split == 0 && (!d->patch_object || !d->mpatch_object || !d->mpiece_uv || !d->objects))
+    if (rc_split == 0 && (!d->patch_object || !d->mpatch_object || !d->mpiece_uv || !d->piece_uv || !d->objects))
         rc_split = irid_fail(err, "out of memory");
     int k = 0, mk = 0;
     double shell = 0, mreach = 0;
@@ -470,8 +481,8 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
                 rc_split = -1;
                 break;
             }
-            if (ob->march) {
-                float *uv = d->mpiece_uv + 4 * mk;
+            {
+                float *uv = ob->march ? d->mpiece_uv + 4 * mk : d->piece_uv + 4 * k;
                 if (maps[o]) {
                     const irid_piece_map *pm = &maps[o][p];
                     uv[0] = (float)pm->u0, uv[1] = (float)(pm->u1 - pm->u0);
@@ -479,10 +490,11 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
                 } else {
                     uv[0] = 0, uv[1] = 1, uv[2] = 0, uv[3] = 1;
                 }
-                d->mpatch_object[mk++] = o;
-            } else {
-                d->patch_object[k++] = o;
             }
+            if (ob->march)
+                d->mpatch_object[mk++] = o;
+            else
+                d->patch_object[k++] = o;
         }
         if (rc_split != 0)
             break;
@@ -743,6 +755,7 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_bvh_link: return (rb_src){d->bvh.link, 2 * (size_t)d->bvh.nodes};
     case RBUF_bvh_prim: return (rb_src){d->bvh.prim, (size_t)d->bvh.count};
     case RBUF_patch_object: return (rb_src){d->patch_object, (size_t)d->pb.count};
+    case RBUF_piece_uv: return (rb_src){d->piece_uv, 4 * (size_t)d->pb.count};
     case RBUF_mctrl: return (rb_src){d->mpb.ctrl, 3 * (size_t)d->mpb.npts};
     case RBUF_mtable: return (rb_src){d->mpb.table, 4 * (size_t)d->mpb.count};
     case RBUF_mpbox: return (rb_src){d->mpb.pbox, 6 * (size_t)d->mpb.count};

@@ -1433,9 +1433,10 @@ static int parse_objects(const ctx *c, json_t *v, irid_scene *s)
 static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
 {
     static const char *const keys[] = {"spp", "wavelengths", "max_depth", "seed", "march",
-                                       "normal", "tile", "sampler", "adaptive", "film", "branches", "comment", NULL};
+                                       "normal", "tile", "sampler", "adaptive", "film", "branches", "split", "comment", NULL};
     static const char *const films[] = {"auto", "direct", NULL};
     static const char *const branches[] = {"probe", "one", NULL};
+    static const char *const splits[] = {"auto", "off", NULL};
     static const char *const adaptive_keys[] = {"error", "min_spp", "comment", NULL};
     static const char *const samplers[] = {"sobol", "independent", NULL};
     static const char *const march_keys[] = {"mode", "step", "tolerance", "max_steps",
@@ -1446,11 +1447,13 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     const char *path = "render";
     if (need_object(c, v, path, "an object") != 0 || check_keys(c, v, path, keys, NULL, "") != 0)
         return -1;
-    int normal = (int)r->normal, sampler = (int)r->sampler, film = r->film_direct, branch = r->branch_one;
+    int normal = (int)r->normal, sampler = (int)r->sampler, film = r->film_direct, branch = r->branch_one,
+        split = r->split_off;
     if (get_int(c, v, path, "spp", 1, 1 << 20, &r->spp) < 0 ||
         get_enum(c, v, path, "sampler", samplers, "sampler", &sampler) < 0 ||
         get_enum(c, v, path, "film", films, "film evaluation", &film) < 0 ||
         get_enum(c, v, path, "branches", branches, "branch sampling", &branch) < 0 ||
+        get_enum(c, v, path, "split", splits, "patch splitting", &split) < 0 ||
         get_int(c, v, path, "wavelengths", IRID_SCENE_MIN_WAVELENGTHS,
                 IRID_SCENE_MAX_WAVELENGTHS, &r->wavelengths) < 0 ||
         get_int(c, v, path, "max_depth", 1, 64, &r->max_depth) < 0 ||
@@ -1461,6 +1464,7 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     r->sampler = (irid_sampler)sampler;
     r->film_direct = film;
     r->branch_one = branch;
+    r->split_off = split;
     json_t *ja = json_object_get(v, "adaptive");
     if (ja) {
         const char *ap = "render.adaptive";
