@@ -1616,6 +1616,11 @@ __kernel void render_camera_rays(__global const float *cam, int img_w, int img_h
 #ifndef IRID_RENDER_PROBE
 #define IRID_RENDER_PROBE 0
 #endif
+/* the weight below which a rough film's specular term of a light sample is
+ * Russian-rouletted (render_tile) */
+#ifndef IRID_SPEC_RR
+#define IRID_SPEC_RR 0.05f
+#endif
 
 /* The ways a path goes on from a hit (render_tile): reflected off the film
  * (a GGX half vector, or the mirror direction), into a diffuse base and back
@@ -1834,7 +1839,19 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     float nh = fmax(irid_v3_dot(n, hv), 0.0f), cd = fmax(irid_v3_dot(wi, hv), 1e-6f);
                     spec_w = ggx_d(nh, a2) * ggx_g1(cos_i, a2) * ggx_g1(cos_l, a2) /
                              (4.0f * cos_i * cos_l);
-                    film_side(&S, ob, front, cd, x, h.u, h.v, lam, Rl, Tl);
+                    /* a narrow lobe is far from most light samples: where its
+                     * weight is below IRID_SPEC_RR (a few hundredths, against a
+                     * diffuse base's rho/pi) the film is evaluated with
+                     * probability spec_w / IRID_SPEC_RR and weighted by its
+                     * inverse (Russian roulette, unbiased) */
+                    if (spec_w < IRID_SPEC_RR) {
+                        if (irid_rand(&rng) * IRID_SPEC_RR < spec_w)
+                            spec_w = IRID_SPEC_RR;
+                        else
+                            need_r = 0;
+                    }
+                    if (need_r)
+                        film_side(&S, ob, front, cd, x, h.u, h.v, lam, Rl, Tl);
                 }
                 if (need_t && film) /* the film's T on the way in to the base */
                     film_side(&S, ob, front, cos_l, x, h.u, h.v, lam, Rx, Tl);
