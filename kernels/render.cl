@@ -1621,6 +1621,38 @@ __kernel void render_camera_rays(__global const float *cam, int img_w, int img_h
 #ifndef IRID_SPEC_RR
 #define IRID_SPEC_RR 0.05f
 #endif
+#ifndef IRID_RENDER_LAM_IS
+#define IRID_RENDER_LAM_IS 0
+#endif
+
+/* The wavelengths of lane group g (render.wavelength_sampling "observer"):
+ * lane l takes u = (g W + l + xi) / K, stratified as the uniform wavelengths
+ * are (one offset xi per sample, K = IRID_RENDER_K), and lambda = F^-1(u)
+ * for the density that is constant over each 1-nm bin and whose CDF at the
+ * bins' edges is cdf[0..400] (host/render/render.c: 0.8 of it in proportion
+ * to the CIE observer's x + y + z, 0.2 uniform).  w: the sample's weight in
+ * the spectral integral, 1 / (K p(lambda)) nm (400 / K for uniform
+ * wavelengths). */
+IRID_FN void lam_sample(__global const float *cdf, int g, float xi, rvec *lam, rvec *w)
+{
+    float la[IRID_WIDTH], wa[IRID_WIDTH];
+    for (int l = 0; l < IRID_WIDTH; l++) {
+        float u = ((float)(g * IRID_WIDTH + l) + xi) / (float)IRID_RENDER_K;
+        int lo = 0, hi = IRID_SPEC_COUNT - 1; /* cdf[lo] <= u < cdf[hi] */
+        while (hi - lo > 1) {
+            int mid = (lo + hi) >> 1;
+            if (cdf[mid] <= u)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        float p = cdf[lo + 1] - cdf[lo];
+        la[l] = (float)IRID_SPEC_FIRST + (float)lo + clamp((u - cdf[lo]) / p, 0.0f, 1.0f);
+        wa[l] = 1.0f / ((float)IRID_RENDER_K * p);
+    }
+    *lam = IRID_VLOAD(0, la);
+    *w = IRID_VLOAD(0, wa);
+}
 
 /* The ways a path goes on from a hit (render_tile): reflected off the film
  * (a GGX half vector, or the mirror direction), into a diffuse base and back
@@ -1726,6 +1758,9 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
     irid_v3 origin = irid_v3_make(cam[0], cam[1], cam[2]);
     float4 acc = accum[gid], acc_sq = accum_sq[gid];
     const float dl = 400.0f / (float)IRID_RENDER_K;
+#if IRID_RENDER_LAM_IS
+    (void)dl;
+#endif
 
     for (int smp = sample0; smp < sample0 + nsamples; smp++) {
         irid_rng rng = irid_rng_make((uint)(py * img_w + px), (uint)smp, seed);
@@ -1733,9 +1768,16 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
         pixel_sample(px, py, smp, spp, &rng, &fx, &fy);
         float xi = irid_rand(&rng);
         rvec lam[IRID_RENDER_GROUPS], thr[IRID_RENDER_GROUPS], L[IRID_RENDER_GROUPS];
+#if IRID_RENDER_LAM_IS
+        rvec lw[IRID_RENDER_GROUPS];
+#endif
         for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+#if IRID_RENDER_LAM_IS
+            lam_sample(lam_cdf, g, xi, &lam[g], &lw[g]);
+#else
             lam[g] = RV((float)IRID_SPEC_FIRST) +
                      (RV((float)(g * IRID_WIDTH) + xi) + lane_iota()) * RV(dl);
+#endif
             thr[g] = RV(1);
             L[g] = RV(0);
         }
@@ -1990,11 +2032,20 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
         /* spectral samples to XYZ */
         float X = 0.0f, Y = 0.0f, Z = 0.0f;
         for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
-            X += lanes_mean(L[g] * table_at(spec, 4, 0, lam[g]));
-            Y += lanes_mean(L[g] * table_at(spec, 4, 1, lam[g]));
-            Z += lanes_mean(L[g] * table_at(spec, 4, 2, lam[g]));
+#if IRID_RENDER_LAM_IS
+            rvec Lw = L[g] * lw[g];
+#else
+            rvec Lw = L[g];
+#endif
+            X += lanes_mean(Lw * table_at(spec, 4, 0, lam[g]));
+            Y += lanes_mean(Lw * table_at(spec, 4, 1, lam[g]));
+            Z += lanes_mean(Lw * table_at(spec, 4, 2, lam[g]));
         }
+#if IRID_RENDER_LAM_IS
+        float k = (float)IRID_WIDTH * inv_ynorm;
+#else
         float k = (float)IRID_WIDTH * dl * inv_ynorm;
+#endif
         acc += (float4)(X * k, Y * k, Z * k, 1.0f);
         acc_sq += (float4)(X * X * k * k, Y * Y * k * k, Z * Z * k * k, 0.0f);
     }

@@ -63,6 +63,8 @@
     VAL(int, nlights)                                                                              \
     BUF(float, env)                                                                                \
     BUF(float, spec)                                                                               \
+    /* the wavelengths' importance density: its CDF at 380, 381, ..., 780 nm (render.cl lam_sample) */ \
+    BUF(float, lam_cdf)                                                                            \
     BUF(float4, envmap)
 
 #endif

@@ -18,7 +18,8 @@ set(IRID_TESTS
   test_bezier_distance test_bezier_intersect test_bezier_loaders test_bezier_nets
   test_bezier_seeded test_colour test_complex test_film_chart test_film_golden test_film_physics
   test_hardening test_images test_march_robust test_modulation test_noise test_patch_split
-  test_march_lipschitz test_render_adaptive test_render_buffers test_render_camera test_render_envmap test_render_film_table test_render_march test_render_plate test_render_branches
+  test_march_lipschitz test_render_adaptive test_render_branches test_render_buffers test_render_camera
+  test_render_envmap test_render_film_table test_render_march test_render_plate test_render_wavelengths
   test_render_scenes test_render_spectral test_runtime test_scale test_scene test_scene_beetle
   test_render_sky test_rng_lds test_scene_plates test_scene_seashell test_scene_set test_shape_warning)
 foreach(name ${IRID_TESTS})

@@ -23,6 +23,19 @@ for f in "$dir"/*.cl; do
         fi
     done
 done
+# render.cl's optional paths, the way the host turns them on (host/render/render.c)
+if [ -e "$dir/render.cl" ]; then
+    for w in 1 16; do
+        if "$clang" -cc1 -triple "$triple" -cl-std=CL1.2 -finclude-default-header -I "$dir" -DIRID_WIDTH=$w \
+            -DIRID_RENDER_PROBE=1 -DIRID_RENDER_LAM_IS=1 -DIRID_FILM_TRANSMIT=1 -DIRID_RENDER_FILM_TABLES=1 \
+            -emit-llvm-bc -o /dev/null "$dir/render.cl"; then
+            pass=$((pass+1))
+        else
+            echo "FAIL: render.cl does not compile for $triple at IRID_WIDTH=$w with its optional paths"
+            fail=$((fail+1))
+        fi
+    done
+fi
 if [ $n -eq 0 ]; then echo "FAIL: no kernels found in $dir"; fail=$((fail+1)); fi
 if grep -nE '\bdouble\b' "$dir"/*.cl; then echo "FAIL: 'double' in a kernel"; fail=$((fail+1)); else pass=$((pass+1)); fi
 if grep -nE '\bprintf[[:space:]]*\(' "$dir"/*.cl "$dir"/*.h; then echo "FAIL: printf in a kernel"; fail=$((fail+1)); else pass=$((pass+1)); fi

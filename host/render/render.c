@@ -106,6 +106,7 @@ typedef struct render_data {
     int nlights; /* the job's, and the sky's sun */
     float env[IRID_ENV_FLOATS + IRID_ENV_TABLE_FLOATS];
     float spec[4 * IRID_SPEC_COUNT];
+    float lam_cdf[IRID_SPEC_COUNT]; /* the wavelengths' importance CDF per nm (render.cl lam_sample) */
     double inv_ynorm, eps;
     int any_base;
 } render_data;
@@ -708,6 +709,25 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
         ysum += irid_d65(l) / 100.0 * c[1];
     }
     d->inv_ynorm = 1.0 / ysum;
+    /* The wavelengths' importance density (render.wavelength_sampling
+     * "observer"): constant over each 1-nm bin, 0.8 of it in proportion to the
+     * CIE 1931 observer's x + y + z there (the mean of the bin's ends) and 0.2
+     * uniform, so that every wavelength keeps a density at least 0.2 of the
+     * uniform one; its CDF at the bins' edges, from 0 to 1 exactly. */
+    {
+        double w[IRID_SPEC_COUNT - 1], sum = 0, acc = 0;
+        for (int i = 0; i + 1 < IRID_SPEC_COUNT; i++) {
+            const float *a = d->spec + 4 * i, *b = d->spec + 4 * (i + 1);
+            w[i] = 0.5 * ((double)a[0] + a[1] + a[2] + b[0] + b[1] + b[2]);
+            sum += w[i];
+        }
+        d->lam_cdf[0] = 0.0f;
+        for (int i = 0; i + 1 < IRID_SPEC_COUNT; i++) {
+            acc += 0.8 * w[i] / sum + 0.2 / (IRID_SPEC_COUNT - 1);
+            d->lam_cdf[i + 1] = (float)acc;
+        }
+        d->lam_cdf[IRID_SPEC_COUNT - 1] = 1.0f;
+    }
     return 0;
 }
 
@@ -779,6 +799,7 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_lights: return (rb_src){d->lights, sizeof d->lights / sizeof d->lights[0]};
     case RBUF_env: return (rb_src){d->env, IRID_ENV_FLOATS + IRID_ENV_TABLE_FLOATS};
     case RBUF_spec: return (rb_src){d->spec, 4 * IRID_SPEC_COUNT};
+    case RBUF_lam_cdf: return (rb_src){d->lam_cdf, IRID_SPEC_COUNT};
     case RBUF_envmap:
         return (rb_src){job->env_map, job->env_map ? (size_t)job->env_map_w * job->env_map_h : 0};
     case RBUF_COUNT: break;
@@ -1037,6 +1058,10 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
         size_t n = strlen(opts);
         snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_PROBE=1");
     }
+    if (job->lam_observer) {
+        size_t n = strlen(opts);
+        snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_LAM_IS=1");
+    }
     if (job->spectral && job->spectral_bins > 1) {
         size_t n = strlen(opts);
         snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_SPECTRAL=%d", job->spectral_bins);
@@ -1076,7 +1101,8 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
              job->modulation_code ? "; generated film modulation functions" : "");
     {
         size_t fl = strlen(features);
-        snprintf(features + fl, fcap - fl, "; %s",
+        snprintf(features + fl, fcap - fl, "; wavelengths %s; %s",
+                 job->lam_observer ? "importance-sampled by the CIE observer" : "uniform over 380-780 nm",
                  probe ? "the branch not taken at a hit probed for the light beyond it"
                        : job->branch_one ? "one branch per hit (render.branches \"one\")"
                                          : "one branch per hit (nothing to probe: no base under a film, or no "

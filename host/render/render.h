@@ -119,6 +119,8 @@ typedef struct irid_render_job {
     unsigned seed;
     int film_direct;         /* 1: no film tables (render.film "direct"); 0: tables for the stacks
                               * of unmodulated films (irid_render_object.film_uniform) */
+    int lam_observer;        /* 1: wavelengths importance-sampled by the CIE observer
+                              * (render.wavelength_sampling "observer"); 0 (default): uniform */
     int exact_split_off;     /* 1: exactly intersected patches are not split (render.split "off");
                               * 0 (default): curved ones are split into pieces with tight boxes */
     int branch_one;          /* 1: only the chosen branch of a hit is traced (render.branches "one");

@@ -171,6 +171,7 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
     job->film_direct = r->film_direct;
     job->branch_one = r->branch_one;
     job->exact_split_off = r->split_off;
+    job->lam_observer = r->lam_observer;
     job->adaptive_error = r->adaptive_error;
     job->adaptive_min_spp = r->adaptive_min_spp;
     return 0;

@@ -236,6 +236,7 @@ typedef struct irid_scene_render {
     int film_direct;      /* render.film "direct": no film tables; default 0 ("auto") */
     int branch_one;       /* render.branches "one": the branch not taken is not probed; default 0 ("probe") */
     int split_off;        /* render.split "off": exactly intersected patches are not split; default 0 ("auto") */
+    int lam_observer;     /* render.wavelength_sampling "observer"; default 0 ("uniform") */
     double adaptive_error; /* render.adaptive.error: a pixel stops once its estimated error (about
                             * CIEDE2000 units) is below it; 0 (the default): every pixel gets spp */
     int adaptive_min_spp;  /* render.adaptive.min_spp: samples every pixel gets first; default 16 */

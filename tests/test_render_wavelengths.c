@@ -1,0 +1,141 @@
+/* irid: test_render_wavelengths -- the wavelengths' importance sampling
+ * (render.wavelength_sampling "observer"; kernels/render.cl lam_sample,
+ * host/render/render.c the density's CDF) against the default, uniform
+ * stratified wavelengths:
+ *  - unbiased: on scenes/plates-uniform.json at 48x27 (iridescent films under
+ *    a sky), at 4 wavelengths and 256 spp, the observer-sampled frame's mean
+ *    X, Y and Z are within 0.3% of a 32-wavelength, 256-spp render with
+ *    uniform wavelengths, and so are the uniform 4-wavelength frame's;
+ *  - where it pays: on scenes/seashell.json at 48x36 (nacre over a white
+ *    base, whose light spans the spectrum), at 8 wavelengths and 16 spp, the
+ *    observer-sampled frame's mean CIEDE2000 against a 32-wavelength, 256-spp
+ *    reference is below 0.95 times the uniform one's (160x120: 1.087 against
+ *    1.259).  At the default 32 wavelengths it does not pay, which is why it
+ *    is not the default: 0.830 against 0.830 on the seashell, and 0.085
+ *    against 0.054 on the plates at 160x90 and 8 spp, whose smooth sky is
+ *    integrated almost exactly by evenly spaced wavelengths and gains noise
+ *    from unequal weights (docs/renderer.md, "Per sample");
+ *  - the features line names the sampling either way. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "colour/spectrum.h"
+#include "harness.h"
+#include "render/render.h"
+#include "render/render_scene.h"
+#include "scene/scene.h"
+
+#define W 48
+#define H 36
+#define NPIX (W * H)
+
+static int render(irid_cl *cl, const char *path, int h, int wavelengths, int spp, unsigned seed_xor, int observer,
+                  float *acc, char *features, size_t fcap)
+{
+    irid_err err;
+    irid_scene sc;
+    irid_render_job job;
+    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
+        return -1;
+    sc.camera.width = W;
+    sc.camera.height = h;
+    sc.render.spp = spp;
+    sc.render.wavelengths = wavelengths;
+    sc.render.seed ^= seed_xor;
+    sc.render.lam_observer = observer;
+    int rc = -1;
+    if (CHECK(irid_scene_validate(&sc, &err) == 0 && irid_render_job_from_scene(&sc, &job, &err) == 0, "%s: %s",
+              path, err.msg)) {
+        irid_render_region r = irid_render_region_full(&job);
+        irid_render_stats st;
+        rc = irid_render_run_region(cl, 1, &job, &r, acc, &st, NULL, &err);
+        CHECK(rc == 0, "render (%d wavelengths, %s): %s", wavelengths, observer ? "observer" : "uniform",
+              rc ? err.msg : "");
+        if (rc == 0 && features)
+            snprintf(features, fcap, "%s", st.features);
+        irid_render_job_free(&job);
+    }
+    irid_scene_free(&sc);
+    return rc;
+}
+
+static void mean(const float *a, double xyz[3])
+{
+    for (int c = 0; c < 3; c++)
+        xyz[c] = a[3] > 0 ? (double)a[c] / a[3] : 0.0;
+}
+
+static double mean_de(const float *a, const float *ref, int npix, const double white[3])
+{
+    double sum = 0;
+    for (int i = 0; i < npix; i++) {
+        double x[3], r[3];
+        mean(a + 4 * i, x);
+        mean(ref + 4 * i, r);
+        sum += irid_ciede2000_xyz(x, r, white);
+    }
+    return sum / npix;
+}
+
+static void frame_mean(const float *a, int npix, double m[3])
+{
+    m[0] = m[1] = m[2] = 0;
+    for (int i = 0; i < npix; i++) {
+        double x[3];
+        mean(a + 4 * i, x);
+        for (int c = 0; c < 3; c++)
+            m[c] += x[c] / npix;
+    }
+}
+
+int main(void)
+{
+    irid_cl cl;
+    th_open(&cl);
+    const char *src = getenv("IRID_SOURCE_DIR");
+    char plates[1024], shell[1024], feat_o[4096] = "", feat_u[4096] = "";
+    snprintf(plates, sizeof plates, "%s/scenes/plates-uniform.json", src ? src : ".");
+    snprintf(shell, sizeof shell, "%s/scenes/seashell.json", src ? src : ".");
+    double white[3];
+    irid_d65_white_xyz(white);
+    float *ref = calloc(4 * NPIX, sizeof(float)), *a = calloc(4 * NPIX, sizeof(float));
+    float *b = calloc(4 * NPIX, sizeof(float));
+    if (!ref || !a || !b)
+        return th_finish("test_render_wavelengths");
+    /* unbiased, on the plates (48 x 27) */
+    const int hp = 27, np = W * hp;
+    if (render(&cl, plates, hp, 32, 256, 0x5eed0001u, 0, ref, NULL, 0) == 0 &&
+        render(&cl, plates, hp, 4, 256, 0x5eed0002u, 1, a, feat_o, sizeof feat_o) == 0 &&
+        render(&cl, plates, hp, 4, 256, 0x5eed0003u, 0, b, feat_u, sizeof feat_u) == 0) {
+        CHECK(strstr(feat_o, "importance-sampled by the CIE observer") != NULL,
+              "\"observer\" samples the wavelengths by the observer (features: %s)", feat_o);
+        CHECK(strstr(feat_u, "uniform over 380-780 nm") != NULL, "the default is uniform (features: %s)", feat_u);
+        double mr[3], mo[3], mu[3];
+        frame_mean(ref, np, mr);
+        frame_mean(a, np, mo);
+        frame_mean(b, np, mu);
+        printf("plates-uniform %dx%d: mean XYZ, 32 wavelengths uniform 256 spp: %.5f %.5f %.5f; 4 wavelengths "
+               "256 spp observer: %.5f %.5f %.5f, uniform: %.5f %.5f %.5f\n",
+               W, hp, mr[0], mr[1], mr[2], mo[0], mo[1], mo[2], mu[0], mu[1], mu[2]);
+        for (int c = 0; c < 3; c++) {
+            CHECK(fabs(mo[c] / mr[c] - 1) < 0.003, "observer-sampled mean %c within 0.3%% (%.5f against %.5f)",
+                  "XYZ"[c], mo[c], mr[c]);
+            CHECK(fabs(mu[c] / mr[c] - 1) < 0.003, "uniform mean %c within 0.3%% (%.5f against %.5f)", "XYZ"[c],
+                  mu[c], mr[c]);
+        }
+    }
+    /* less noise at 8 wavelengths, on the seashell (48 x 36) */
+    if (render(&cl, shell, H, 32, 256, 0x5eed0001u, 0, ref, NULL, 0) == 0 &&
+        render(&cl, shell, H, 8, 16, 0, 1, a, NULL, 0) == 0 && render(&cl, shell, H, 8, 16, 0, 0, b, NULL, 0) == 0) {
+        double e_o = mean_de(a, ref, NPIX, white), e_u = mean_de(b, ref, NPIX, white);
+        printf("seashell %dx%d: mean CIEDE2000 at 8 wavelengths and 16 spp against 32 wavelengths at 256 spp: "
+               "observer %.4f, uniform %.4f\n", W, H, e_o, e_u);
+        CHECK(e_o < 0.95 * e_u, "observer sampling lowers the seashell's 8-wavelength error below 0.95 times "
+                                "uniform's (%.4f against %.4f)", e_o, e_u);
+    }
+    free(ref);
+    free(a);
+    free(b);
+    return th_finish("test_render_wavelengths");
+}
