@@ -9,6 +9,7 @@
  *   ivec      the mask type produced by comparing two rvec values
  *   RV(x)     a literal or scalar broadcast to rvec
  *   IRID_SEL(c, a, b)   lane-wise "c ? a : b" (c from an rvec comparison)
+ *   IRID_ALL_ZERO(v)    1 when every lane of v is 0 (for branches taken by all lanes)
  *   IRID_FN   storage class for shared functions
  *   IRID_GLOBAL / IRID_CONSTANT   address-space qualifiers
  * and the math functions sqrt, exp, sin, cos, fabs, hypot, copysign, fmax,
@@ -33,6 +34,7 @@ typedef float real;
 #if IRID_WIDTH == 1
 typedef float rvec;
 typedef int ivec;
+#define IRID_ALL_ZERO(v) ((v) == 0.0f)
 #define IRID_VLOAD(i, p) ((p)[(i)])
 #define IRID_VSTORE(v, i, p) ((p)[(i)] = (v))
 #elif IRID_WIDTH == 2
@@ -61,6 +63,10 @@ typedef int16 ivec;
 
 #define RV(x) ((rvec)(x))
 #define IRID_SEL(c, a, b) select((b), (a), (c))
+/* every lane of v is 0 (a uniform branch) */
+#ifndef IRID_ALL_ZERO
+#define IRID_ALL_ZERO(v) all((v) == (rvec)(0.0f))
+#endif
 /* 1/x where any value near it will do (scale factors that cancel) */
 #define IRID_RECIP(x) native_recip(x)
 #define IRID_REAL_MAX FLT_MAX
@@ -89,6 +95,7 @@ typedef real rvec;
 typedef int ivec;
 #define RV(x) ((rvec)(x))
 #define IRID_SEL(c, a, b) irid_oc_select((c), (a), (b))
+#define IRID_ALL_ZERO(v) ((v) == RV(0))
 #define IRID_RECIP(x) irid_oc_recip(x)
 #define IRID_VLOAD(i, p) ((p)[(i)])
 #define IRID_VSTORE(v, i, p) ((p)[(i)] = (v))
@@ -116,6 +123,7 @@ typedef real rvec;
 typedef int ivec;
 #define RV(x) ((rvec)(x))
 #define IRID_SEL(c, a, b) ((c) ? (a) : (b))
+#define IRID_ALL_ZERO(v) ((v) == RV(0))
 #define IRID_RECIP(x) (RV(1) / (x))
 #define IRID_VLOAD(i, p) ((p)[(i)])
 #define IRID_VSTORE(v, i, p) ((p)[(i)] = (v))

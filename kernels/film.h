@@ -322,13 +322,15 @@ IRID_FN void irid_film_push(irid_film_state *st, cplx a, rvec d)
 typedef struct irid_film_push_cache {
     irid_fresnel f;
     cplx q, n2, e;
+    int real; /* r and t real in every lane: both media lossless and propagating */
 } irid_film_push_cache;
 
 /* irid_film_push, keeping what it computed in *c.  With `reuse`, *c already
  * holds them: the medium and the one below it are the same (material,
  * thickness, modulation) as two pushes before, as in a periodic stack
  * (nacre's 14 aragonite-conchiolin pairs), so only the recurrence's step
- * remains; the result is bit for bit that of irid_film_push. */
+ * remains.  A boundary whose r and t are real in every lane takes the real
+ * step (irid_film_step_real), a third of the multiplications. */
 IRID_FN void irid_film_push_keep(irid_film_state *st, cplx a, rvec d, irid_film_push_cache *c, int reuse)
 {
     if (!reuse) {
@@ -336,8 +338,13 @@ IRID_FN void irid_film_push_keep(irid_film_state *st, cplx a, rvec d, irid_film_
         c->n2 = cplx_make(a.re + st->n02, a.im);
         c->f = irid_film_fresnel(c->n2, c->q, st->n2_below, st->q_below);
         c->e = irid_film_phase(c->q, d, st->lam, st->inv_lam);
+        c->real = IRID_ALL_ZERO(c->f.rs.im) && IRID_ALL_ZERO(c->f.rp.im) && IRID_ALL_ZERO(c->f.ts.im) &&
+                  IRID_ALL_ZERO(c->f.tp.im);
     }
-    irid_film_step(st, c->f, st->e_below, st->nboundaries == 0);
+    if (c->real && st->nboundaries > 0)
+        irid_film_step_real(st, c->f.rs.re, c->f.ts.re, c->f.rp.re, c->f.tp.re, st->e_below);
+    else
+        irid_film_step(st, c->f, st->e_below, st->nboundaries == 0);
     st->q_below = c->q;
     st->n2_below = c->n2;
     st->e_below = c->e;
