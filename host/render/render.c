@@ -339,6 +339,18 @@ static int reversed_stack(const irid_render_job *job, int s, render_data *d, int
  * row, |S_u| -> 0) then slows only the steps near it, where the global bound
  * slows them everywhere.  An object whose bound was given whole (lip_* 0)
  * keeps it; one without a bound (fixed steps) gets 0. */
+/* a piece and its box's lower x, sorted by that */
+typedef struct lo_x_key {
+    double x;
+    int piece;
+} lo_x_key;
+
+static int by_lo_x(const void *a, const void *b)
+{
+    double x = ((const lo_x_key *)a)->x, y = ((const lo_x_key *)b)->x;
+    return x < y ? -1 : x > y ? 1 : 0;
+}
+
 static int piece_lipschitz(const irid_render_job *job, const irid_patch_model *m, const int *obj,
                            const float *uv, float *obb, irid_err *err)
 {
@@ -383,9 +395,31 @@ static int piece_lipschitz(const irid_render_job *job, const irid_patch_model *m
         double l = 2.0 * (ob->lip_base + (ob->lip_u > 0 ? ob->lip_u / su : 0) + (ob->lip_v > 0 ? ob->lip_v / sv : 0));
         L[p] = isfinite(l) && l > 0 ? l : ob->lipschitz;
     }
-    for (int p = 0; p < n; p++) {
-        double lm = L[p];
-        for (int q = 0; any && q < n; q++) {
+    /* the neighbourhoods by a sweep along x over the pieces sorted by their
+     * boxes' lower x: a piece within 4 s of p's box starts at most the widest
+     * piece's width plus 4 s before p's box does */
+    lo_x_key *order = any ? malloc(sizeof *order * at_least_one(n)) : NULL;
+    if (any && !order) {
+        free(L);
+        free(box);
+        return irid_fail(err, "out of memory");
+    }
+    double wmax = 0;
+    for (int p = 0; any && p < n; p++) {
+        order[p].x = box[6 * p];
+        order[p].piece = p;
+        wmax = fmax(wmax, box[6 * p + 3] - box[6 * p]);
+    }
+    if (any)
+        qsort(order, (size_t)n, sizeof *order, by_lo_x);
+    for (int i = 0; i < n; i++) {
+        int p = any ? order[i].piece : i;
+        double lm = L[p], r = 4.0 * soft;
+        int j0 = i;
+        while (any && j0 > 0 && order[j0 - 1].x >= box[6 * p] - r - wmax)
+            j0--;
+        for (int j = j0; any && j < n && order[j].x <= box[6 * p + 3] + r; j++) {
+            int q = order[j].piece;
             if (!(L[q] > lm))
                 continue;
             double g2 = 0;
@@ -393,12 +427,13 @@ static int piece_lipschitz(const irid_render_job *job, const irid_patch_model *m
                 double g = fmax(0.0, fmax(box[6 * q + k] - box[6 * p + 3 + k], box[6 * p + k] - box[6 * q + 3 + k]));
                 g2 += g * g;
             }
-            if (g2 <= 16.0 * soft * soft)
+            if (g2 <= r * r)
                 lm = L[q];
         }
         float f = (float)lm;
         obb[IRID_PIECE_OBB_FLOATS * p + 15] = (double)f < lm ? nextafterf(f, INFINITY) : f;
     }
+    free(order);
     free(L);
     free(box);
     return 0;
