@@ -976,6 +976,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     float relax_t = -1.0f, relax_r = 0.0f, relax_H = 0.0f;
     int relax_on = 1;
     irid_bz_dist dq;
+    dq.patch = -1; /* no query yet */
     int obj;
     irid_bz_hint hint;
     irid_bz_hint_init(&hint);
@@ -1011,10 +1012,14 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         }
         s->st->steps++;
         irid_v3 p = irid_v3_add(o, irid_v3_scale(d, t));
-        /* outside every shell by the patches' boxes: skip without a distance query */
+        /* outside every shell by the patches' boxes: skip without a distance
+         * query.  Only whether the bound reaches the largest reach matters, so
+         * a point still within it of the last query's closest piece (the
+         * common case near a surface) needs no search of the other pieces */
         float mshell = s->objects[IRID_OBJ_MSHELL];
         int nearest;
-        float lb = march_lower_bound(s, p, mshell, -1, &nearest);
+        float lb2_last = dq.patch >= 0 ? piece_lb2(s, dq.patch, p) : 3.0e38f;
+        float lb = lb2_last < mshell * mshell ? sqrt(lb2_last) : march_lower_bound(s, p, mshell, -1, &nearest);
         if (relax_t >= 0.0f && lb >= mshell && relax_r + (lb - mshell) < t - relax_t) {
             t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
             continue;
