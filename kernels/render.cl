@@ -518,6 +518,8 @@ typedef struct rhit {
     int obj;
     int n_undefined;
     int exhausted; /* set by scene_hit, hit or miss: a marched segment ran out of steps */
+    int piece;     /* a marched hit's closest piece (-1: an exact hit), and its (u, v) on it */
+    float pu, pv;
 } rhit;
 
 #ifndef IRID_RENDER_MARCH
@@ -947,7 +949,8 @@ IRID_FN float relax_back(float *relax_t, float relax_r, int *relax_on, float *t_
     return t;
 }
 
-IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h, int any)
+IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h, int any,
+                  const rhit *from)
 {
     if (s->mps.count == 0)
         return 0;
@@ -980,6 +983,14 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     int obj;
     irid_bz_hint hint;
     irid_bz_hint_init(&hint);
+    /* a ray that leaves a marched hit (a shadow ray, a bounce, the probe)
+     * starts at its closest point: the first query is seeded there, as a
+     * step's by the previous one, instead of by a search of every box */
+    if (from && from->piece >= 0) {
+        hint.patch = from->piece;
+        hint.u = from->pu;
+        hint.v = from->pv;
+    }
     for (int i = 0; i < IRID_RENDER_MARCH_MAX_STEPS; i++) {
         if (!(t < tmax)) {
             if (relax_t >= 0.0f) { /* a relaxed skip past tmax: its end is unchecked */
@@ -1140,6 +1151,9 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             h->n = march_normal(s, x, Hx, &dq, obj, &hint, &und);
             h->t = a;
             piece_uv(s, dq.patch, dq.u, dq.v, &h->u, &h->v);
+            h->piece = dq.patch;
+            h->pu = dq.u;
+            h->pv = dq.v;
             h->obj = obj;
             h->n_undefined = und;
             return 1;
@@ -1156,11 +1170,13 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
 
 /* The nearest hit with t in (tmin, tmax): exact on the unmodulated objects,
  * marched on the shape-modulated ones (only up to the exact hit). */
-IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h)
+IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h,
+                      const rhit *from)
 {
     irid_bz_hit e = irid_bz_intersect(&s->ps, &s->bvh, o, d, tmin);
     int found = e.patch >= 0 && e.t < tmax;
     h->exhausted = 0;
+    h->piece = -1;
     if (found) {
         float4 m = s->piece_uv[e.patch]; /* the piece's (u, v) in its source patch */
         h->t = e.t;
@@ -1173,7 +1189,7 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
     }
 #if IRID_RENDER_MARCH
     rhit m;
-    int r = march(s, o, d, tmin, tmax, &m, 0);
+    int r = march(s, o, d, tmin, tmax, &m, 0, from);
     if (r == 1) {
         *h = m;
         h->exhausted = 0;
@@ -1189,13 +1205,13 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
 /* Whether anything lies on the ray between tmin and tmax (a shadow ray):
  * an exact patch ends the search at once, a marched object at its first
  * crossing from outside, without refining it or its normal. */
-IRID_FN int scene_occluded(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax)
+IRID_FN int scene_occluded(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, const rhit *from)
 {
     if (irid_bz_occluded(&s->ps, &s->bvh, o, d, tmin, tmax))
         return 1;
 #if IRID_RENDER_MARCH
     rhit m;
-    int r = march(s, o, d, tmin, tmax, &m, 1);
+    int r = march(s, o, d, tmin, tmax, &m, 1, from);
     if (r == 2)
         s->st->exhausted++;
     return r == 1;
@@ -1525,7 +1541,7 @@ __kernel void render_probe(float eps RSCENE_PARAMS, __global const float *rays, 
     __global const float *r = rays + 6 * i;
     rhit h;
     int hit = scene_hit(&S, irid_v3_make(r[0], r[1], r[2]), v3_norm(irid_v3_make(r[3], r[4], r[5])),
-                        eps, 3.0e38f, &h);
+                        eps, 3.0e38f, &h, NULL);
     __global float *o = out + 8 * i;
     o[0] = hit ? h.t : -1.0f;
     o[1] = hit ? h.n.x : 0.0f;
@@ -1552,7 +1568,7 @@ __kernel void render_occluded(float eps RSCENE_PARAMS, __global const float *ray
     S.st = &st;
     __global const float *r = rays + 7 * i;
     out[i] = scene_occluded(&S, irid_v3_make(r[0], r[1], r[2]), v3_norm(irid_v3_make(r[3], r[4], r[5])), eps,
-                            r[6])
+                            r[6], NULL)
                  ? 1.0f
                  : 0.0f;
 }
@@ -1795,9 +1811,11 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
         /* the weight of what the next segment sees where it escapes: 1, or the
          * chosen branch's probability when the other branch was probed */
         float env_w = 1.0f;
+        rhit hprev; /* the hit the path leaves (its closest piece seeds the next march) */
+        hprev.piece = -1;
         for (int depth = 0; depth < max_depth; depth++) {
             rhit h;
-            int hit = scene_hit(&S, o, d, eps, 3.0e38f, &h), lfront = 0;
+            int hit = scene_hit(&S, o, d, eps, 3.0e38f, &h, depth > 0 ? &hprev : NULL), lfront = 0;
             int lhit = rect_hit(&S, o, d, eps, hit ? h.t : 3.0e38f, &lfront);
             if (lhit >= 0) { /* a rect light ends the path: its radiance, if seen through delta events */
                 __global const float *lt = lights + IRID_LIGHT_FLOATS * lhit;
@@ -1874,7 +1892,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                 float cos_l = irid_v3_dot(n, wi);
                 if (cos_l <= 0.0f)
                     continue;
-                if (scene_occluded(&S, xo, wi, eps, dist))
+                if (scene_occluded(&S, xo, wi, eps, dist, &h))
                     continue;
                 float scale = lt[IRID_LIGHT_INTENSITY] * fall * cos_l;
                 rvec Rl[IRID_RENDER_GROUPS], Tl[IRID_RENDER_GROUPS], Rx[IRID_RENDER_GROUPS];
@@ -1992,7 +2010,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
             if (probe) {
                 int ko = refl ? (base == IRID_RBASE_DIFFUSE ? RBRANCH_DIFFUSE : RBRANCH_THROUGH) : RBRANCH_REFLECT;
                 rbranch bo = branch_dir(ko, n, d, x, eps, cos_i, a2, &rng);
-                if (bo.ok && !scene_occluded(&S, bo.o, bo.d, eps, 3.0e38f)) {
+                if (bo.ok && !scene_occluded(&S, bo.o, bo.d, eps, 3.0e38f, &h)) {
                     int pf = 0, pl = rect_hit(&S, bo.o, bo.d, eps, 3.0e38f, &pf), pd = delta && bo.delta;
                     if (pl < 0 || (pd && pf)) {
                         rvec fo[IRID_RENDER_GROUPS];
@@ -2016,6 +2034,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
             d = bc.d;
             o = bc.o;
             delta = delta && bc.delta;
+            hprev = h;
         }
 #if IRID_RENDER_SPECTRAL
         { /* per-bin sums of radiance and counts of samples */
