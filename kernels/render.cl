@@ -1357,7 +1357,7 @@ IRID_FN int light_sample(__global const float *lt, irid_v3 xo, irid_rng *rng, ir
 
 /* The nearest rect light the ray (o, d) meets with t in (tmin, tmax), or
  * -1; *front: it meets the emitting face (either face when two-sided). */
-IRID_FN int rect_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, int *front)
+IRID_FN int rect_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, int *front, float *tl)
 {
     int best = -1;
     for (int li = 0; li < s->nlights; li++) {
@@ -1383,6 +1383,8 @@ IRID_FN int rect_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tm
         tmax = t;
         *front = dn < 0.0f || lt[IRID_LIGHT_TWO_SIDED] != 0.0f;
     }
+    if (tl)
+        *tl = tmax;
     return best;
 }
 
@@ -1816,7 +1818,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
         for (int depth = 0; depth < max_depth; depth++) {
             rhit h;
             int hit = scene_hit(&S, o, d, eps, 3.0e38f, &h, depth > 0 ? &hprev : NULL), lfront = 0;
-            int lhit = rect_hit(&S, o, d, eps, hit ? h.t : 3.0e38f, &lfront);
+            int lhit = rect_hit(&S, o, d, eps, hit ? h.t : 3.0e38f, &lfront, NULL);
             if (lhit >= 0) { /* a rect light ends the path: its radiance, if seen through delta events */
                 __global const float *lt = lights + IRID_LIGHT_FLOATS * lhit;
                 for (int g = 0; g < IRID_RENDER_GROUPS && delta && lfront; g++)
@@ -2010,8 +2012,13 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
             if (probe) {
                 int ko = refl ? (base == IRID_RBASE_DIFFUSE ? RBRANCH_DIFFUSE : RBRANCH_THROUGH) : RBRANCH_REFLECT;
                 rbranch bo = branch_dir(ko, n, d, x, eps, cos_i, a2, &rng);
-                if (bo.ok && !scene_occluded(&S, bo.o, bo.d, eps, 3.0e38f, &h)) {
-                    int pf = 0, pl = rect_hit(&S, bo.o, bo.d, eps, 3.0e38f, &pf), pd = delta && bo.delta;
+                /* a rect light first (it is not geometry): the ray escapes to it
+                 * when nothing lies before it, to the environment when nothing lies
+                 * on the ray at all */
+                float tl = 3.0e38f;
+                int pf = 0, pl = bo.ok ? rect_hit(&S, bo.o, bo.d, eps, 3.0e38f, &pf, &tl) : -1;
+                if (bo.ok && !scene_occluded(&S, bo.o, bo.d, eps, pl >= 0 ? tl : 3.0e38f, &h)) {
+                    int pd = delta && bo.delta;
                     if (pl < 0 || (pd && pf)) {
                         rvec fo[IRID_RENDER_GROUPS];
                         branch_weight(&S, ob, ko, &bo, front, film, x, h.u, h.v, lam, R, T, fo);

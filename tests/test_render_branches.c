@@ -19,6 +19,13 @@
  *  - "one" is the old path tracer: its render and the probed one differ
  *    (the check can fail), and a scene without an environment or rect light
  *    (nothing to probe) renders bit for bit the same either way;
+ *  - a rect light seen in a mirror-like film through the probe with a wall
+ *    behind it (rect lights are not geometry: the probe's ray escapes to
+ *    the light when nothing lies before it): the probed frame's mean Y is
+ *    within 1% of the one-branch frame's, and so is the mean over the
+ *    pixels that mirror the light (1024 spp each, other seeds; measured
+ *    0.998 at 2048 spp; 0.25 there, 0.53 over the frame, when the wall
+ *    hid the light from the probe);
  *  - shadow rays (the probe's, the lights'; scene_occluded, the any-hit
  *    search of kernels/bezier_intersect.h irid_bz_occluded): on 4000 rays
  *    from points around and inside the seashell in random directions, a ray
@@ -34,6 +41,44 @@
 #include "render/render.h"
 #include "render/render_scene.h"
 #include "scene/scene.h"
+
+/* A nacre plate (white base, mirror-like film) that mirrors a rect light,
+ * with a wall behind the light and no environment. */
+static const char rect_scene[] =
+    "{\"camera\": {\"from\": [0, -2, 2], \"at\": [0, 0, 0], \"up\": [0, 0, 1], \"fov_deg\": 50,"
+    " \"width\": 32, \"height\": 24},\n"
+    " \"lights\": [{\"type\": \"rect\", \"corner\": [-1.5, 1.8, 1.2], \"edge_u\": [3, 0, 0], "
+    "\"edge_v\": [0, 0.4, 1.2], \"spectrum\": \"d65\", \"intensity\": 2}],\n"
+    " \"objects\": [{\"patches\": {\"patches\": [{\"degree\": [1, 1], \"points\": "
+    "[[-1, -1, 0], [-1, 1, 0], [1, -1, 0], [1, 1, 0]]}]},\n"
+    "   \"material\": {\"stack\": \"preset:nacre\", \"base\": {\"type\": \"diffuse\", \"albedo\": "
+    "{\"constant\": 0.85}}}},\n"
+    "  {\"patches\": {\"patches\": [{\"degree\": [1, 1], \"points\": "
+    "[[-6, 4, -1], [-6, 4, 6], [6, 4, -1], [6, 4, 6]]}]},\n"
+    "   \"material\": {\"stack\": \"preset:nacre\", \"base\": {\"type\": \"diffuse\", \"albedo\": "
+    "{\"constant\": 0.5}}}}],\n"
+    " \"render\": {\"spp\": 1024, \"wavelengths\": 16, \"max_depth\": 3, \"seed\": 5}}\n";
+
+static int render_rect(irid_cl *cl, int one, unsigned seed_xor, float *acc)
+{
+    irid_err err;
+    irid_scene sc;
+    irid_render_job job;
+    if (!CHECK(irid_scene_parse(rect_scene, "rect.json", NULL, &sc, &err) == 0, "rect.json: %s", err.msg))
+        return -1;
+    sc.render.branch_one = one;
+    sc.render.seed ^= seed_xor;
+    int rc = -1;
+    if (CHECK(irid_render_job_from_scene(&sc, &job, &err) == 0, "rect.json: %s", err.msg)) {
+        irid_render_region r = irid_render_region_full(&job);
+        irid_render_stats st;
+        rc = irid_render_run_region(cl, 1, &job, &r, acc, &st, NULL, &err);
+        CHECK(rc == 0, "render rect.json (branches %s): %s", one ? "one" : "probe", rc ? err.msg : "");
+        irid_render_job_free(&job);
+    }
+    irid_scene_free(&sc);
+    return rc;
+}
 
 typedef struct setup {
     const char *file;
@@ -185,6 +230,35 @@ int main(void)
         free(a);
         free(b);
     }
+    /* a rect light in a mirror, with a wall behind it */
+    {
+        enum { N = 32 * 24 };
+        float *a = calloc(4 * N, sizeof(float)), *b = calloc(4 * N, sizeof(float));
+        if (a && b && render_rect(&cl, 0, 0x11u, a) == 0 && render_rect(&cl, 1, 0x22u, b) == 0) {
+            double ya = 0, yb = 0, la = 0, lb = 0;
+            int nl = 0;
+            for (int i = 0; i < N; i++) {
+                double pa = a[4 * i + 1] / a[4 * i + 3], pb = b[4 * i + 1] / b[4 * i + 3];
+                ya += pa / N;
+                yb += pb / N;
+                if (pb > 0.2) { /* the pixels that mirror the light */
+                    la += pa;
+                    lb += pb;
+                    nl++;
+                }
+            }
+            printf("rect light in a mirror: mean Y probed %.5f, one branch %.5f; over the %d pixels that mirror "
+                   "the light: %.5f, %.5f\n", ya, yb, nl, nl ? la / nl : 0.0, nl ? lb / nl : 0.0);
+            CHECK(nl > 10, "some pixels mirror the light (%d)", nl);
+            CHECK(fabs(ya / yb - 1) < 0.01, "the probed frame's mean Y within 1%% of one branch's (%.5f, %.5f)", ya,
+                  yb);
+            CHECK(nl > 0 && fabs(la / lb - 1) < 0.01, "over the mirrored light within 1%% (%.5f, %.5f)",
+                  nl ? la / nl : 0.0, nl ? lb / nl : 0.0);
+        }
+        free(a);
+        free(b);
+    }
+
     /* shadow rays against the nearest hits */
     {
         const char *src = getenv("IRID_SOURCE_DIR");

@@ -810,7 +810,7 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_bvh_link: return (rb_src){d->bvh.link, 2 * (size_t)d->bvh.nodes};
     case RBUF_bvh_prim: return (rb_src){d->bvh.prim, (size_t)d->bvh.count};
     case RBUF_patch_object: return (rb_src){d->patch_object, (size_t)d->pb.count};
-    case RBUF_piece_uv: return (rb_src){d->piece_uv, 4 * (size_t)d->pb.count};
+    case RBUF_piece_uv: return (rb_src){d->piece_uv, (size_t)d->pb.count};
     case RBUF_mctrl: return (rb_src){d->mpb.ctrl, 3 * (size_t)d->mpb.npts};
     case RBUF_mtable: return (rb_src){d->mpb.table, 4 * (size_t)d->mpb.count};
     case RBUF_mpbox: return (rb_src){d->mpb.pbox, 6 * (size_t)d->mpb.count};
@@ -818,7 +818,7 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_mbvh_link: return (rb_src){d->mbvh.link, 2 * (size_t)d->mbvh.nodes};
     case RBUF_mbvh_prim: return (rb_src){d->mbvh.prim, (size_t)d->mbvh.count};
     case RBUF_mpatch_object: return (rb_src){d->mpatch_object, (size_t)d->mpb.count};
-    case RBUF_mpiece_uv: return (rb_src){d->mpiece_uv, 4 * (size_t)d->mpb.count};
+    case RBUF_mpiece_uv: return (rb_src){d->mpiece_uv, (size_t)d->mpb.count};
     case RBUF_mpiece_obb: return (rb_src){d->mpiece_obb, IRID_PIECE_OBB_FLOATS / 4 * (size_t)d->mpb.count};
     case RBUF_mpiece_nbr: return (rb_src){d->mpiece_nbr, 4 * (size_t)d->mpb.count};
     case RBUF_objects: return (rb_src){d->objects, IRID_OBJ_FLOATS * (size_t)job->nobjects};
