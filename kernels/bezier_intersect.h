@@ -269,8 +269,40 @@ IRID_FN int irid_bz_ray_patch(const irid_patchset *s, int p, irid_v3 o, irid_v3 
     return 1;
 }
 
-/* Nearest hit with t > tmin of the ray o + t d, through the BVH when b has
- * nodes, else over every patch. */
+/* The patch hit by the ray o + t d with tmin < t < *tbest, through the BVH
+ * when b has nodes, else over every patch, or -1: the nearest one (*tbest,
+ * *pu, *pv its hit), or with `any` the first one found. */
+IRID_FN int irid_bz_search(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
+                           real *tbest, real *pu, real *pv, int any)
+{
+    irid_bz_frame f = irid_bz_frame_make(d);
+    irid_ray ray = irid_ray_make(o, d);
+    int hit = -1;
+    real te;
+    if (b->nodes > 0) {
+        irid_bvh_iter it;
+        irid_bvh_ray_begin(&it, b, &ray, tmin, *tbest);
+        int p;
+        while ((p = irid_bvh_ray_next(&it, b, &ray, tmin, *tbest)) >= 0)
+            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, *tbest, &te) &&
+                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, tbest, pu, pv)) {
+                hit = p;
+                if (any)
+                    break;
+            }
+    } else {
+        for (int p = 0; p < s->count; p++)
+            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, *tbest, &te) &&
+                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, tbest, pu, pv)) {
+                hit = p;
+                if (any)
+                    break;
+            }
+    }
+    return hit;
+}
+
+/* Nearest hit with t > tmin of the ray o + t d. */
 IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,
                                       real tmin)
 {
@@ -282,23 +314,8 @@ IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b,
     h.normal_undefined = 1;
     if (!(irid_v3_dot(d, d) > IRID_R(0)))
         return h;
-    irid_bz_frame f = irid_bz_frame_make(d);
-    irid_ray ray = irid_ray_make(o, d);
-    real tbest = IRID_REAL_MAX, u = IRID_R(0), v = IRID_R(0), te;
-    if (b->nodes > 0) {
-        irid_bvh_iter it;
-        irid_bvh_ray_begin(&it, b, &ray, tmin, tbest);
-        int p;
-        while ((p = irid_bvh_ray_next(&it, b, &ray, tmin, tbest)) >= 0)
-            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, tbest, &te) &&
-                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, &tbest, &u, &v))
-                h.patch = p;
-    } else {
-        for (int p = 0; p < s->count; p++)
-            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, tbest, &te) &&
-                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, &tbest, &u, &v))
-                h.patch = p;
-    }
+    real tbest = IRID_REAL_MAX, u = IRID_R(0), v = IRID_R(0);
+    h.patch = irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 0);
     if (h.patch < 0)
         return h;
     h.t = tbest;
@@ -319,24 +336,8 @@ IRID_FN int irid_bz_occluded(const irid_patchset *s, const irid_bvh *b, irid_v3 
 {
     if (!(irid_v3_dot(d, d) > IRID_R(0)) || !(tmax > tmin))
         return 0;
-    irid_bz_frame f = irid_bz_frame_make(d);
-    irid_ray ray = irid_ray_make(o, d);
-    real tbest = tmax, u, v, te;
-    if (b->nodes > 0) {
-        irid_bvh_iter it;
-        irid_bvh_ray_begin(&it, b, &ray, tmin, tbest);
-        int p;
-        while ((p = irid_bvh_ray_next(&it, b, &ray, tmin, tbest)) >= 0)
-            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, tbest, &te) &&
-                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, &tbest, &u, &v))
-                return 1;
-    } else {
-        for (int p = 0; p < s->count; p++)
-            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, tbest, &te) &&
-                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, &tbest, &u, &v))
-                return 1;
-    }
-    return 0;
+    real tbest = tmax, u, v;
+    return irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 1) >= 0;
 }
 
 #endif /* IRID_BEZIER_INTERSECT_H */

@@ -13,7 +13,7 @@ target_link_libraries(irid_bench_native PUBLIC irid::irid)
 
 add_executable(irid_bench
   main.c bench_film.c bench_distance.c bench_distance_native.c
-  bench_render.c bench_march.c bench_converge.c bench_stability.c bench_stability_film.c bench_stability_bezier.c)
+  bench_render.c bench_march.c bench_converge.c bench_stability.c bench_stability_film.c bench_stability_bezier.c bench_compare.c)
 set_target_properties(irid_bench PROPERTIES OUTPUT_NAME irid-bench RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(irid_bench PRIVATE irid_bench_common irid_bench_native irid::irid irid_testref)
 set_source_files_properties(film_native.c PROPERTIES

@@ -16,5 +16,6 @@ int irid_bench_distance_native(const irid_bench_opts *o, int argc, char **argv);
 int irid_bench_march(const irid_bench_opts *o, int argc, char **argv);           /* bench_march.c */
 int irid_bench_converge(const irid_bench_opts *o, int argc, char **argv);        /* bench_converge.c */
 int irid_bench_stability(const irid_bench_opts *o, int argc, char **argv);       /* bench_stability.c */
+int irid_bench_compare(const irid_bench_opts *o, int argc, char **argv);         /* bench_compare.c */
 
 #endif
