@@ -92,6 +92,7 @@ IRID_FN float irid_mod_n(int material, float n, irid_v3 x, float u, float v)
  * steps. */
 typedef struct rstats {
     uint queries, clipped, steps, exhausted, film_tab, film_direct;
+    uint balls, reseeds; /* march_ball jumps taken, stale seeds restarted (hyper) */
 } rstats;
 
 typedef struct rscene {
@@ -106,6 +107,8 @@ typedef struct rscene {
     __global const float4 *mpiece_uv; /* each marched piece's rectangle in its source patch */
     __global const float4 *mpiece_obb; /* ... its oriented box (host/geom/patch_pieces.h) */
     __global const int *mpiece_nbr;    /* ... its edge neighbours */
+    __global const int *mpiece_crowd;  /* ... the pieces of other sheets near it: first, count */
+    __global const int *mpiece_crowd_list;
     __global const float *objects;
     __global const int *stacks;
     __global const float4 *media;
@@ -697,78 +700,120 @@ IRID_FN void piece_guess(const rscene *s, int q, irid_v3 p, float *u, float *v)
 
 /* how many other pieces a seeded answer is checked against by Newton
  * before clipping answers instead */
-/* 1 (several marched objects): a seeded answer inside its shell is checked
- * against the other objects' pieces too (host/render/render.c) */
-#ifndef IRID_RENDER_VERIFY_OTHERS
-#define IRID_RENDER_VERIFY_OTHERS 0
-#endif
-
 #ifndef IRID_RENDER_VERIFY_PIECES
 #define IRID_RENDER_VERIFY_PIECES 6
 #endif
 
-/* Check a seeded answer dq at p (a ray's first, or one outside the shell
- * so) against the other pieces, without clipping: every piece whose boxes
- * (piece_lb2) are nearer than the answer either lies outside the shell by
- * its bound, which then caps the distance (a lower bound is all an
- * outside step needs), or is solved by seeded Newton from its box's
- * projection (with hand-over), a nearer answer replacing dq.  Small split
- * pieces are nearly flat, so Newton from there finds the piece's closest
- * point.  Returns 0 (dq unchanged in patch) when a descent failed or more
- * than IRID_RENDER_VERIFY_PIECES needed one: clipping answers then. */
-IRID_FN int verify_by_newton(const rscene *s, irid_v3 p, irid_bz_dist *dq, float so, int others_only)
+/* One candidate piece q of a check (verify_by_newton, verify_crowd): a
+ * piece whose boxes (piece_lb2) are nearer than the answer either lies
+ * outside the shell by its bound, which then caps the distance (a lower
+ * bound is all an outside step needs), or is solved by seeded Newton from
+ * its box's projection (with hand-over), a nearer answer becoming the
+ * winner.  Small split pieces are nearly flat, so Newton from there finds
+ * the piece's closest point.  Returns 0 when a descent failed or more than
+ * IRID_RENDER_VERIFY_PIECES needed one. */
+IRID_FN int verify_piece(const rscene *s, irid_v3 p, int q, float so, float *dist, irid_bz_best *win,
+                         int *have_win, int *best_patch, int *tried)
 {
-    int own = s->mpatch_object[dq->patch];
+    float lb2 = piece_lb2(s, q, p);
+    if (!(lb2 < *dist * *dist))
+        return 1;
+    if (lb2 >= so * so) { /* outside the shell by its bound */
+        *dist = sqrt(lb2);
+        return 1;
+    }
+    if (++*tried > IRID_RENDER_VERIFY_PIECES)
+        return 0;
+    irid_bz_hint hq;
+    hq.patch = q;
+    piece_guess(s, q, p, &hq.u, &hq.v);
+    irid_bz_best b;
+    irid_bz_best_init(&b, p);
+    if (!irid_bz_hint_handover(&s->mps, &hq, 3.0e38f, s->mpiece_nbr, &b))
+        return 0;
+    float d = sqrt(irid_bz_best_d2(&b));
+    if (d < *dist) {
+        *dist = d;
+        *win = b;
+        *have_win = 1;
+        *best_patch = b.patch;
+    }
+    return 1;
+}
+
+/* the winner of a check replaces the answer; the distance is the least
+ * found (a bound may have capped it) */
+IRID_FN void verify_finish(const rscene *s, irid_bz_dist *dq, float dist, const irid_bz_best *win, int have_win,
+                           int best_patch)
+{
+    if (have_win && best_patch != dq->patch)
+        *dq = irid_bz_finish(&s->mps, win);
+    dq->dist = fmin(dq->dist, dist);
+}
+
+/* Check a seeded answer dq at p (a ray's first, or one outside the shell)
+ * against every other piece its boxes cannot rule out, found through the
+ * BVH, without clipping (verify_piece); inside the shell (`inside`: a
+ * crowded piece with more crowding pieces than the host listed) the
+ * answer's edge neighbours are skipped, its own sheet, where the descent
+ * walked.  Returns 0 (dq unchanged in patch) when a check failed: clipping
+ * answers then. */
+IRID_FN int verify_by_newton(const rscene *s, irid_v3 p, irid_bz_dist *dq, float so, int inside)
+{
+    __global const int *own = s->mpiece_nbr + 4 * dq->patch;
     irid_bvh_iter it;
     irid_bvh_point_begin(&it, &s->mbvh, p);
-    int q, tried = 0, best_patch = dq->patch;
+    int q, tried = 0, best_patch = dq->patch, have_win = 0;
     float dist = dq->dist;
     irid_bz_best win;
-    int have_win = 0;
     while ((q = irid_bvh_point_next(&it, &s->mbvh, p, dist * dist)) >= 0) {
-        if (q == dq->patch || q == best_patch || (others_only && s->mpatch_object[q] == own))
+        if (q == dq->patch || q == best_patch ||
+            (inside && (q == own[0] >> 2 || q == own[1] >> 2 || q == own[2] >> 2 || q == own[3] >> 2)))
             continue;
-        float lb2 = piece_lb2(s, q, p);
-        if (!(lb2 < dist * dist))
-            continue;
-        if (lb2 >= so * so) { /* outside the shell by its bound */
-            dist = sqrt(lb2);
-            continue;
-        }
-        if (++tried > IRID_RENDER_VERIFY_PIECES)
+        if (!verify_piece(s, p, q, so, &dist, &win, &have_win, &best_patch, &tried))
             return 0;
-        irid_bz_hint hq;
-        hq.patch = q;
-        piece_guess(s, q, p, &hq.u, &hq.v);
-        irid_bz_best b;
-        irid_bz_best_init(&b, p);
-        if (!irid_bz_hint_handover(&s->mps, &hq, 3.0e38f, s->mpiece_nbr, &b))
+    }
+    verify_finish(s, dq, dist, &win, have_win, best_patch);
+    return 1;
+}
+
+/* Check a seeded answer dq at p inside the shell of a crowded piece against
+ * the pieces of other sheets the host found near it (mpiece_crowd,
+ * host/geom/patch_pieces.h irid_pieces_crowded): no other piece can be
+ * nearer than the answer there.  Returns 0 when a check failed. */
+IRID_FN int verify_crowd(const rscene *s, irid_v3 p, irid_bz_dist *dq, float so, int first, int count)
+{
+    int tried = 0, best_patch = dq->patch, have_win = 0;
+    float dist = dq->dist;
+    irid_bz_best win;
+    for (int k = 0; k < count; k++)
+        if (!verify_piece(s, p, s->mpiece_crowd_list[first + k], so, &dist, &win, &have_win, &best_patch, &tried))
             return 0;
-        float d = sqrt(irid_bz_best_d2(&b));
-        if (d < dist) {
-            dist = d;
-            win = b;
-            have_win = 1;
-            best_patch = b.patch;
-        }
-    }
-    if (have_win && best_patch != dq->patch) {
-        *dq = irid_bz_finish(&s->mps, &win);
-        dq->dist = fmin(dq->dist, dist);
-    } else {
-        dq->dist = fmin(dq->dist, dist);
-    }
+    verify_finish(s, dq, dist, &win, have_win, best_patch);
     return 1;
 }
 
 /* The hypertexture at p (paper eqs. 5-6): the distance to the nearest
  * marched patch, the density D (falling from 1 on the surface to 0 at the
  * softness s), then the object's shape chain. */
+/* how far from its piece's boxes a seed is stale, in softness radii */
+#ifndef IRID_RENDER_RESEED
+#define IRID_RENDER_RESEED 2.0f
+#endif
+
 IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid_bz_hint *hint)
 {
     s->st->queries++;
 #if IRID_RENDER_MARCH_HINT
     int accepted0 = hint->accepted, first = hint->patch < 0;
+    /* a stale seed (the ray skipped far from its piece, between boxes or
+     * spans): a hand-over walk from there would cross many pieces, so the
+     * query starts afresh, as a ray's first does */
+    if (!first && piece_lb2(s, hint->patch, p) > IRID_RENDER_RESEED * IRID_RENDER_RESEED *
+                                                     object_soft(s, hint->patch) * object_soft(s, hint->patch)) {
+        first = 1;
+        s->st->reseeds++;
+    }
     if (first) { /* a ray's first query: Newton on the nearest piece by its boxes */
         int near;
         march_lower_bound(s, p, 0.0f, -1, &near);
@@ -788,9 +833,14 @@ IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid
          * inside the shell: a skip there is at most soft - reach) */
         float so = object_soft(s, dq->patch);
         int outside = first || dq->dist >= so;
-        /* several marched objects: inside its own shell an answer is still
-         * checked against the other objects' pieces */
-        if ((outside || IRID_RENDER_VERIFY_OTHERS) && !verify_by_newton(s, p, dq, so, !outside)) {
+        /* inside the shell of a crowded piece (another sheet near, of this
+         * object or another: host/geom/patch_pieces.h) an answer is still
+         * checked against the pieces off its own sheet */
+        int cfirst = s->mpiece_crowd[2 * dq->patch], ccount = s->mpiece_crowd[2 * dq->patch + 1];
+        int ok = outside || ccount < 0 ? verify_by_newton(s, p, dq, so, !outside)
+                 : ccount > 0          ? verify_crowd(s, p, dq, so, cfirst, ccount)
+                                       : 1;
+        if (!ok) {
             *dq = irid_bz_distance(&s->mps, &s->mbvh, p);
             hinted = 0;
         }
@@ -935,6 +985,62 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
 #define IRID_MARCH_RELAX 1.6f
 #endif
 
+/* The ball jump of a ray that leaves a surface (a shadow ray, a bounce, the
+ * probe).  Sphere tracing climbs out of a thin shell slowly: a ray that
+ * starts a small e above the offset surface D = reach gets unbounding
+ * spheres of radius about e, e (1 + c), e (1 + c)^2, ... (c the cosine of
+ * its angle to the normal), some ten distance queries before it clears the
+ * shell of the pieces around its start.  Instead, one query at a point cb
+ * on the normal through the closest point S, a height rb above it (rb
+ * below the softness, so the query stays in the shell where the seeded
+ * answer is its distance; checked against the other pieces whose boxes
+ * are nearer, as an answer outside the shell is, by verify_by_newton),
+ * gives the ball B(cb, db - reach) clear of the surface.  Where the
+ * surface does not curve towards the ray faster than this ball, db = rb,
+ * the start lies inside it by about e, and the ray stays inside for a
+ * chord of about 2 (rb - reach) c: one query for the whole climb.  The
+ * segment taken is [t, t + tb) with [t, t + r) in the start's own ball of
+ * radius r and [t + t1, t + tb) in B(cb, db - reach), t1 <= r; returns tb,
+ * or 0 where the two balls leave a gap (the march then steps as before).
+ * IRID_RENDER_MARCH_BALL 0 turns it off; IRID_RENDER_BALL_HEIGHT is rb in
+ * softness radii. */
+#ifndef IRID_RENDER_MARCH_BALL
+#define IRID_RENDER_MARCH_BALL 1
+#endif
+#ifndef IRID_RENDER_BALL_HEIGHT
+#define IRID_RENDER_BALL_HEIGHT 0.9f
+#endif
+#if IRID_RENDER_MARCH_BALL
+IRID_FN float march_ball(const rscene *s, irid_v3 p, irid_v3 d, const irid_bz_dist *dq, float reach, float r,
+                         const irid_bz_hint *hint)
+{
+    float soft = object_soft(s, dq->patch), rb = IRID_RENDER_BALL_HEIGHT * soft;
+    if (!(dq->dist > 0.0f && dq->dist < rb))
+        return 0.0f;
+    irid_v3 nrm = irid_v3_scale(irid_v3_sub(p, dq->point), 1.0f / dq->dist);
+    float c = irid_v3_dot(nrm, d);
+    if (!(c > 0.1f))
+        return 0.0f;
+    irid_v3 cb = irid_v3_add(dq->point, irid_v3_scale(nrm, rb));
+    irid_bz_dist db;
+    irid_bz_hint hb = *hint;
+    int objb;
+    hyper(s, cb, &db, &objb, &hb);
+    if (db.patch < 0 || !verify_by_newton(s, cb, &db, soft, 0))
+        return 0.0f;
+    /* the answer's rounding: a few ulps of the coordinates */
+    float R = db.dist - reach - ulp_floor(fmax(fmax(fabs(cb.x), fabs(cb.y)), fabs(cb.z)));
+    if (!(R > 0.0f))
+        return 0.0f;
+    irid_v3 w = irid_v3_sub(p, cb);
+    float bq = irid_v3_dot(w, d), disc = bq * bq - (irid_v3_dot(w, w) - R * R);
+    if (!(disc > 0.0f))
+        return 0.0f;
+    float sq = sqrt(disc), t1 = -bq - sq, t2 = -bq + sq;
+    return t1 <= r ? fmax(t2 * (1.0f - 1e-4f), 0.0f) : 0.0f;
+}
+#endif
+
 /* A relaxed skip that its check refused: back to its safe end (where the
  * next step starts, from relax_t as the bracket's outside end), and no more
  * relaxation on this ray.  Returns the new t. */
@@ -983,6 +1089,9 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     int obj;
     irid_bz_hint hint;
     irid_bz_hint_init(&hint);
+#if IRID_RENDER_MARCH_BALL
+    int ball_try = from && from->piece >= 0; /* one ball per ray that leaves a marched hit */
+#endif
     /* a ray that leaves a marched hit (a shadow ray, a bounce, the probe)
      * starts at its closest point: the first query is seeded there, as a
      * step's by the previous one, instead of by a search of every box */
@@ -1067,6 +1176,22 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         if (dq.dist >= reach) { /* beyond where the surface can be: skip to there, or to the next box */
             leaving = 0;
             float r = fmax(dq.dist - reach, 0.0f);
+#if IRID_RENDER_MARCH_BALL
+            /* a ray that moves away from its closest point near the surface
+             * (a shadow ray or a bounce leaving a hit): one ball, tangent at
+             * that point, instead of a sphere-traced climb (march_ball) */
+            if (ball_try && relax_t < 0.0f) {
+                ball_try = 0;
+                float tb = march_ball(s, p, d, &dq, reach, r, &hint);
+                if (tb > r) {
+                    s->st->balls++;
+                    t_prev = t;
+                    Hprev = H;
+                    t += tb;
+                    continue;
+                }
+            }
+#endif
             float tn = t + r + fmax(tol, floor_t);
             t_prev = t;
             Hprev = H;
@@ -1409,6 +1534,8 @@ IRID_FN void rscene_init(rscene *S RSCENE_PARAMS)
     S->mpiece_uv = mpiece_uv;
     S->mpiece_obb = mpiece_obb;
     S->mpiece_nbr = mpiece_nbr;
+    S->mpiece_crowd = mpiece_crowd;
+    S->mpiece_crowd_list = mpiece_crowd_list;
     S->objects = objects;
     S->stacks = stacks;
     S->media = media;
@@ -1538,7 +1665,7 @@ __kernel void render_probe(float eps RSCENE_PARAMS, __global const float *rays, 
         return;
     rscene S;
     rscene_init(&S RSCENE_ARGS);
-    rstats st = {0, 0, 0, 0, 0, 0};
+    rstats st = {0, 0, 0, 0, 0, 0, 0, 0};
     S.st = &st;
     __global const float *r = rays + 6 * i;
     rhit h;
@@ -1566,13 +1693,60 @@ __kernel void render_occluded(float eps RSCENE_PARAMS, __global const float *ray
         return;
     rscene S;
     rscene_init(&S RSCENE_ARGS);
-    rstats st = {0, 0, 0, 0, 0, 0};
+    rstats st = {0, 0, 0, 0, 0, 0, 0, 0};
     S.st = &st;
     __global const float *r = rays + 7 * i;
     out[i] = scene_occluded(&S, irid_v3_make(r[0], r[1], r[2]), v3_norm(irid_v3_make(r[3], r[4], r[5])), eps,
                             r[6], NULL)
                  ? 1.0f
                  : 0.0f;
+}
+
+/* Rays that leave a hit, for tests: ray i (origin xyz, direction xyz, then
+ * a direction in the hit's frame: tangent, bitangent, normal, as v3_local
+ * takes them; 9 floats) is traced, and from its hit a second ray leaves as
+ * render_tile's do (from x + eps n, seeded by the hit, scene_hit and
+ * scene_occluded).  out, 14 floats per ray: the first hit's t (-1: a
+ * miss), its point xyz, the second ray's t from its origin (-1: a miss),
+ * whether the second ray is occluded (1/0), the ball jumps and stale seeds
+ * restarted by the second ray's two marches, its direction xyz and the
+ * normal n xyz it left along. */
+__kernel void render_leave(float eps RSCENE_PARAMS, __global const float *rays, int nrays,
+                           __global float *out)
+{
+    int i = (int)get_global_id(0);
+    if (i >= nrays)
+        return;
+    rscene S;
+    rscene_init(&S RSCENE_ARGS);
+    rstats st = {0, 0, 0, 0, 0, 0, 0, 0};
+    S.st = &st;
+    __global const float *r = rays + 9 * i;
+    __global float *o = out + 14 * i;
+    irid_v3 ro = irid_v3_make(r[0], r[1], r[2]), rd = v3_norm(irid_v3_make(r[3], r[4], r[5]));
+    rhit h;
+    for (int k = 0; k < 14; k++)
+        o[k] = -1.0f;
+    if (!scene_hit(&S, ro, rd, eps, 3.0e38f, &h, NULL))
+        return;
+    irid_v3 x = irid_v3_add(ro, irid_v3_scale(rd, h.t));
+    irid_v3 n = irid_v3_dot(h.n, rd) < 0.0f ? h.n : irid_v3_scale(h.n, -1.0f); /* the side the ray came from */
+    irid_v3 d2 = v3_norm(v3_local(n, r[6], r[7], r[8])), o2 = irid_v3_add(x, irid_v3_scale(n, eps));
+    o[0] = h.t;
+    o[1] = x.x;
+    o[2] = x.y;
+    o[3] = x.z;
+    rhit h2;
+    o[4] = scene_hit(&S, o2, d2, eps, 3.0e38f, &h2, &h) ? h2.t : -1.0f;
+    o[5] = scene_occluded(&S, o2, d2, eps, 3.0e38f, &h) ? 1.0f : 0.0f;
+    o[6] = (float)st.balls;
+    o[7] = (float)st.reseeds;
+    o[8] = d2.x;
+    o[9] = d2.y;
+    o[10] = d2.z;
+    o[11] = n.x;
+    o[12] = n.y;
+    o[13] = n.z;
 }
 
 /* The film-plane position (pixel units) of sample smp of pixel (px, py) out
@@ -1776,7 +1950,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
     int px = tx0 + gid % tw, py = ty0 + gid / tw;
     rscene S;
     rscene_init(&S RSCENE_ARGS);
-    rstats st = {0, 0, 0, 0, 0, 0};
+    rstats st = {0, 0, 0, 0, 0, 0, 0, 0};
     S.st = &st;
     irid_v3 origin = irid_v3_make(cam[0], cam[1], cam[2]);
     float4 acc = accum[gid], acc_sq = accum_sq[gid];
@@ -2082,5 +2256,5 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
     }
     accum[gid] = acc;
     accum_sq[gid] = acc_sq;
-    stats[gid] += (uint8)(st.queries, st.clipped, st.steps, st.exhausted, st.film_tab, st.film_direct, 0u, 0u);
+    stats[gid] += (uint8)(st.queries, st.clipped, st.steps, st.exhausted, st.film_tab, st.film_direct, st.balls, st.reseeds);
 }

@@ -43,6 +43,10 @@
     /* ... each piece's oriented box and its edge neighbours (host/geom/patch_pieces.h) */         \
     BUF(float4, mpiece_obb)                                                                        \
     BUF(int, mpiece_nbr)                                                                           \
+    /* ... the pieces of other sheets near it, whose distance is checked inside the shell: the     \
+     * first of its entries in mpiece_crowd_list and their count, -1 for too many */               \
+    BUF(int, mpiece_crowd)                                                                         \
+    BUF(int, mpiece_crowd_list)                                                                    \
     /* materials, films, lights, environment, colour tables */                                     \
     BUF(float, objects)                                                                            \
     BUF(int, stacks)                                                                               \

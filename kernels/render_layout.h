@@ -99,8 +99,12 @@ typedef enum irid_renv {
 #define IRID_FILM_TAB_INTS 8
 /* counters per pixel (render_tile's stats): distance queries, those answered
  * by clipping, march steps, marched segments out of steps, film evaluations
- * from a table, film evaluations layer by layer, 0, 0 */
+ * from a table, film evaluations layer by layer, the march's ball jumps and
+ * its restarted stale seeds */
 #define IRID_RSTAT_COUNT 8
+/* the most pieces of other sheets listed near a marched piece
+ * (mpiece_crowd; host/geom/patch_pieces.h irid_pieces_crowded) */
+#define IRID_PIECE_CROWD_CAP 64
 /* the kernel keeps the modulated thicknesses of a stack's first
  * IRID_RENDER_MAX_LAYERS films and the index shifts of its first
  * IRID_RENDER_MAX_MAT materials (render.cl, film_params); a film table's key

@@ -339,3 +339,172 @@ int irid_pieces_neighbours(const irid_patch_model *m, double tol, int *nbr, irid
     free(g.items);
     return 0;
 }
+
+/* a piece and its box's lower x, sorted by that (irid_pieces_crowded) */
+typedef struct crowd_key {
+    double x;
+    int piece;
+} crowd_key;
+
+static int crowd_by_x(const void *a, const void *b)
+{
+    double x = ((const crowd_key *)a)->x, y = ((const crowd_key *)b)->x;
+    return x < y ? -1 : x > y ? 1 : 0;
+}
+
+int irid_pieces_crowded(const irid_patch_model *m, const double *soft, const int *nbr, int cap, int *crowd,
+                        int **list, int *nlist, irid_err *err)
+{
+    const int n = m->count;
+    *list = NULL;
+    *nlist = 0;
+    for (int p = 0; p < n; p++)
+        crowd[2 * p] = crowd[2 * p + 1] = 0;
+    if (n == 0)
+        return 0;
+    double *box = malloc(sizeof(double) * 6 * (size_t)n);
+    int *start = calloc((size_t)n + 1, sizeof(int)), *items = malloc(sizeof(int) * 8 * (size_t)n),
+        *fill = calloc((size_t)n, sizeof(int)), *mine = malloc(sizeof(int) * (size_t)(cap + 1)),
+        *stamp = malloc(sizeof(int) * (size_t)n), *queue = malloc(sizeof(int) * (size_t)n),
+        *near = malloc(sizeof(int) * (size_t)n);
+    double *nrm = malloc(sizeof(double) * 3 * (size_t)n);
+    size_t lcap = 64, lcount = 0;
+    int *out = malloc(sizeof(int) * lcap);
+    crowd_key *order = malloc(sizeof *order * (size_t)n);
+    if (!box || !start || !items || !fill || !order || !mine || !out || !stamp || !queue || !near || !nrm) {
+        free(box), free(start), free(items), free(fill), free(order), free(mine), free(out);
+        free(stamp), free(queue), free(near), free(nrm);
+        return irid_fail(err, "out of memory for the neighbourhoods of %d patch pieces", n);
+    }
+    /* the adjacency, symmetric: p -> q for each edge link and q -> p back
+     * (a T-junction links only one way) */
+    for (int p = 0; p < n; p++)
+        for (int e = 0; e < 4; e++)
+            if (nbr[4 * p + e] >= 0) {
+                int q = nbr[4 * p + e] >> 2;
+                start[p + 1]++;
+                start[q + 1]++;
+            }
+    for (int p = 0; p < n; p++)
+        start[p + 1] += start[p];
+    for (int p = 0; p < n; p++)
+        for (int e = 0; e < 4; e++)
+            if (nbr[4 * p + e] >= 0) {
+                int q = nbr[4 * p + e] >> 2;
+                items[start[p] + fill[p]++] = q;
+                items[start[q] + fill[q]++] = p;
+            }
+    double wmax = 0, rmax = 0;
+    for (int p = 0; p < n; p++) {
+        double *b = box + 6 * p;
+        b[0] = b[1] = b[2] = DBL_MAX;
+        b[3] = b[4] = b[5] = -DBL_MAX;
+        int cnt = (m->deg[2 * p] + 1) * (m->deg[2 * p + 1] + 1);
+        for (int a = 0; a < cnt; a++)
+            for (int k = 0; k < 3; k++) {
+                double v = m->pts[3 * (m->first[p] + a) + k];
+                b[k] = fmin(b[k], v);
+                b[3 + k] = fmax(b[3 + k], v);
+            }
+        wmax = fmax(wmax, b[3] - b[0]);
+        rmax = fmax(rmax, soft[p]);
+        /* the mean normal: the cross product of the net's corner diagonals */
+        int du = m->deg[2 * p], dv = m->deg[2 * p + 1];
+        const double *P = m->pts + 3 * m->first[p];
+        const double *c00 = P, *c01 = P + 3 * dv, *c10 = P + 3 * (du * (dv + 1)), *c11 = P + 3 * (du * (dv + 1) + dv);
+        double a[3], c[3];
+        sub3(c11, c00, a);
+        sub3(c01, c10, c);
+        double *q = nrm + 3 * p, l;
+        q[0] = a[1] * c[2] - a[2] * c[1];
+        q[1] = a[2] * c[0] - a[0] * c[2];
+        q[2] = a[0] * c[1] - a[1] * c[0];
+        l = sqrt(dot3(q, q));
+        for (int k = 0; k < 3; k++)
+            q[k] = l > 0 ? q[k] / l : 0.0;
+        stamp[p] = -1;
+        order[p].x = b[0];
+        order[p].piece = p;
+    }
+    qsort(order, (size_t)n, sizeof *order, crowd_by_x);
+    int rc = 0;
+    for (int i = 0; i < n && rc == 0; i++) {
+        int p = order[i].piece, k = 0, nn = 0;
+        const double *bp = box + 6 * p;
+        /* the pieces whose boxes lie within 2 max(s_p, s_q) of p's: a piece
+         * that near starts at most the widest piece's width plus 2 rmax
+         * before p's box does */
+        int j0 = i;
+        while (j0 > 0 && order[j0 - 1].x >= bp[0] - 2.0 * rmax - wmax)
+            j0--;
+        for (int j = j0; j < n && order[j].x <= bp[3] + 2.0 * rmax; j++) {
+            int q = order[j].piece;
+            double r = 2.0 * fmax(soft[p], soft[q]), g2 = 0;
+            const double *bq = box + 6 * q;
+            for (int a = 0; a < 3; a++) {
+                double g = fmax(0.0, fmax(bq[a] - bp[3 + a], bp[a] - bq[3 + a]));
+                g2 += g * g;
+            }
+            /* the margin covers the kernel's float boxes */
+            if (q != p && g2 < r * r * (1.0 + 1e-6)) {
+                near[nn++] = q;
+                stamp[q] = 2 * p; /* near, not reached */
+            }
+        }
+        /* p's own sheet among them: those reached from p over edge
+         * neighbours through near pieces whose normals stay within 60
+         * degrees of p's (a fold or a tight bend turns them, a separate
+         * sheet is not reached) */
+        int head = 0, tail = 0;
+        queue[tail++] = p;
+        stamp[p] = 2 * p + 1;
+        while (head < tail) {
+            int a = queue[head++];
+            for (int e = start[a]; e < start[a + 1]; e++) {
+                int q = items[e];
+                if (stamp[q] != 2 * p || !(dot3(nrm + 3 * q, nrm + 3 * p) >= 0.5))
+                    continue;
+                stamp[q] = 2 * p + 1;
+                queue[tail++] = q;
+            }
+        }
+        for (int a = 0; a < nn; a++) {
+            if (stamp[near[a]] == 2 * p)
+                mine[k < cap + 1 ? k : cap] = near[a], k++;
+            stamp[near[a]] = -1;
+        }
+        stamp[p] = -1;
+        if (k > cap) {
+            crowd[2 * p] = 0;
+            crowd[2 * p + 1] = -1;
+            continue;
+        }
+        if (lcount + (size_t)k > lcap) {
+            while (lcount + (size_t)k > lcap)
+                lcap *= 2;
+            int *nl = realloc(out, sizeof(int) * lcap);
+            if (!nl) {
+                rc = irid_fail(err, "out of memory for the neighbourhoods of %d patch pieces", n);
+                break;
+            }
+            out = nl;
+        }
+        if (lcount + (size_t)k > (size_t)0x7fffffff) {
+            rc = irid_fail(err, "too many crowded patch pieces (%d)", n);
+            break;
+        }
+        crowd[2 * p] = (int)lcount;
+        crowd[2 * p + 1] = k;
+        memcpy(out + lcount, mine, sizeof(int) * (size_t)k);
+        lcount += (size_t)k;
+    }
+    free(box), free(start), free(items), free(fill), free(order), free(mine);
+    free(stamp), free(queue), free(near), free(nrm);
+    if (rc != 0) {
+        free(out);
+        return rc;
+    }
+    *list = out;
+    *nlist = (int)lcount;
+    return 0;
+}

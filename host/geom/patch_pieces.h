@@ -34,4 +34,22 @@ void irid_pieces_obb(const irid_patch_model *m, float *obb);
  * holds e's middle.  Returns -1 with a message on running out of memory. */
 int irid_pieces_neighbours(const irid_patch_model *m, double tol, int *nbr, irid_err *err);
 
+/* The pieces that crowd each piece: for piece p, the pieces q whose
+ * control-net boxes lie within 2 max(soft[p], soft[q]) of p's box (near),
+ * less p's own sheet there: the near pieces reached from p over edge
+ * neighbours (nbr, taken both ways) through near pieces whose mean normals
+ * (the nets' corner diagonals crossed) stay within 60 degrees of p's.  The
+ * marcher trusts a seeded distance inside the shell (within the softness
+ * of piece p) only after checking these (render.cl hyper): a point within
+ * d < s of p is more than d from any piece whose box is at least 2 s from
+ * p's, and on p's own sheet, smooth over that distance, the seeded descent
+ * walks to the closest point; another sheet (a nested one, a fold, a tight
+ * bend) is not reached that way, so it is listed.  crowd[2 p], crowd[2 p + 1]: the first of p's entries
+ * in *list and their count, or -1 for more than cap of them (then every
+ * piece the boxes cannot rule out is checked).  *list is allocated (free
+ * it), *nlist its length.  soft[p]: the softness of p's object.  Returns -1
+ * with a message on running out of memory. */
+int irid_pieces_crowded(const irid_patch_model *m, const double *soft, const int *nbr, int cap, int *crowd,
+                        int **list, int *nlist, irid_err *err);
+
 #endif

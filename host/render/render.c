@@ -88,6 +88,9 @@ typedef struct render_data {
     float *piece_uv;  /* 4 per exact piece */
     float *mpiece_obb; /* IRID_PIECE_OBB_FLOATS per marched piece */
     int *mpiece_nbr;   /* 4 per marched piece */
+    int *mpiece_crowd; /* 2 per marched piece, into mpiece_crowd_list */
+    int *mpiece_crowd_list;
+    int ncrowd_list;
     int any_march;
     float *objects;
     int *stacks;
@@ -123,6 +126,8 @@ static void render_data_free(render_data *d)
     free(d->piece_uv);
     free(d->mpiece_obb);
     free(d->mpiece_nbr);
+    free(d->mpiece_crowd);
+    free(d->mpiece_crowd_list);
     free(d->objects);
     free(d->stacks);
     free(d->media);
@@ -592,7 +597,8 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     if (rc == 0) {
         d->mpiece_obb = malloc(sizeof(float) * IRID_PIECE_OBB_FLOATS * at_least_one(mall.count));
         d->mpiece_nbr = malloc(sizeof(int) * 4 * at_least_one(mall.count));
-        if (!d->mpiece_obb || !d->mpiece_nbr)
+        d->mpiece_crowd = calloc(2 * at_least_one(mall.count), sizeof(int));
+        if (!d->mpiece_obb || !d->mpiece_nbr || !d->mpiece_crowd)
             rc = irid_fail(err, "out of memory");
     }
     if (rc == 0) {
@@ -605,6 +611,17 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
             if (rc == 0)
                 rc = irid_pieces_neighbours(&mf, 1e-6 * (diag > 0 && isfinite(diag) ? diag : 1.0), d->mpiece_nbr,
                                         err);
+            /* the pieces near another sheet: their seeded distances are
+             * checked inside the shell too (render.cl hyper) */
+            double *soft = rc == 0 ? malloc(sizeof(double) * at_least_one(mall.count)) : NULL;
+            if (rc == 0 && !soft)
+                rc = irid_fail(err, "out of memory");
+            for (int p = 0; rc == 0 && p < mall.count; p++)
+                soft[p] = job->objects[d->mpatch_object[p]].softness;
+            if (rc == 0)
+                rc = irid_pieces_crowded(&mf, soft, d->mpiece_nbr, IRID_PIECE_CROWD_CAP, d->mpiece_crowd,
+                                         &d->mpiece_crowd_list, &d->ncrowd_list, err);
+            free(soft);
             irid_patches_free(&mf);
         }
     }
@@ -821,6 +838,8 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_mpiece_uv: return (rb_src){d->mpiece_uv, (size_t)d->mpb.count};
     case RBUF_mpiece_obb: return (rb_src){d->mpiece_obb, IRID_PIECE_OBB_FLOATS / 4 * (size_t)d->mpb.count};
     case RBUF_mpiece_nbr: return (rb_src){d->mpiece_nbr, 4 * (size_t)d->mpb.count};
+    case RBUF_mpiece_crowd: return (rb_src){d->mpiece_crowd, 2 * (size_t)d->mpb.count};
+    case RBUF_mpiece_crowd_list: return (rb_src){d->mpiece_crowd_list, (size_t)d->ncrowd_list};
     case RBUF_objects: return (rb_src){d->objects, IRID_OBJ_FLOATS * (size_t)job->nobjects};
     case RBUF_stacks: return (rb_src){d->stacks, IRID_STACK_INTS * 2 * (size_t)job->nstacks};
     case RBUF_media: return (rb_src){d->media, (size_t)d->nmedia};
@@ -1059,19 +1078,30 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
     if (job->wavelengths < w)
         w = job->wavelengths >= 16 ? 16 : job->wavelengths >= 8 ? 8 : job->wavelengths >= 4 ? 4 : 1;
     int groups = (job->wavelengths + w - 1) / w;
-    int maxdeg = 0, bicubic = 1, nmarch = 0;
+    int maxdeg = 0, bicubic = 1;
     for (int o = 0; o < job->nobjects; o++) {
-        nmarch += job->objects[o].march != 0;
         int md = irid_patches_max_degree(&job->objects[o].patches);
         maxdeg = md > maxdeg ? md : maxdeg;
         bicubic &= irid_patches_all_bicubic(&job->objects[o].patches);
     }
-    /* A seeded answer is trusted within its own object's shell only when no
-     * other marched object could be nearer: with several, each answer is
-     * checked against the other objects' pieces that its boxes cannot rule
-     * out, by seeded Newton (3; render.cl, verify_by_newton); "verified" (2)
-     * clips every such patch instead. */
-    const int hint = job->march_hint == 1 && nmarch > 1 ? 3 : job->march_hint;
+    /* A seeded answer is trusted within its object's shell only on a piece
+     * that no other sheet comes near (irid_pieces_crowded); on the others it
+     * is checked by seeded Newton against the pieces its boxes cannot rule
+     * out (render.cl, verify_by_newton); "verified" (2) clips every such
+     * patch instead. */
+    const int hint = job->march_hint;
+    int crowded = 0, many = 0;
+    for (int p = 0; d.any_march && p < d.mpb.count; p++) {
+        crowded += d.mpiece_crowd[2 * p + 1] != 0;
+        many += d.mpiece_crowd[2 * p + 1] < 0;
+    }
+    char seeded[320];
+    snprintf(seeded, sizeof seeded,
+             ", plus ray marching of the shape-modulated hypertextures in their inflated boxes (distance "
+             "seeded by the previous step: Newton with hand-over, checked by Newton against the pieces of "
+             "other sheets near %d of the %d pieces (%d with more than %d such pieces: against all), "
+             "clipping fallback)",
+             crowded, d.mpb.count, many, IRID_PIECE_CROWD_CAP);
     char opts[512], general[64] = "";
     if (!bicubic) /* the general-degree Bezier code only when a model needs it */
         snprintf(general, sizeof general, " -DIRID_BZ_GENERAL=%d", maxdeg);
@@ -1108,7 +1138,7 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
                  " -DIRID_RENDER_MARCH_HINT=%d%s%s",
                  job->march_max_steps > 0 ? job->march_max_steps : 512, job->normal_method,
                  job->march_relax >= 1.0 ? job->march_relax : 1.6,
-                 hint > 0, hint == 2 ? " -DIRID_BZ_HINT_VERIFY=1" : hint == 3 ? " -DIRID_RENDER_VERIFY_OTHERS=1" : "",
+                 hint > 0, hint == 2 ? " -DIRID_BZ_HINT_VERIFY=1" : "",
                  job->shape_code ? " -DIRID_RENDER_HAVE_SHAPE=1" : "");
     }
     snprintf(features, fcap,
@@ -1123,14 +1153,7 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
                             : hint == 2 ? ", plus ray marching of the shape-modulated "
                                                      "hypertextures in their inflated boxes (distance "
                                                      "seeded by the previous step, verified)"
-                            : hint == 3 ? ", plus ray marching of the shape-modulated "
-                                          "hypertextures in their inflated boxes (distance seeded by "
-                                          "the previous step: Newton with hand-over, checked against "
-                                          "the other marched objects by Newton, clipping fallback)"
-                                                   : ", plus ray marching of the shape-modulated "
-                                                     "hypertextures in their inflated boxes (distance "
-                                                     "seeded by the previous step: Newton, clipping "
-                                                     "fallback)")
+                                                   : seeded)
                          : "; no ray marching (no shape modulation)",
              bicubic ? "all bicubic (fast path)" : "of general degree",
              job->modulation_code ? "; generated film modulation functions" : "");
@@ -1316,6 +1339,14 @@ int irid_render_occluded(irid_cl *cl, const irid_render_job *job, const float *r
     static const float none[7] = {0, 0, 0, 0, 0, 1, 1};
     return run_aux_kernel(cl, job, "render_occluded", n > 0 ? (const void *)rays : (const void *)none,
                           sizeof(float) * 7 * (size_t)(n > 0 ? n : 1), n, 1, out, probe_args, &n, err);
+}
+
+int irid_render_leave(irid_cl *cl, const irid_render_job *job, const float *rays, int n, float *out,
+                      irid_err *err)
+{
+    static const float none[9] = {0, 0, 0, 0, 0, 1, 0, 0, 1};
+    return run_aux_kernel(cl, job, "render_leave", n > 0 ? (const void *)rays : (const void *)none,
+                          sizeof(float) * 9 * (size_t)(n > 0 ? n : 1), n, 14, out, probe_args, &n, err);
 }
 
 long irid_render_peak_rss_kb(void)
@@ -1762,6 +1793,8 @@ static void *region_work(void *arg)
                 w->st.march_exhausted += si[3];
                 w->st.film_tabulated += si[4];
                 w->st.film_evaluated += si[5];
+                w->st.march_balls += si[6];
+                w->st.march_reseeds += si[7];
             }
         }
         w->tiles++;
@@ -1910,6 +1943,8 @@ int irid_render_run_region_resume(irid_cl *cls, int ncl, const irid_render_job *
         st->march_clipped += w[i].st.march_clipped;
         st->march_steps += w[i].st.march_steps;
         st->march_exhausted += w[i].st.march_exhausted;
+        st->march_balls += w[i].st.march_balls;
+        st->march_reseeds += w[i].st.march_reseeds;
         st->film_tabulated += w[i].st.film_tabulated;
         st->film_evaluated += w[i].st.film_evaluated;
         if (tiles_per_device)

@@ -169,6 +169,10 @@ typedef struct irid_render_stats {
      * rather than from a seed, march steps, and marched ray segments that
      * ran out of steps (render.march.max_steps) and were taken as misses */
     long long march_queries, march_clipped, march_steps, march_exhausted;
+    /* rays that left a surface by one ball instead of a climb of steps, and
+     * queries whose seed was too far away and started afresh (render.cl
+     * march_ball, hyper) */
+    long long march_balls, march_reseeds;
     /* film evaluations read from a table and evaluated layer by layer */
     long long film_tabulated, film_evaluated;
     char features[1024]; /* the kernel specialisation, explained */
@@ -202,6 +206,16 @@ int irid_render_probe(irid_cl *cl, const irid_render_job *job, const float *rays
  * else 0 (render.cl scene_occluded).  For tests. */
 int irid_render_occluded(irid_cl *cl, const irid_render_job *job, const float *rays, int n, float *out,
                          irid_err *err);
+
+/* Rays that leave a hit (render.cl render_leave): for n rays (origin xyz,
+ * direction xyz, then the leaving direction in the hit's frame: tangent,
+ * bitangent, normal on the side the ray came from; 9 floats each) out gets
+ * 14 floats: the first hit's t (-1 on a miss) and point xyz, the leaving
+ * ray's nearest hit t from its origin x + eps n (-1 on a miss), whether it
+ * is occluded (1/0), its ball jumps and its restarted seeds, its direction
+ * xyz and the normal n xyz.  For tests. */
+int irid_render_leave(irid_cl *cl, const irid_render_job *job, const float *rays, int n, float *out,
+                      irid_err *err);
 
 /* The process's peak resident set so far, in KB (getrusage). */
 long irid_render_peak_rss_kb(void);
