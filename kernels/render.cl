@@ -710,8 +710,9 @@ IRID_FN void piece_guess(const rscene *s, int q, irid_v3 p, float *u, float *v)
  * bound is all an outside step needs), or is solved by seeded Newton from
  * its box's projection (with hand-over), a nearer answer becoming the
  * winner.  Small split pieces are nearly flat, so Newton from there finds
- * the piece's closest point.  Returns 0 when a descent failed or more than
- * IRID_RENDER_VERIFY_PIECES needed one. */
+ * the piece's closest point; where the descent fails, q alone is clipped.
+ * Returns 0 when more than IRID_RENDER_VERIFY_PIECES pieces needed a
+ * descent. */
 IRID_FN int verify_piece(const rscene *s, irid_v3 p, int q, float so, float *dist, irid_bz_best *win,
                          int *have_win, int *best_patch, int *tried)
 {
@@ -729,8 +730,14 @@ IRID_FN int verify_piece(const rscene *s, irid_v3 p, int q, float so, float *dis
     piece_guess(s, q, p, &hq.u, &hq.v);
     irid_bz_best b;
     irid_bz_best_init(&b, p);
-    if (!irid_bz_hint_handover(&s->mps, &hq, 3.0e38f, s->mpiece_nbr, &b))
-        return 0;
+    /* a descent that fails (a corner, a rim, no convergence) has q alone
+     * clipped: the distance to that one piece, not a query from scratch */
+    if (!irid_bz_hint_handover(&s->mps, &hq, 3.0e38f, s->mpiece_nbr, &b)) {
+        irid_bz_best_init(&b, p);
+        irid_bz_try_patch(&s->mps, q, &b);
+        if (b.patch < 0)
+            return 0;
+    }
     float d = sqrt(irid_bz_best_d2(&b));
     if (d < *dist) {
         *dist = d;
