@@ -1825,9 +1825,6 @@ __kernel void render_camera_rays(__global const float *cam, int img_w, int img_h
 #ifndef IRID_SPEC_RR
 #define IRID_SPEC_RR 0.05f
 #endif
-#ifndef IRID_RENDER_RR /* the bounce from which paths are Russian-rouletted (0: never) */
-#define IRID_RENDER_RR 0
-#endif
 #ifndef IRID_RENDER_LAM_IS
 #define IRID_RENDER_LAM_IS 0
 #endif
@@ -2222,22 +2219,6 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                 break;
             for (int g = 0; g < IRID_RENDER_GROUPS; g++)
                 thr[g] *= fc[g] * RV(1.0f / pc);
-#if IRID_RENDER_RR
-            /* Russian roulette from the IRID_RENDER_RR-th bounce on: the path
-             * goes on with probability q = min(1, its mean throughput) and is
-             * weighted by 1 / q (unbiased); a path whose throughput has fallen
-             * stops early more often, saving the hits that would add little */
-            if (depth + 1 >= IRID_RENDER_RR && depth + 1 < max_depth) {
-                float m = 0.0f;
-                for (int g = 0; g < IRID_RENDER_GROUPS; g++)
-                    m += lanes_mean(thr[g]);
-                float q = fmin(1.0f, m / (float)IRID_RENDER_GROUPS);
-                if (!(irid_rand(&rng) < q))
-                    break;
-                for (int g = 0; g < IRID_RENDER_GROUPS; g++)
-                    thr[g] *= RV(1.0f / q);
-            }
-#endif
             d = bc.d;
             o = bc.o;
             delta = delta && bc.delta;
