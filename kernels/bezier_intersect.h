@@ -273,7 +273,7 @@ IRID_FN int irid_bz_ray_patch(const irid_patchset *s, int p, irid_v3 o, irid_v3 
  * when b has nodes, else over every patch, or -1: the nearest one (*tbest,
  * *pu, *pv its hit), or with `any` the first one found. */
 IRID_FN int irid_bz_search(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
-                           real *tbest, real *pu, real *pv, int any)
+                           real *tbest, real *pu, real *pv, int any, int skip)
 {
     irid_bz_frame f = irid_bz_frame_make(d);
     irid_ray ray = irid_ray_make(o, d);
@@ -284,7 +284,7 @@ IRID_FN int irid_bz_search(const irid_patchset *s, const irid_bvh *b, irid_v3 o,
         irid_bvh_ray_begin(&it, b, &ray, tmin, *tbest);
         int p;
         while ((p = irid_bvh_ray_next(&it, b, &ray, tmin, *tbest)) >= 0)
-            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, *tbest, &te) &&
+            if (p != skip && irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, *tbest, &te) &&
                 irid_bz_ray_patch(s, p, o, d, &f, tmin, te, tbest, pu, pv)) {
                 hit = p;
                 if (any)
@@ -292,7 +292,7 @@ IRID_FN int irid_bz_search(const irid_patchset *s, const irid_bvh *b, irid_v3 o,
             }
     } else {
         for (int p = 0; p < s->count; p++)
-            if (irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, *tbest, &te) &&
+            if (p != skip && irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, *tbest, &te) &&
                 irid_bz_ray_patch(s, p, o, d, &f, tmin, te, tbest, pu, pv)) {
                 hit = p;
                 if (any)
@@ -302,9 +302,11 @@ IRID_FN int irid_bz_search(const irid_patchset *s, const irid_bvh *b, irid_v3 o,
     return hit;
 }
 
-/* Nearest hit with t > tmin of the ray o + t d. */
-IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,
-                                      real tmin)
+/* Nearest hit with t > tmin of the ray o + t d, leaving patch `skip` out
+ * (-1: none; a ray that leaves that patch and provably cannot meet it
+ * again, kernels/render.cl leave_skip). */
+IRID_FN irid_bz_hit irid_bz_intersect_skip(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,
+                                           real tmin, int skip)
 {
     irid_bz_hit h;
     h.t = IRID_R(-1);
@@ -315,7 +317,7 @@ IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b,
     if (!(irid_v3_dot(d, d) > IRID_R(0)))
         return h;
     real tbest = IRID_REAL_MAX, u = IRID_R(0), v = IRID_R(0);
-    h.patch = irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 0);
+    h.patch = irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 0, skip);
     if (h.patch < 0)
         return h;
     h.t = tbest;
@@ -331,13 +333,25 @@ IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b,
  * ray): the traversal and each patch's clipping are limited to t < tmax from
  * the start, and the first patch found ends the search, since any hit will
  * do.  The same hits as irid_bz_intersect's nearest with t < tmax. */
-IRID_FN int irid_bz_occluded(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
-                             real tmax)
+IRID_FN int irid_bz_occluded_skip(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
+                                  real tmax, int skip)
 {
     if (!(irid_v3_dot(d, d) > IRID_R(0)) || !(tmax > tmin))
         return 0;
     real tbest = tmax, u, v;
-    return irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 1) >= 0;
+    return irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 1, skip) >= 0;
+}
+
+IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,
+                                      real tmin)
+{
+    return irid_bz_intersect_skip(s, b, o, d, tmin, -1);
+}
+
+IRID_FN int irid_bz_occluded(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
+                             real tmax)
+{
+    return irid_bz_occluded_skip(s, b, o, d, tmin, tmax, -1);
 }
 
 #endif /* IRID_BEZIER_INTERSECT_H */

@@ -107,6 +107,7 @@ typedef struct rscene {
     __global const float4 *mpiece_uv; /* each marched piece's rectangle in its source patch */
     __global const float4 *mpiece_obb; /* ... its oriented box (host/geom/patch_pieces.h) */
     __global const int *mpiece_nbr;    /* ... its edge neighbours */
+    __global const float4 *piece_cone; /* each exact piece's chord cone (leave_skip) */
     __global const int *mpiece_crowd;  /* ... the pieces of other sheets near it: first, count */
     __global const int *mpiece_crowd_list;
     __global const float *objects;
@@ -523,6 +524,7 @@ typedef struct rhit {
     int exhausted; /* set by scene_hit, hit or miss: a marched segment ran out of steps */
     int piece;     /* a marched hit's closest piece (-1: an exact hit), and its (u, v) on it */
     float pu, pv;
+    int epiece;    /* an exact hit's piece (-1: a marched hit) */
 } rhit;
 
 #ifndef IRID_RENDER_MARCH
@@ -1300,15 +1302,39 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
 }
 #endif
 
+/* The exact piece a ray that leaves an exact hit need not test again
+ * (-1: none).  Every chord of a Bezier piece, S(u', v') - S(u, v), is
+ * du U + dv V with U in the convex hull of the control net's u-differences
+ * and V in that of its v-differences, so it lies in a plane spanned by such
+ * U, V; where the ray's direction d has d . (u_i x v_j) of one sign for
+ * every pair of differences, no chord is parallel to d and a line along d
+ * meets the piece at most once.  The host stores the cone of the u_i x v_j
+ * (piece_cone: axis, and the sine of its half-angle plus 0.05, 2 for none;
+ * host/geom/patch_pieces.h irid_pieces_chord_cone), so the test is
+ * |d . axis| above that.  A ray that leaves its hit by the ray offset on
+ * the side it travels to (as every ray of render_tile does) then meets the
+ * piece, if at all, behind its origin: to first order at -eps / (n . d),
+ * and n . d >= sin 0.05 there. */
+IRID_FN int leave_skip(const rscene *s, irid_v3 d, const rhit *from)
+{
+    if (!from || from->epiece < 0)
+        return -1;
+    float4 c = s->piece_cone[from->epiece];
+    return fabs(c.x * d.x + c.y * d.y + c.z * d.z) > c.w ? from->epiece : -1;
+}
+
 /* The nearest hit with t in (tmin, tmax): exact on the unmodulated objects,
- * marched on the shape-modulated ones (only up to the exact hit). */
+ * marched on the shape-modulated ones (only up to the exact hit).  from:
+ * the hit the ray leaves (NULL for a camera ray), its origin offset from
+ * there to the side it travels to. */
 IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h,
                       const rhit *from)
 {
-    irid_bz_hit e = irid_bz_intersect(&s->ps, &s->bvh, o, d, tmin);
+    irid_bz_hit e = irid_bz_intersect_skip(&s->ps, &s->bvh, o, d, tmin, leave_skip(s, d, from));
     int found = e.patch >= 0 && e.t < tmax;
     h->exhausted = 0;
     h->piece = -1;
+    h->epiece = found ? e.patch : -1;
     if (found) {
         float4 m = s->piece_uv[e.patch]; /* the piece's (u, v) in its source patch */
         h->t = e.t;
@@ -1325,6 +1351,7 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
     if (r == 1) {
         *h = m;
         h->exhausted = 0;
+        h->epiece = -1;
         found = 1;
     } else if (r == 2) {
         h->exhausted = 1;
@@ -1339,7 +1366,7 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
  * crossing from outside, without refining it or its normal. */
 IRID_FN int scene_occluded(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, const rhit *from)
 {
-    if (irid_bz_occluded(&s->ps, &s->bvh, o, d, tmin, tmax))
+    if (irid_bz_occluded_skip(&s->ps, &s->bvh, o, d, tmin, tmax, leave_skip(s, d, from)))
         return 1;
 #if IRID_RENDER_MARCH
     rhit m;
@@ -1542,6 +1569,7 @@ IRID_FN void rscene_init(rscene *S RSCENE_PARAMS)
     S->mpiece_obb = mpiece_obb;
     S->mpiece_nbr = mpiece_nbr;
     S->mpiece_crowd = mpiece_crowd;
+    S->piece_cone = piece_cone;
     S->mpiece_crowd_list = mpiece_crowd_list;
     S->objects = objects;
     S->stacks = stacks;
@@ -1713,11 +1741,12 @@ __kernel void render_occluded(float eps RSCENE_PARAMS, __global const float *ray
  * a direction in the hit's frame: tangent, bitangent, normal, as v3_local
  * takes them; 9 floats) is traced, and from its hit a second ray leaves as
  * render_tile's do (from x + eps n, seeded by the hit, scene_hit and
- * scene_occluded).  out, 14 floats per ray: the first hit's t (-1: a
+ * scene_occluded).  out, per ray: the first hit's t (-1: a
  * miss), its point xyz, the second ray's t from its origin (-1: a miss),
  * whether the second ray is occluded (1/0), the ball jumps and stale seeds
- * restarted by the second ray's two marches, its direction xyz and the
- * normal n xyz it left along. */
+ * restarted by the second ray's two marches, its direction xyz, the
+ * normal n xyz it left along, whether it skipped the exact piece it left
+ * (leave_skip) and 0: 16 floats. */
 __kernel void render_leave(float eps RSCENE_PARAMS, __global const float *rays, int nrays,
                            __global float *out)
 {
@@ -1729,10 +1758,10 @@ __kernel void render_leave(float eps RSCENE_PARAMS, __global const float *rays, 
     rstats st = {0, 0, 0, 0, 0, 0, 0, 0};
     S.st = &st;
     __global const float *r = rays + 9 * i;
-    __global float *o = out + 14 * i;
+    __global float *o = out + 16 * i;
     irid_v3 ro = irid_v3_make(r[0], r[1], r[2]), rd = v3_norm(irid_v3_make(r[3], r[4], r[5]));
     rhit h;
-    for (int k = 0; k < 14; k++)
+    for (int k = 0; k < 16; k++)
         o[k] = -1.0f;
     if (!scene_hit(&S, ro, rd, eps, 3.0e38f, &h, NULL))
         return;
@@ -1754,6 +1783,8 @@ __kernel void render_leave(float eps RSCENE_PARAMS, __global const float *rays, 
     o[11] = n.x;
     o[12] = n.y;
     o[13] = n.z;
+    o[14] = leave_skip(&S, d2, &h) >= 0 ? 1.0f : 0.0f;
+    o[15] = 0.0f;
 }
 
 /* The film-plane position (pixel units) of sample smp of pixel (px, py) out
@@ -1996,6 +2027,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
         float env_w = 1.0f;
         rhit hprev; /* the hit the path leaves (its closest piece seeds the next march) */
         hprev.piece = -1;
+        hprev.epiece = -1;
         for (int depth = 0; depth < max_depth; depth++) {
             rhit h;
             int hit = scene_hit(&S, o, d, eps, 3.0e38f, &h, depth > 0 ? &hprev : NULL), lfront = 0;

@@ -28,6 +28,9 @@
     BUF(int, patch_object)                                                                         \
     /* ... each exact piece's rectangle in its source patch: u0, u1 - u0, v0, v1 - v0 */           \
     BUF(float4, piece_uv)                                                                          \
+    /* ... and its chord cone: axis xyz, the sine of its half-angle + 0.05 (2: none; render.cl       \
+     * leave_skip) */                                                                              \
+    BUF(float4, piece_cone)                                                                        \
     /* the ray-marched (shape-modulated) objects: patches, BVH, objects */                          \
     BUF(float, mctrl)                                                                              \
     BUF(int, mtable)                                                                               \

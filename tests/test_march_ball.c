@@ -120,13 +120,13 @@ static void leave_case(irid_cl *cl, irid_render_job *job, irid_render_object *ob
                        const char *name)
 {
     const double reach = ob->reach, soft = ob->softness, eps = 1e-5 * irid_patches_diagonal(&ob->patches);
-    float *out = malloc(sizeof(float) * 14 * (size_t)n);
+    float *out = malloc(sizeof(float) * 16 * (size_t)n);
     int hits = 0, ref_hits = 0, ref_misses = 0, wrong = 0, wrong_occ = 0, balls = 0, reseeds = 0, skipped = 0;
     double worst = 0;
     irid_err err;
     if (out && CHECK(irid_render_leave(cl, job, rays, n, out, &err) == 0, "%s: leave: %s", name, err.msg)) {
         for (int i = 0; i < n; i++) {
-            const float *o = out + 14 * i;
+            const float *o = out + 16 * i;
             if (o[0] < 0)
                 continue;
             hits++;
@@ -203,6 +203,108 @@ static void trough_case(irid_cl *cl, irid_stack *st, double k, double soft)
     irid_patches_free(&ob.patches);
 }
 
+/* The same leaving rays from an exactly intersected trough (render.cl
+ * leave_skip: a ray need not test the piece it leaves when no chord of the
+ * piece is parallel to it), against the host double intersection
+ * irid_ref_intersect from the same origin: the same hit or miss, t within
+ * 2 eps (1 + t) / cos (eps the ray offset, 1e-5 of the diagonal; the
+ * kernel's acceptance distance and rounding over the cosine of the
+ * incidence; incidences within 1 degree of grazing left out); rays that meet their own piece again (the trough is split
+ * into pieces, and a shallow ray meets the wall of its own piece) keep
+ * their hit.  Some rays must have skipped their piece, some not. */
+static void exact_trough_case(irid_cl *cl, irid_stack *st, double k)
+{
+    irid_render_job job;
+    irid_render_object ob;
+    job_init(&job, &ob, st, 0.01);
+    ob.march = 0;
+    double pts[18];
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 3; j++) {
+            double *q = pts + 3 * (i * 3 + j);
+            q[0] = i == 0 ? -1.0 : 1.0;
+            q[1] = -1.0 + j;
+            q[2] = j == 1 ? -k : k;
+        }
+    irid_err err;
+    if (!CHECK(irid_patches_add(&ob.patches, 1, 2, pts, &err) == 0, "exact trough: %s", err.msg))
+        return;
+    const double eps = 1e-5 * irid_patches_diagonal(&ob.patches);
+    enum { N = 1000 };
+    float *rays = malloc(sizeof(float) * 9 * N), *out = malloc(sizeof(float) * 16 * N);
+    unsigned seed = 31337u;
+    for (int i = 0; i < N; i++) {
+        float *r = rays + 9 * i;
+        double x = -0.7 + 1.4 * rnd(&seed), y = -0.7 + 1.4 * rnd(&seed);
+        r[0] = 0, r[1] = 0, r[2] = (float)(k + 1);
+        r[3] = (float)x, r[4] = (float)y, r[5] = (float)(k * y * y - (k + 1));
+        leave_dir(&seed, r + 6);
+    }
+    int hits = 0, wrong = 0, ref_hits = 0, skipped = 0, wrong_occ = 0, left_out = 0;
+    double worst = 0;
+    if (CHECK(irid_render_leave(cl, &job, rays, N, out, &err) == 0, "leave: %s", err.msg)) {
+        for (int i = 0; i < N; i++) {
+            const float *o = out + 16 * i;
+            if (o[0] < 0)
+                continue;
+            hits++;
+            double d[3] = {o[8], o[9], o[10]}, o2[3];
+            for (int a = 0; a < 3; a++)
+                o2[a] = o[1 + a] + eps * o[11 + a];
+            irid_ref_hit rh;
+            irid_ref_intersect(&ob.patches, o2, d, eps, &rh);
+            /* a reference hit within 1e-3 of the start or of the rim is
+             * ill-posed in float: left out */
+            if ((rh.t >= 0 && rh.t < 1e-3) || (rh.t >= 0 && (rh.v < 1e-3 || rh.v > 1 - 1e-3 || rh.u < 1e-3 ||
+                                                             rh.u > 1 - 1e-3))) {
+                skipped++;
+                continue;
+            }
+            /* the kernel accepts a hit within a small distance of the
+             * surface (bezier_intersect.h IRID_BZ_RAY_EPS, and the float
+             * rounding of the ray's frame), so its t moves by that over the
+             * cosine of the incidence: twice the ray offset (1e-5 of the
+             * diagonal) is allowed */
+            double cosn = 1.0;
+            if (rh.t >= 0) {
+                double sp[3], su[3], sv[3], nn[3];
+                irid_ref_eval(&ob.patches, rh.patch, rh.u, rh.v, sp, su, sv);
+                nn[0] = su[1] * sv[2] - su[2] * sv[1];
+                nn[1] = su[2] * sv[0] - su[0] * sv[2];
+                nn[2] = su[0] * sv[1] - su[1] * sv[0];
+                double ln = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+                cosn = ln > 0 ? fabs(nn[0] * d[0] + nn[1] * d[1] + nn[2] * d[2]) / ln : 0.0;
+                if (cosn < 0.02) {
+                    skipped++;
+                    continue;
+                }
+            }
+            ref_hits += rh.t >= 0;
+            left_out += o[14] == 1.0f;
+            double e = (rh.t >= 0) != (o[4] >= 0) ? 1e30 : rh.t >= 0 ? fabs(o[4] - rh.t) : 0.0,
+                   lim = 2.0 * eps * (1.0 + (rh.t > 0 ? rh.t : 0.0)) / cosn;
+            worst = fmax(worst, e / lim);
+            wrong += !(e <= lim);
+            wrong_occ += (o[5] == 1.0f) != (o[4] >= 0);
+            if (!(e <= lim) && wrong <= 5)
+                printf("  exact trough k=%g ray %d: kernel t %.6g, reference %.6g\n", k, i, o[4], rh.t);
+        }
+    }
+    printf("exact trough k=%g: %d of %d first rays hit; leaving rays: %d hits by the reference (%d ill-posed or "
+           "grazing left out), %d wrong (worst %.3g of the tolerance), %d shadow rays disagree, %d left their "
+           "piece out\n",
+           k, hits, N, ref_hits, skipped, wrong, worst, wrong_occ, left_out);
+    CHECK(hits > N * 9 / 10, "exact trough k=%g: the first rays hit (%d of %d)", k, hits, N);
+    CHECK(ref_hits > N / 10, "exact trough k=%g: leaving rays that hit are tested (%d)", k, ref_hits);
+    CHECK(wrong == 0, "exact trough k=%g: leaving rays agree with the reference intersection (%d wrong)", k, wrong);
+    CHECK(wrong_occ == 0, "exact trough k=%g: shadow rays agree with the hits (%d)", k, wrong_occ);
+    CHECK(left_out > N / 10 && left_out < hits - N / 10,
+          "exact trough k=%g: some leaving rays leave their piece out, some do not (%d of %d)", k, left_out, hits);
+    free(rays);
+    free(out);
+    irid_patches_free(&ob.patches);
+}
+
 /* Two nested spheres of one object (radius 1 and 1 + g, g = s): from
  * between them, rays hit the inner one's outer offset surface and leave
  * it outwards, to meet the outer sheet's inner offset, at 1 + g - reach.
@@ -272,7 +374,7 @@ static void plates_case(irid_cl *cl, irid_stack *st, double soft)
     }
     const double reach = ob.reach, eps = 1e-5 * irid_patches_diagonal(&ob.patches);
     enum { N = 400 };
-    float rays[9 * N], out[14 * N];
+    float rays[9 * N], out[16 * N];
     unsigned seed = 777u;
     for (int i = 0; i < N; i++) {
         float *r = rays + 9 * i;
@@ -285,7 +387,7 @@ static void plates_case(irid_cl *cl, irid_stack *st, double soft)
     double worst = 0;
     if (CHECK(irid_render_leave(cl, &job, rays, N, out, &err) == 0, "leave: %s", err.msg)) {
         for (int i = 0; i < N; i++) {
-            const float *o = out + 14 * i, *r = rays + 9 * i;
+            const float *o = out + 16 * i, *r = rays + 9 * i;
             double c = r[8] / sqrt((double)r[6] * r[6] + (double)r[7] * r[7] + (double)r[8] * r[8]);
             double want = (g - reach - (o[3] + eps)) / c, lim = (2.0 * ob.tol + 1e-5) / c;
             double e = o[0] < 0 || o[4] < 0 ? 1e30 : fabs(o[4] - want);
@@ -310,7 +412,7 @@ static void sphere_case(irid_cl *cl, irid_stack *st, double soft)
     if (!CHECK(irid_patches_synthetic("sphere", &ob.patches, &err) == 0, "sphere: %s", err.msg))
         return;
     enum { N = 600 };
-    float rays[9 * N], out[14 * N];
+    float rays[9 * N], out[16 * N];
     unsigned seed = 4242u;
     int steep = 0;
     for (int i = 0; i < N; i++) {
@@ -328,7 +430,7 @@ static void sphere_case(irid_cl *cl, irid_stack *st, double soft)
     int hits = 0, wrong = 0, balls = 0, steep_balls = 0;
     if (CHECK(irid_render_leave(cl, &job, rays, N, out, &err) == 0, "leave: %s", err.msg)) {
         for (int i = 0; i < N; i++) {
-            const float *o = out + 14 * i;
+            const float *o = out + 16 * i;
             hits += o[0] >= 0;
             wrong += o[0] >= 0 && (o[4] >= 0 || o[5] != 0.0f);
             balls += o[6] > 0;
@@ -357,6 +459,8 @@ int main(void)
     trough_case(&cl, &st, 2.0, 0.02);
     plates_case(&cl, &st, 0.2);
     nested_case(&cl, &st, 0.2);
+    exact_trough_case(&cl, &st, 2.0);
+    exact_trough_case(&cl, &st, 5.0);
     sphere_case(&cl, &st, 0.2);
     sphere_case(&cl, &st, 0.01);
     irid_stack_free(&st);

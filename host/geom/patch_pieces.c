@@ -508,3 +508,55 @@ int irid_pieces_crowded(const irid_patch_model *m, const double *soft, const int
     *nlist = (int)lcount;
     return 0;
 }
+
+void irid_pieces_chord_cone(const irid_patch_model *m, float *cone)
+{
+    for (int p = 0; p < m->count; p++) {
+        int du = m->deg[2 * p], dv = m->deg[2 * p + 1];
+        const double *P = m->pts + 3 * m->first[p];
+        double ax[3] = {0, 0, 0}, lo = 2.0;
+        int ok = du > 0 && dv > 0;
+        /* two passes: the axis (the sum of the unit products), then the
+         * least cosine to it */
+        for (int pass = 0; pass < 2 && ok; pass++) {
+            for (int i = 0; i < du && ok; i++)
+                for (int j = 0; j <= dv && ok; j++) {
+                    double a[3];
+                    sub3(P + 3 * ((i + 1) * (dv + 1) + j), P + 3 * (i * (dv + 1) + j), a);
+                    for (int k = 0; k <= du && ok; k++)
+                        for (int l = 0; l < dv && ok; l++) {
+                            double b[3], c[3];
+                            sub3(P + 3 * (k * (dv + 1) + l + 1), P + 3 * (k * (dv + 1) + l), b);
+                            c[0] = a[1] * b[2] - a[2] * b[1];
+                            c[1] = a[2] * b[0] - a[0] * b[2];
+                            c[2] = a[0] * b[1] - a[1] * b[0];
+                            double len = sqrt(dot3(c, c));
+                            if (!(len > 0)) {
+                                ok = 0;
+                                break;
+                            }
+                            if (pass == 0)
+                                for (int q = 0; q < 3; q++)
+                                    ax[q] += c[q] / len;
+                            else
+                                lo = fmin(lo, dot3(c, ax) / len);
+                        }
+                }
+            if (pass == 0) {
+                double len = sqrt(dot3(ax, ax));
+                ok = ok && len > 0;
+                for (int q = 0; q < 3 && ok; q++)
+                    ax[q] /= len;
+            }
+        }
+        float *o = cone + 4 * p;
+        if (ok && lo > 0.0) {
+            double sn = sqrt(fmax(0.0, 1.0 - lo * lo)) + 0.05;
+            o[0] = (float)ax[0], o[1] = (float)ax[1], o[2] = (float)ax[2];
+            o[3] = (float)fmin(sn + 1e-5, 2.0); /* the axis's rounding to float */
+        } else {
+            o[0] = o[1] = o[2] = 0.0f;
+            o[3] = 2.0f;
+        }
+    }
+}

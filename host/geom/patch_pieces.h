@@ -34,6 +34,15 @@ void irid_pieces_obb(const irid_patch_model *m, float *obb);
  * holds e's middle.  Returns -1 with a message on running out of memory. */
 int irid_pieces_neighbours(const irid_patch_model *m, double tol, int *nbr, irid_err *err);
 
+/* cone[4 * m->count]: each piece's chord cone (kernels/render.cl
+ * leave_skip): the unit axis a of the cross products u_i x v_j of every
+ * difference of the control net along u with every one along v, and
+ * sin(theta) + 0.05, theta the largest angle from a to them; 2 where a
+ * product vanishes or theta reaches 90 degrees (no cone).  A direction d
+ * with |d . a| above it has d . (u_i x v_j) of one sign for all pairs, so
+ * no chord of the piece is parallel to d. */
+void irid_pieces_chord_cone(const irid_patch_model *m, float *cone);
+
 /* The pieces that crowd each piece: for piece p, the pieces q whose
  * control-net boxes lie within 2 max(soft[p], soft[q]) of p's box (near),
  * less p's own sheet there: the near pieces reached from p over edge

@@ -88,6 +88,7 @@ typedef struct render_data {
     float *piece_uv;  /* 4 per exact piece */
     float *mpiece_obb; /* IRID_PIECE_OBB_FLOATS per marched piece */
     int *mpiece_nbr;   /* 4 per marched piece */
+    float *piece_cone; /* 4 per exact piece (irid_pieces_chord_cone) */
     int *mpiece_crowd; /* 2 per marched piece, into mpiece_crowd_list */
     int *mpiece_crowd_list;
     int ncrowd_list;
@@ -127,6 +128,7 @@ static void render_data_free(render_data *d)
     free(d->mpiece_obb);
     free(d->mpiece_nbr);
     free(d->mpiece_crowd);
+    free(d->piece_cone);
     free(d->mpiece_crowd_list);
     free(d->objects);
     free(d->stacks);
@@ -590,6 +592,17 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
     d->eps = 1e-5 * (diag > 0 && isfinite(diag) ? diag : 1.0);
     int rc = irid_patches_to_buffers(&all, &d->pb, err);
+    /* the exact pieces' chord cones, from the control points the kernel sees */
+    if (rc == 0) {
+        irid_patch_model af;
+        d->piece_cone = malloc(sizeof(float) * 4 * at_least_one(all.count));
+        rc = d->piece_cone ? irid_patches_copy(&all, &af, err) : irid_fail(err, "out of memory");
+        if (rc == 0) {
+            irid_patches_round_to_float(&af);
+            irid_pieces_chord_cone(&af, d->piece_cone);
+            irid_patches_free(&af);
+        }
+    }
     if (rc == 0)
         rc = irid_patches_to_buffers(&mall, &d->mpb, err);
     /* the marched pieces' oriented boxes and edge neighbours (edges within
@@ -828,6 +841,7 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_bvh_prim: return (rb_src){d->bvh.prim, (size_t)d->bvh.count};
     case RBUF_patch_object: return (rb_src){d->patch_object, (size_t)d->pb.count};
     case RBUF_piece_uv: return (rb_src){d->piece_uv, (size_t)d->pb.count};
+    case RBUF_piece_cone: return (rb_src){d->piece_cone, (size_t)d->pb.count};
     case RBUF_mctrl: return (rb_src){d->mpb.ctrl, 3 * (size_t)d->mpb.npts};
     case RBUF_mtable: return (rb_src){d->mpb.table, 4 * (size_t)d->mpb.count};
     case RBUF_mpbox: return (rb_src){d->mpb.pbox, 6 * (size_t)d->mpb.count};
@@ -1346,7 +1360,7 @@ int irid_render_leave(irid_cl *cl, const irid_render_job *job, const float *rays
 {
     static const float none[9] = {0, 0, 0, 0, 0, 1, 0, 0, 1};
     return run_aux_kernel(cl, job, "render_leave", n > 0 ? (const void *)rays : (const void *)none,
-                          sizeof(float) * 9 * (size_t)(n > 0 ? n : 1), n, 14, out, probe_args, &n, err);
+                          sizeof(float) * 9 * (size_t)(n > 0 ? n : 1), n, 16, out, probe_args, &n, err);
 }
 
 long irid_render_peak_rss_kb(void)

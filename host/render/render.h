@@ -210,10 +210,11 @@ int irid_render_occluded(irid_cl *cl, const irid_render_job *job, const float *r
 /* Rays that leave a hit (render.cl render_leave): for n rays (origin xyz,
  * direction xyz, then the leaving direction in the hit's frame: tangent,
  * bitangent, normal on the side the ray came from; 9 floats each) out gets
- * 14 floats: the first hit's t (-1 on a miss) and point xyz, the leaving
+ * 16 floats: the first hit's t (-1 on a miss) and point xyz, the leaving
  * ray's nearest hit t from its origin x + eps n (-1 on a miss), whether it
  * is occluded (1/0), its ball jumps and its restarted seeds, its direction
- * xyz and the normal n xyz.  For tests. */
+ * xyz, the normal n xyz, whether it skipped the exact piece it left (1/0)
+ * and 0.  For tests. */
 int irid_render_leave(irid_cl *cl, const irid_render_job *job, const float *rays, int n, float *out,
                       irid_err *err);
 
