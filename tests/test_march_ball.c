@@ -168,13 +168,10 @@ static void leave_case(irid_cl *cl, irid_render_job *job, irid_render_object *ob
     free(out);
 }
 
-static void trough_case(irid_cl *cl, irid_stack *st, double k, double soft)
+/* The trough z = k y^2 over [-1, 1]^2: linear in u (x), quadratic in v (y),
+ * the middle row at -k so that the parabola passes through 0. */
+static int trough_patch(double k, irid_patch_model *m)
 {
-    irid_render_job job;
-    irid_render_object ob;
-    job_init(&job, &ob, st, soft);
-    /* z = k y^2 over [-1, 1]^2: linear in u (x), quadratic in v (y), the
-     * middle row at -k so that the parabola passes through 0 */
     double pts[18];
     for (int i = 0; i < 2; i++)
         for (int j = 0; j < 3; j++) {
@@ -184,18 +181,33 @@ static void trough_case(irid_cl *cl, irid_stack *st, double k, double soft)
             q[2] = j == 1 ? -k : k;
         }
     irid_err err;
-    if (!CHECK(irid_patches_add(&ob.patches, 1, 2, pts, &err) == 0, "trough: %s", err.msg))
-        return;
-    enum { N = 600 };
-    float *rays = malloc(sizeof(float) * 9 * N);
-    unsigned seed = 12345u + (unsigned)(k * 100);
-    for (int i = 0; i < N; i++) {
+    return CHECK(irid_patches_add(m, 1, 2, pts, &err) == 0, "trough: %s", err.msg);
+}
+
+/* n rays from above the trough at points of its inside, each with a leaving
+ * direction (leave_dir); 9 floats each, allocated */
+static float *trough_rays(double k, unsigned seed, int n)
+{
+    float *rays = malloc(sizeof(float) * 9 * (size_t)n);
+    for (int i = 0; rays && i < n; i++) {
         float *r = rays + 9 * i;
         double x = -0.7 + 1.4 * rnd(&seed), y = -0.7 + 1.4 * rnd(&seed);
         r[0] = 0, r[1] = 0, r[2] = (float)(k + 1);
         r[3] = (float)x, r[4] = (float)y, r[5] = (float)(k * y * y - (k + 1));
         leave_dir(&seed, r + 6);
     }
+    return rays;
+}
+
+static void trough_case(irid_cl *cl, irid_stack *st, double k, double soft)
+{
+    irid_render_job job;
+    irid_render_object ob;
+    job_init(&job, &ob, st, soft);
+    if (!trough_patch(k, &ob.patches))
+        return;
+    enum { N = 600 };
+    float *rays = trough_rays(k, 12345u + (unsigned)(k * 100), N);
     char name[64];
     snprintf(name, sizeof name, "trough k=%g s=%g", k, soft);
     leave_case(cl, &job, &ob, rays, N, name);
@@ -209,37 +221,21 @@ static void trough_case(irid_cl *cl, irid_stack *st, double k, double soft)
  * irid_ref_intersect from the same origin: the same hit or miss, t within
  * 2 eps (1 + t) / cos (eps the ray offset, 1e-5 of the diagonal; the
  * kernel's acceptance distance and rounding over the cosine of the
- * incidence; incidences within 1 degree of grazing left out); rays that meet their own piece again (the trough is split
- * into pieces, and a shallow ray meets the wall of its own piece) keep
- * their hit.  Some rays must have skipped their piece, some not. */
+ * incidence; incidences within 1 degree of grazing left out); rays that
+ * meet their own piece again (the trough is split into pieces, and a
+ * shallow ray meets the wall of its own piece) keep their hit.  Some rays must have skipped their piece, some not. */
 static void exact_trough_case(irid_cl *cl, irid_stack *st, double k)
 {
     irid_render_job job;
     irid_render_object ob;
     job_init(&job, &ob, st, 0.01);
     ob.march = 0;
-    double pts[18];
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 3; j++) {
-            double *q = pts + 3 * (i * 3 + j);
-            q[0] = i == 0 ? -1.0 : 1.0;
-            q[1] = -1.0 + j;
-            q[2] = j == 1 ? -k : k;
-        }
-    irid_err err;
-    if (!CHECK(irid_patches_add(&ob.patches, 1, 2, pts, &err) == 0, "exact trough: %s", err.msg))
+    if (!trough_patch(k, &ob.patches))
         return;
     const double eps = 1e-5 * irid_patches_diagonal(&ob.patches);
     enum { N = 1000 };
-    float *rays = malloc(sizeof(float) * 9 * N), *out = malloc(sizeof(float) * 16 * N);
-    unsigned seed = 31337u;
-    for (int i = 0; i < N; i++) {
-        float *r = rays + 9 * i;
-        double x = -0.7 + 1.4 * rnd(&seed), y = -0.7 + 1.4 * rnd(&seed);
-        r[0] = 0, r[1] = 0, r[2] = (float)(k + 1);
-        r[3] = (float)x, r[4] = (float)y, r[5] = (float)(k * y * y - (k + 1));
-        leave_dir(&seed, r + 6);
-    }
+    float *rays = trough_rays(k, 31337u, N), *out = malloc(sizeof(float) * 16 * N);
+    irid_err err;
     int hits = 0, wrong = 0, ref_hits = 0, skipped = 0, wrong_occ = 0, left_out = 0;
     double worst = 0;
     if (CHECK(irid_render_leave(cl, &job, rays, N, out, &err) == 0, "leave: %s", err.msg)) {

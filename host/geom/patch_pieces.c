@@ -257,6 +257,20 @@ static int grid_build(piece_grid *g, const double *box, int n)
     return 0;
 }
 
+/* the box of piece p's control net (lower xyz, upper xyz), grown by tol */
+static void net_box(const irid_patch_model *m, int p, double tol, double *b)
+{
+    b[0] = b[1] = b[2] = DBL_MAX;
+    b[3] = b[4] = b[5] = -DBL_MAX;
+    int cnt = (m->deg[2 * p] + 1) * (m->deg[2 * p + 1] + 1);
+    for (int a = 0; a < cnt; a++)
+        for (int k = 0; k < 3; k++) {
+            double v = m->pts[3 * (m->first[p] + a) + k];
+            b[k] = fmin(b[k], v - tol);
+            b[3 + k] = fmax(b[3 + k], v + tol);
+        }
+}
+
 int irid_pieces_neighbours(const irid_patch_model *m, double tol, int *nbr, irid_err *err)
 {
     int n = m->count;
@@ -268,18 +282,8 @@ int irid_pieces_neighbours(const irid_patch_model *m, double tol, int *nbr, irid
     piece_grid g = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, NULL, NULL};
     if (!box)
         return irid_fail(err, "out of memory for the edge neighbours of %d patch pieces", n);
-    for (int p = 0; p < n; p++) {
-        double *b = box + 6 * p;
-        b[0] = b[1] = b[2] = DBL_MAX;
-        b[3] = b[4] = b[5] = -DBL_MAX;
-        int cnt = (m->deg[2 * p] + 1) * (m->deg[2 * p + 1] + 1);
-        for (int a = 0; a < cnt; a++)
-            for (int k = 0; k < 3; k++) {
-                double v = m->pts[3 * (m->first[p] + a) + k];
-                b[k] = fmin(b[k], v - tol);
-                b[3 + k] = fmax(b[3 + k], v + tol);
-            }
-    }
+    for (int p = 0; p < n; p++)
+        net_box(m, p, tol, box + 6 * p);
     if (grid_build(&g, box, n) != 0) {
         free(box);
         free(g.start);
@@ -397,15 +401,7 @@ int irid_pieces_crowded(const irid_patch_model *m, const double *soft, const int
     double wmax = 0, rmax = 0;
     for (int p = 0; p < n; p++) {
         double *b = box + 6 * p;
-        b[0] = b[1] = b[2] = DBL_MAX;
-        b[3] = b[4] = b[5] = -DBL_MAX;
-        int cnt = (m->deg[2 * p] + 1) * (m->deg[2 * p + 1] + 1);
-        for (int a = 0; a < cnt; a++)
-            for (int k = 0; k < 3; k++) {
-                double v = m->pts[3 * (m->first[p] + a) + k];
-                b[k] = fmin(b[k], v);
-                b[3 + k] = fmax(b[3 + k], v);
-            }
+        net_box(m, p, 0.0, b);
         wmax = fmax(wmax, b[3] - b[0]);
         rmax = fmax(rmax, soft[p]);
         /* the mean normal: the cross product of the net's corner diagonals */
