@@ -294,10 +294,12 @@ static void plate_case(irid_cl *cl, irid_stack *st, double soft, double dist, in
  * 1, y and z in [-1, 1]), softness 0.05.  Rays graze along the plate inside
  * its shell (at 0.8 softness radii, outside its offset surface) towards the
  * wall: they must hit the wall's offset surface at x = 0.3 - s sqrt(1 - T),
- * on object 1.  (With several marched objects each seeded answer inside a
- * shell is checked against the other objects' pieces by Newton; this case
+ * on object 1.  (A seeded answer inside a shell is checked by Newton
+ * against the pieces of other sheets the host lists near its piece,
+ * host/geom/patch_pieces.h irid_pieces_crowded, the wall's here; this case
  * also passes without that check, since the plate's seeds fall back to
- * clipping near the wall, so it guards the hits, not the check's need.) */
+ * clipping near the wall, so it guards the hits, not the check's need:
+ * tests/test_march_ball.c's nested spheres do.) */
 static void two_objects_case(irid_cl *cl, irid_stack *st)
 {
     const double soft = 0.05, off = soft * sqrt(1.0 - T);
