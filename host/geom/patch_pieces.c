@@ -344,15 +344,9 @@ int irid_pieces_neighbours(const irid_patch_model *m, double tol, int *nbr, irid
     return 0;
 }
 
-/* a piece and its box's lower x, sorted by that (irid_pieces_crowded) */
-typedef struct crowd_key {
-    double x;
-    int piece;
-} crowd_key;
-
-static int crowd_by_x(const void *a, const void *b)
+int irid_piece_x_cmp(const void *a, const void *b)
 {
-    double x = ((const crowd_key *)a)->x, y = ((const crowd_key *)b)->x;
+    double x = ((const irid_piece_x *)a)->x, y = ((const irid_piece_x *)b)->x;
     return x < y ? -1 : x > y ? 1 : 0;
 }
 
@@ -374,7 +368,7 @@ int irid_pieces_crowded(const irid_patch_model *m, const double *soft, const int
     double *nrm = malloc(sizeof(double) * 3 * (size_t)n);
     size_t lcap = 64, lcount = 0;
     int *out = malloc(sizeof(int) * lcap);
-    crowd_key *order = malloc(sizeof *order * (size_t)n);
+    irid_piece_x *order = malloc(sizeof *order * (size_t)n);
     if (!box || !start || !items || !fill || !order || !mine || !out || !stamp || !queue || !near || !nrm) {
         free(box), free(start), free(items), free(fill), free(order), free(mine), free(out);
         free(stamp), free(queue), free(near), free(nrm);
@@ -422,7 +416,7 @@ int irid_pieces_crowded(const irid_patch_model *m, const double *soft, const int
         order[p].x = b[0];
         order[p].piece = p;
     }
-    qsort(order, (size_t)n, sizeof *order, crowd_by_x);
+    qsort(order, (size_t)n, sizeof *order, irid_piece_x_cmp);
     int rc = 0;
     for (int i = 0; i < n && rc == 0; i++) {
         int p = order[i].piece, k = 0, nn = 0;
@@ -465,8 +459,8 @@ int irid_pieces_crowded(const irid_patch_model *m, const double *soft, const int
             }
         }
         for (int a = 0; a < nn; a++) {
-            if (stamp[near[a]] == 2 * p)
-                mine[k < cap + 1 ? k : cap] = near[a], k++;
+            if (stamp[near[a]] == 2 * p && k++ < cap)
+                mine[k - 1] = near[a];
             stamp[near[a]] = -1;
         }
         stamp[p] = -1;

@@ -34,6 +34,14 @@ void irid_pieces_obb(const irid_patch_model *m, float *obb);
  * holds e's middle.  Returns -1 with a message on running out of memory. */
 int irid_pieces_neighbours(const irid_patch_model *m, double tol, int *nbr, irid_err *err);
 
+/* A piece and its box's lower x, for sweeps along x: irid_piece_x_cmp
+ * orders them by that (qsort). */
+typedef struct irid_piece_x {
+    double x;
+    int piece;
+} irid_piece_x;
+int irid_piece_x_cmp(const void *a, const void *b);
+
 /* cone[4 * m->count]: each piece's chord cone (kernels/render.cl
  * leave_skip): the unit axis a of the cross products u_i x v_j of every
  * difference of the control net along u with every one along v, and

@@ -346,17 +346,6 @@ static int reversed_stack(const irid_render_job *job, int s, render_data *d, int
  * row, |S_u| -> 0) then slows only the steps near it, where the global bound
  * slows them everywhere.  An object whose bound was given whole (lip_* 0)
  * keeps it; one without a bound (fixed steps) gets 0. */
-/* a piece and its box's lower x, sorted by that */
-typedef struct lo_x_key {
-    double x;
-    int piece;
-} lo_x_key;
-
-static int by_lo_x(const void *a, const void *b)
-{
-    double x = ((const lo_x_key *)a)->x, y = ((const lo_x_key *)b)->x;
-    return x < y ? -1 : x > y ? 1 : 0;
-}
 
 static int piece_lipschitz(const irid_render_job *job, const irid_patch_model *m, const int *obj,
                            const float *uv, float *obb, irid_err *err)
@@ -405,7 +394,7 @@ static int piece_lipschitz(const irid_render_job *job, const irid_patch_model *m
     /* the neighbourhoods by a sweep along x over the pieces sorted by their
      * boxes' lower x: a piece within 4 s of p's box starts at most the widest
      * piece's width plus 4 s before p's box does */
-    lo_x_key *order = any ? malloc(sizeof *order * at_least_one(n)) : NULL;
+    irid_piece_x *order = any ? malloc(sizeof *order * at_least_one(n)) : NULL;
     if (any && !order) {
         free(L);
         free(box);
@@ -418,7 +407,7 @@ static int piece_lipschitz(const irid_render_job *job, const irid_patch_model *m
         wmax = fmax(wmax, box[6 * p + 3] - box[6 * p]);
     }
     if (any)
-        qsort(order, (size_t)n, sizeof *order, by_lo_x);
+        qsort(order, (size_t)n, sizeof *order, irid_piece_x_cmp);
     for (int i = 0; i < n; i++) {
         int p = any ? order[i].piece : i;
         double lm = L[p], r = 4.0 * soft;
