@@ -888,7 +888,8 @@ IRID_FN float ulp_floor(float t) { return 4.0f * 1.1920929e-7f * fmax(fabs(t), 1
  * IRID_RENDER_NORMAL == 2 (the default): the chain rule through
  * H(D(d(x)), x, u(x), v(x)), with no further distance query: grad d is
  * (x - S)/d at the closest point S; dH/dD, the explicit x-dependence and
- * dH/du, dH/dv are central differences of the shape chain alone; grad u
+ * dH/du, dH/dv are central differences of the shape chain alone, each
+ * only where the chain reads D, x or (u, v) (IRID_OBJ_SHAPE_USES); grad u
  * and grad v come from the first fundamental form of the patch at (u, v)
  * (the curvature term d N_u is dropped: relative error d kappa).
  * 1 / 0: central (6 distance queries) or eq. 7's one-sided (3) differences
@@ -911,36 +912,45 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
     float u, v;
     piece_uv(s, dq->patch, dq->u, dq->v, &u, &v);
     float4 span = s->mpiece_uv[dq->patch];
-    const float hD = 1e-3f;
-    float HD = (irid_mod_shape(obj, D + hD, x, u, v) - irid_mod_shape(obj, D - hD, x, u, v)) /
-               (2.0f * hD);
-    g = irid_v3_scale(gd, HD * dD);
-    /* the explicit dependence on x (noise chains) */
-    float i2e = 0.5f / e;
-    g.x += (irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(e, 0, 0)), u, v) -
-            irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(-e, 0, 0)), u, v)) * i2e;
-    g.y += (irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, e, 0)), u, v) -
-            irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, -e, 0)), u, v)) * i2e;
-    g.z += (irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, 0, e)), u, v) -
-            irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, 0, -e)), u, v)) * i2e;
+    /* only the dependences the chain has (IRID_OBJ_SHAPE_USES, from its
+     * expression on the host): each costs two evaluations of the chain */
+    int uses = (int)ob[IRID_OBJ_SHAPE_USES];
+    g = irid_v3_make(0.0f, 0.0f, 0.0f);
+    if (uses & IRID_SHAPE_USES_IN) {
+        const float hD = 1e-3f;
+        float HD = (irid_mod_shape(obj, D + hD, x, u, v) - irid_mod_shape(obj, D - hD, x, u, v)) /
+                   (2.0f * hD);
+        g = irid_v3_scale(gd, HD * dD);
+    }
+    if (uses & IRID_SHAPE_USES_X) { /* the explicit dependence on x (noise chains) */
+        float i2e = 0.5f / e;
+        g.x += (irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(e, 0, 0)), u, v) -
+                irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(-e, 0, 0)), u, v)) * i2e;
+        g.y += (irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, e, 0)), u, v) -
+                irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, -e, 0)), u, v)) * i2e;
+        g.z += (irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, 0, e)), u, v) -
+                irid_mod_shape(obj, D, irid_v3_add(x, irid_v3_make(0, 0, -e)), u, v)) * i2e;
+    }
     /* through the piece's parameters (s, t) (the source's u = u0 + s span.y,
      * v = v0 + t span.w): grad s = (c S_s - b S_t)/det, grad t = (a S_t - b S_s)/det */
-    irid_bz_patch bp;
-    irid_bz_load(&s->mps, dq->patch, dq->point, &bp);
-    irid_bz_jet j = irid_bz_eval(&bp, dq->u, dq->v); /* the piece at its own (s, t) */
-    float a = irid_v3_dot(j.su, j.su), b = irid_v3_dot(j.su, j.sv), c = irid_v3_dot(j.sv, j.sv);
-    float det = a * c - b * b;
-    if (det > 1e-12f * a * c && a > 0.0f && c > 0.0f) {
-        float es = e / sqrt(a), et = e / sqrt(c);
-        float Hu = (irid_mod_shape(obj, D, x, u + es * span.y, v) -
-                    irid_mod_shape(obj, D, x, u - es * span.y, v)) /
-                   (2.0f * es);
-        float Hv = (irid_mod_shape(obj, D, x, u, v + et * span.w) -
-                    irid_mod_shape(obj, D, x, u, v - et * span.w)) /
-                   (2.0f * et);
-        irid_v3 gu = irid_v3_scale(irid_v3_sub(irid_v3_scale(j.su, c), irid_v3_scale(j.sv, b)), 1.0f / det);
-        irid_v3 gv = irid_v3_scale(irid_v3_sub(irid_v3_scale(j.sv, a), irid_v3_scale(j.su, b)), 1.0f / det);
-        g = irid_v3_add(g, irid_v3_add(irid_v3_scale(gu, Hu), irid_v3_scale(gv, Hv)));
+    if (uses & IRID_SHAPE_USES_UV) {
+        irid_bz_patch bp;
+        irid_bz_load(&s->mps, dq->patch, dq->point, &bp);
+        irid_bz_jet j = irid_bz_eval(&bp, dq->u, dq->v); /* the piece at its own (s, t) */
+        float a = irid_v3_dot(j.su, j.su), b = irid_v3_dot(j.su, j.sv), c = irid_v3_dot(j.sv, j.sv);
+        float det = a * c - b * b;
+        if (det > 1e-12f * a * c && a > 0.0f && c > 0.0f) {
+            float es = e / sqrt(a), et = e / sqrt(c);
+            float Hu = (irid_mod_shape(obj, D, x, u + es * span.y, v) -
+                        irid_mod_shape(obj, D, x, u - es * span.y, v)) /
+                       (2.0f * es);
+            float Hv = (irid_mod_shape(obj, D, x, u, v + et * span.w) -
+                        irid_mod_shape(obj, D, x, u, v - et * span.w)) /
+                       (2.0f * et);
+            irid_v3 gu = irid_v3_scale(irid_v3_sub(irid_v3_scale(j.su, c), irid_v3_scale(j.sv, b)), 1.0f / det);
+            irid_v3 gv = irid_v3_scale(irid_v3_sub(irid_v3_scale(j.sv, a), irid_v3_scale(j.su, b)), 1.0f / det);
+            g = irid_v3_add(g, irid_v3_add(irid_v3_scale(gu, Hu), irid_v3_scale(gv, Hv)));
+        }
     }
 #else
     int o2;

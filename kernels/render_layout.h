@@ -134,7 +134,14 @@ typedef enum irid_renv {
 #define IRID_OBJ_MSHELL 16   /* the largest reach of any marched object (the same in every record) */
 #define IRID_OBJ_REACH 17    /* no surface farther than this from the patches (at most the softness) */
 #define IRID_OBJ_STACK_BACK 15 /* the reversed stack seen from the back; -1: none (opaque substrate) */
+#define IRID_OBJ_SHAPE_USES 18 /* what a marched object's shape chain reads: IRID_SHAPE_USES_* bits */
 #define IRID_OBJ_FLOATS 20
+
+/* IRID_OBJ_SHAPE_USES bits (host/scene/modulation.h irid_mod_uses): the
+ * march's normal differentiates the chain only in what it reads */
+#define IRID_SHAPE_USES_X 1  /* the position x */
+#define IRID_SHAPE_USES_UV 6 /* the patch parameters u or v */
+#define IRID_SHAPE_USES_IN 16 /* the density D */
 
 /* Per marched piece (host/geom/patch_pieces.h): its oriented box, three rows
  * (axis.xyz, -axis . centre) then the half-extents (and 0), and the edge

@@ -16,6 +16,7 @@
 #include "cl/cl_errors.h"
 #include "scene/env_map.h"
 #include "render/render_sky.h"
+#include "scene/modulation.h"
 #include "io/image_exr.h"
 #include "io/image_png.h"
 #include "kernels/render_buffers.h"
@@ -548,6 +549,11 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
         of[IRID_OBJ_GRAD_H] = (float)(ob->tol > 0 ? 4.0 * ob->tol : 1e-4);
         double reach = ob->reach > 0 && ob->reach < ob->softness ? ob->reach : ob->softness;
         of[IRID_OBJ_REACH] = (float)reach;
+        /* (0, not set by irid_specialize_scene: the normal differentiates in everything) */
+        unsigned su = ob->shape_uses ? ob->shape_uses : ~0u;
+        of[IRID_OBJ_SHAPE_USES] = (float)((su & IRID_MOD_USES_X ? IRID_SHAPE_USES_X : 0) |
+                                          (su & (IRID_MOD_USES_U | IRID_MOD_USES_V) ? IRID_SHAPE_USES_UV : 0) |
+                                          (su & IRID_MOD_USES_IN ? IRID_SHAPE_USES_IN : 0));
         d->any_base |= ob->base != IRID_RBASE_BLACK;
         if (ob->march) {
             d->any_march = 1;

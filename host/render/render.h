@@ -50,6 +50,7 @@ typedef struct irid_render_object {
      * (lip_base = L_in |grad D| + L_x): the host bounds each marched piece
      * with its own parameter speeds (render.c piece_lipschitz) */
     double lip_base, lip_u, lip_v;
+    unsigned shape_uses;      /* irid_mod_uses of the shape chain (IRID_MOD_USES_*; H = D: USES_IN) */
     double reach;             /* no surface (H = threshold) lies farther than this from the
                                  patches, from the chain's range (<= 0 or above the
                                  softness: the softness); the march skips up to it */

@@ -218,6 +218,7 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
             ro->lip_base = lin * gd + lx;
             ro->lip_u = lu > 0 ? lu : 0;
             ro->lip_v = lv > 0 ? lv : 0;
+            ro->shape_uses = irid_mod_uses(c);
         } else if (ht->enabled) {
             ro->march = 1; /* a hypertexture without a shape chain: H = D */
             ro->softness = ht->softness;
@@ -230,6 +231,7 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
                                 ? 2.0 * (ro->density_linear ? 1.0 : 2.0) / ht->softness
                                 : 0.0;
             ro->lip_base = (ro->density_linear ? 1.0 : 2.0) / ht->softness;
+            ro->shape_uses = IRID_MOD_USES_IN;
             ro->lip_u = ro->lip_v = 0;
         }
         layer0 += nfilms;
