@@ -992,8 +992,9 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
  * (sphere tracing, Hart 1996), else by the fixed step; the first step past
  * the threshold is refined by false position (Illinois; a shadow ray,
  * `any`, stops at that step: a crossing is all it needs), and the hit is the bracket's
- * outside end (H <= threshold there) within half the ray offset tmin of the
- * surface, so that rays leaving the hit by the offset start on their side.
+ * outside end (H <= threshold there), so that rays leaving the hit outward
+ * by the offset start outside, and on a clear base (whose straight-through
+ * ray goes on into the surface) within half the ray offset tmin of it.
  *  - No step is shorter than a few float ulps of t (ulp_floor), and a
  *    Lipschitz step is never shorter than the tolerance nor than 1/8 of the
  *    fixed step (where H meets the threshold at the shell's edge the bound
@@ -1257,17 +1258,27 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
                 return 1;
             }
             /* crossed from outside: refine [t_prev, t], H(a) <= thr < H(b),
-             * to the tolerance and to half the ray offset tmin, so that a ray
-             * that leaves the hit by the offset into the surface (through the
-             * film) starts inside, and one that leaves outward starts outside.
+             * to the tolerance (a ray that leaves outward by the offset starts
+             * outside), and on a clear base to half the ray offset tmin, so
+             * that a ray that leaves by the offset into the surface (through
+             * the film) starts inside.
              * The Illinois variant of false position (the retained end's
              * excess halved when the same end moves twice), its point kept
              * at least 1/16 of the bracket from either end, and a bisection
              * when the excesses are not finite or ordered: the bracket
              * stays a bracket and shrinks by 1/16 at least at every query */
-            float a = t_prev, b = t, btol = fmin(tol, 0.5f * tmin);
+            /* (half the offset only where a ray may go on into the surface:
+             * the straight-through branch of a clear base; every other ray
+             * leaves on the side the hit came from, where a is) */
+            float a = t_prev, b = t,
+                  btol = ob[IRID_OBJ_BASE] == (float)IRID_RBASE_DIELECTRIC ? fmin(tol, 0.5f * tmin) : tol;
             float fa = Hprev - thr, fb = H - thr; /* fa <= 0 < fb */
             int side = 0;
+            /* the answer at a once a query moved it there (else a is t_prev,
+             * queried again below) */
+            irid_bz_dist dqa;
+            float Ha = 0.0f;
+            int obja = obj, have_a = 0;
             for (int k = 0; k < 48 && b - a > fmax(btol, ulp_floor(b)); k++) {
                 float w = b - a, m;
                 if (fa <= 0.0f && fb > 0.0f && fb - fa > 0.0f && isfinite(fb - fa))
@@ -1276,7 +1287,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
                     m = 0.5f * (a + b);
                 if (!(m > a && m < b))
                     break;
-                float fm = hyper(s, irid_v3_add(o, irid_v3_scale(d, m)), &dq, &obj, &hint) - thr;
+                float Hm = hyper(s, irid_v3_add(o, irid_v3_scale(d, m)), &dq, &obj, &hint), fm = Hm - thr;
                 if (fm > 0.0f) {
                     b = m;
                     fb = fm;
@@ -1286,13 +1297,24 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
                 } else {
                     a = m;
                     fa = fm;
+                    dqa = dq;
+                    Ha = Hm;
+                    obja = obj;
+                    have_a = 1;
                     if (side == -1)
                         fb *= 0.5f;
                     side = -1;
                 }
             }
             irid_v3 x = irid_v3_add(o, irid_v3_scale(d, a));
-            float Hx = hyper(s, x, &dq, &obj, &hint);
+            float Hx;
+            if (have_a) {
+                dq = dqa;
+                Hx = Ha;
+                obj = obja;
+            } else {
+                Hx = hyper(s, x, &dq, &obj, &hint);
+            }
             if (!(dq.patch >= 0))
                 return 0;
             int und;

@@ -15,7 +15,10 @@
  *    of the scene diagonal along the normal) in any direction on the normal's
  *    side misses the convex sphere and the plate, and a ray going into the
  *    surface (a ray through the film) leaves it: it misses the plate, and
- *    meets the sphere's sheet again only across the sphere;
+ *    meets the sphere's sheet again only across the sphere.  Only a clear
+ *    (dielectric) base sends a ray on into the surface, and only there is
+ *    the hit refined to half the ray offset, so the cases run with a black
+ *    base (outward rays) and again with a clear one (both);
  *  - the normal follows the patch (S_u x S_v), not the ray: the plate seen
  *    from below has the same normal as from above, so the film's back is
  *    shown from behind, as for an exactly intersected patch;
@@ -32,6 +35,10 @@
 
 #define T 0.5
 
+/* 1: the objects have a clear (dielectric) base, whose straight-through
+ * rays go into the surface; 0: a black base, every ray leaves outward */
+static int g_clear;
+
 static void job_init(irid_render_job *job, irid_render_object *ob, irid_stack *st, double soft,
                      int lipschitz)
 {
@@ -47,6 +54,8 @@ static void job_init(irid_render_job *job, irid_render_object *ob, irid_stack *s
     ob->reach = lipschitz ? 0.0 : irid_shell_reach(NULL, T, soft, 0);
     ob->step = soft / 20;
     ob->tol = soft / 1000; /* the scene default */
+    ob->base = g_clear ? IRID_RBASE_DIELECTRIC : IRID_RBASE_BLACK;
+    ob->base_n = 1.5;
     job->objects = ob;
     job->nobjects = 1;
     job->stacks[0] = st;
@@ -95,7 +104,7 @@ static void secondary(irid_cl *cl, irid_render_job *job, const float *hits, cons
 {
     enum { NSEC = 5 };
     float *sr = malloc(sizeof(float) * 6 * NSEC * (size_t)n), *so = malloc(sizeof(float) * 8 * NSEC * (size_t)n);
-    int m = 0;
+    int m = 0, nsec = job->objects[0].base == IRID_RBASE_DIELECTRIC ? NSEC : NSEC - 1;
     for (int i = 0; i < n; i++) {
         const float *o = hits + 8 * i, *r = rays + 6 * i;
         if (o[0] < 0)
@@ -118,7 +127,7 @@ static void secondary(irid_cl *cl, irid_render_job *job, const float *hits, cons
         for (int k = 0; k < 3; k++)
             tt[k] /= tl;
         static const double tilt[NSEC - 1] = {0.0, 60.0, 85.0, -85.0};
-        for (int s = 0; s < NSEC; s++) {
+        for (int s = 0; s < nsec; s++) {
             float *q = sr + 6 * m++;
             double sgn = s < NSEC - 1 ? 1.0 : -1.0; /* the last goes into the surface */
             double a = (s < NSEC - 1 ? tilt[s] : 30.0) * 3.14159265358979 / 180.0;
@@ -131,7 +140,7 @@ static void secondary(irid_cl *cl, irid_render_job *job, const float *hits, cons
     irid_err err;
     if (m > 0 && CHECK(irid_render_probe(cl, job, sr, m, so, &err) == 0, "probe: %s", err.msg)) {
         for (int k = 0; k < m; k++) {
-            int into = k % NSEC == NSEC - 1;
+            int into = k % nsec == NSEC - 1;
             if (so[8 * k] >= 0) {
                 if (into) {
                     /* through the film: no hit before it has crossed the sheet */
@@ -203,9 +212,10 @@ static void sphere_case(irid_cl *cl, irid_stack *st, double soft, int lipschitz)
         /* through the sphere's sheet, the next hit is its inner side across the sphere */
         secondary(cl, &job, out, rays, G * G, scene_eps(&ob.patches, soft), soft * sqrt(1.0 - T), &c);
     }
-    printf("sphere, softness %g, %s: %d/%d hits, %d wrong hit/miss, %d outside the depth bound (worst "
+    printf("sphere (%s base), softness %g, %s: %d/%d hits, %d wrong hit/miss, %d outside the depth bound (worst "
            "%.2f of it), %d out of steps, %d acne, %d through-rays hitting\n",
-           soft, lipschitz ? "Lipschitz" : "fixed", c.hits, c.rays, c.wrong_hit, c.wrong_t, c.worst_t,
+           g_clear ? "clear" : "black", soft, lipschitz ? "Lipschitz" : "fixed", c.hits, c.rays, c.wrong_hit,
+           c.wrong_t, c.worst_t,
            c.exhausted, c.acne, c.through);
     CHECK(c.wrong_hit == 0, "sphere s=%g %s: silhouette of the offset sphere (%d rays off)", soft,
           lipschitz ? "lipschitz" : "fixed", c.wrong_hit);
@@ -215,7 +225,7 @@ static void sphere_case(irid_cl *cl, irid_stack *st, double soft, int lipschitz)
           lipschitz ? "lipschitz" : "fixed", c.exhausted);
     CHECK(c.acne == 0, "sphere s=%g %s: no secondary ray hits the surface it leaves (%d)", soft,
           lipschitz ? "lipschitz" : "fixed", c.acne);
-    CHECK(c.through == 0, "sphere s=%g %s: a ray into the surface leaves it and misses (%d)", soft,
+    CHECK(c.through == 0, "sphere s=%g %s, clear base: a ray into the surface leaves it and misses (%d)", soft,
           lipschitz ? "lipschitz" : "fixed", c.through);
     irid_patches_free(&ob.patches);
 }
@@ -272,9 +282,10 @@ static void plate_case(irid_cl *cl, irid_stack *st, double soft, double dist, in
         }
         secondary(cl, &job, out, rays, N, scene_eps(&ob.patches, soft), 1e30, &c);
     }
-    printf("plate, softness %g at distance %g, %s: %d/%d hits, %d off the offset, %d inside (worst %.2e), "
+    printf("plate (%s base), softness %g at distance %g, %s: %d/%d hits, %d off the offset, %d inside (worst %.2e), "
            "%d normals not +z, %d out of steps, %d acne, %d through-rays hitting\n",
-           soft, dist, lipschitz ? "Lipschitz" : "fixed", c.hits, c.rays, c.wrong_t, c.outside_bad,
+           g_clear ? "clear" : "black", soft, dist, lipschitz ? "Lipschitz" : "fixed", c.hits, c.rays, c.wrong_t,
+           c.outside_bad,
            worst_out, wrong_normal, c.exhausted, c.acne, c.through);
     CHECK(c.wrong_hit == 0, "plate s=%g d=%g: every ray hits (%d misses)", soft, dist, c.wrong_hit);
     CHECK(c.wrong_t == 0, "plate s=%g d=%g: hits on the offset plane within 2 tol (%d off)", soft, dist,
@@ -285,8 +296,8 @@ static void plate_case(irid_cl *cl, irid_stack *st, double soft, double dist, in
           wrong_normal);
     CHECK(c.exhausted == 0, "plate s=%g d=%g: no ray runs out of steps (%d)", soft, dist, c.exhausted);
     CHECK(c.acne == 0, "plate s=%g d=%g: no secondary ray hits the surface it leaves (%d)", soft, dist, c.acne);
-    CHECK(c.through == 0, "plate s=%g d=%g: a ray into the film leaves it and misses (%d)", soft, dist,
-          c.through);
+    CHECK(c.through == 0, "plate s=%g d=%g, clear base: a ray into the film leaves it and misses (%d)", soft,
+          dist, c.through);
     irid_patches_free(&ob.patches);
 }
 
@@ -360,14 +371,17 @@ int main(void)
     }
     /* softness from 1e-4 to 50% of the object's size (the sphere's diameter is 2) */
     static const double softs[] = {1e-4, 1e-2, 0.2, 1.0};
-    for (int i = 0; i < 4; i++)
-        for (int lip = 0; lip < 2; lip++)
-            sphere_case(&cl, &st, softs[i], lip);
-    for (int lip = 0; lip < 2; lip++) {
-        plate_case(&cl, &st, 1.0, 3.0, lip);    /* large softness: half the plate */
-        plate_case(&cl, &st, 1e-4, 6.5, lip);   /* small softness far away: tol below an ulp of t */
-        plate_case(&cl, &st, 0.05, 2.0, lip);
+    for (g_clear = 0; g_clear < 2; g_clear++) {
+        for (int i = 0; i < 4; i++)
+            for (int lip = 0; lip < 2; lip++)
+                sphere_case(&cl, &st, softs[i], lip);
+        for (int lip = 0; lip < 2; lip++) {
+            plate_case(&cl, &st, 1.0, 3.0, lip);  /* large softness: half the plate */
+            plate_case(&cl, &st, 1e-4, 6.5, lip); /* small softness far away: tol below an ulp of t */
+            plate_case(&cl, &st, 0.05, 2.0, lip);
+        }
     }
+    g_clear = 0;
     two_objects_case(&cl, &st);
     irid_stack_free(&st);
     irid_cl_close(&cl);
