@@ -110,6 +110,32 @@ static void test_table(void)
     CHECK(irid_perlin_perm[0] == 151 && irid_perlin_perm[255] == 180, "table ends 151 .. 180");
 }
 
+/* irid_noise1 evaluates the line (t, 0.5, 0.5) from its own table
+ * (kernels/noise.h, irid_noise1_line); it must be the 3-D noise there, by
+ * this file's independent reference, to rounding (1e-12, where values are
+ * O(1)), shifted or not. */
+static void test_line(void)
+{
+    ref_table t;
+    ref_init(&t);
+    rng r = {9191};
+    double worst = 0, worst_shift = 0;
+    for (int i = 0; i < 400000; i++) {
+        double x = i < 1000 ? i * 0.25 - 125.0 : sym(&r, i < 200000 ? 300 : 1e4);
+        double want = ref_noise(&t, x, IRID_NOISE1_Y, IRID_NOISE1_Z) / IRID_NOISE1_RAW_MAX;
+        want = want < -1 ? -1 : want > 1 ? 1 : want;
+        worst = fmax(worst, fabs(irid_noise1(x) - want));
+        int sh = (int)(rnd(&r) * 600) - 300;
+        double ws = ref_noise(&t, x + sh, IRID_NOISE1_Y, IRID_NOISE1_Z) / IRID_NOISE1_RAW_MAX;
+        ws = ws < -1 ? -1 : ws > 1 ? 1 : ws;
+        worst_shift = fmax(worst_shift, fabs(irid_noise1_shifted(x, sh) - ws));
+    }
+    printf("  noise1 against the 3-D reference on its line: %.3g, shifted %.3g\n", worst, worst_shift);
+    CHECK(worst < 1e-12, "noise1 is the 3-D noise on (t, 0.5, 0.5) (worst %.3g on 4e5 points)", worst);
+    CHECK(worst_shift < 1e-9, "noise1_shifted(t, s) is the 3-D noise at (t + s, 0.5, 0.5) (worst %.3g)",
+          worst_shift);
+}
+
 static void test_reference_values(void)
 {
     double a = irid_noise3_raw(3.14, 42, 7), b = irid_noise3_raw(-4.2, 10, 6);
@@ -523,6 +549,7 @@ int main(int argc, char **argv)
     if (argc > 1 && strcmp(argv[1], "--measure") == 0)
         return measure();
     test_table();
+    test_line();
     test_reference_values();
     test_lattice();
     test_range();
