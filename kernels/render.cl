@@ -814,6 +814,12 @@ IRID_FN int verify_crowd(const rscene *s, irid_v3 p, irid_bz_dist *dq, float so,
 #define IRID_RENDER_RESEED 2.0f
 #endif
 
+/* 1: a ray's first answer inside the shell is checked as any in-shell one
+ * is, against the other sheets (see below); 0: against every piece */
+#ifndef IRID_RENDER_FIRST_SHEET
+#define IRID_RENDER_FIRST_SHEET 1
+#endif
+
 IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid_bz_hint *hint)
 {
     s->st->queries++;
@@ -838,14 +844,19 @@ IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid
     *dq = irid_bz_distance_hinted_nbr(&s->mps, &s->mbvh, p, rmax, hint, s->mpiece_nbr);
     int hinted = hint->accepted != accepted0;
 #if !IRID_BZ_HINT_VERIFY
-    /* A seeded answer outside the shell, or a first one, is a local minimum
-     * of one piece: it stands once checked against the other pieces nearer
-     * by their boxes (verify_by_newton), else clipping answers. */
+    /* A seeded answer outside the shell is a local minimum of one piece: it
+     * stands once checked against the other pieces nearer by their boxes
+     * (verify_by_newton), else clipping answers.  An answer inside the
+     * shell, a ray's first included (IRID_RENDER_FIRST_SHEET; 0: a first
+     * one is checked as an outside one), is trusted on its own sheet, as
+     * the descent walked it, and checked against the other sheets near its
+     * piece (verify_crowd): the host's lists hold every piece within two
+     * shells of it off its sheet, however the seed was found. */
     if (hinted && dq->patch >= 0) {
         /* (between the reach and the shell a seeded answer is trusted as
          * inside the shell: a skip there is at most soft - reach) */
         float so = object_soft(s, dq->patch);
-        int outside = first || dq->dist >= so;
+        int outside = (first && !IRID_RENDER_FIRST_SHEET) || dq->dist >= so;
         /* inside the shell of a crowded piece (another sheet near, of this
          * object or another: host/geom/patch_pieces.h) an answer is still
          * checked against the pieces off its own sheet */
