@@ -20,6 +20,13 @@
  * of the frame) of S(u, v), with (u, v) in [0, 1]^2.
  * Bounded work: IRID_BZ_RAY_MAX_STEPS clips per patch, IRID_BZ_STACK
  * pending regions.
+ *
+ * Where the caller knows that the ray's line meets a patch at most once
+ * (its chord cone, host/geom/patch_pieces.h irid_pieces_chord_cone: no
+ * chord of the patch is parallel to the ray), the first region clipped to
+ * IRID_BZ_RAY_EARLY_UV or less in both parameters gets a Newton candidate at
+ * once; an accepted one is the patch's only hit, and the search stops there
+ * (the clipping down to IRID_BZ_RAY_TOL_UV goes on where it is not).
  */
 #ifndef IRID_BEZIER_INTERSECT_H
 #define IRID_BEZIER_INTERSECT_H
@@ -41,6 +48,9 @@
 #define IRID_BZ_RAY_MAX_STEPS 96
 #endif
 #define IRID_BZ_RAY_SLACK_ULPS 64
+#ifndef IRID_BZ_RAY_EARLY_UV
+#define IRID_BZ_RAY_EARLY_UV 0.25
+#endif
 
 typedef struct irid_bz_hit {
     real t; /* -1 on a miss */
@@ -69,6 +79,7 @@ typedef struct irid_bz_rctx {
     real eps_hit;    /* residual below which a Newton solution is a hit */
     real bc, bu, bv;
     int found;
+    int unique; /* the line meets the patch at most once: try Newton early */
 } irid_bz_rctx;
 
 /* Newton on (a, b) = 0 from (u, v); records the hit if it is one. */
@@ -167,7 +178,7 @@ IRID_FN void irid_bz_ray_search(irid_bz_rctx *c)
         s.cur.net[np + k] = c->p.y[k];
         s.cur.net[2 * np + k] = c->p.z[k];
     }
-    int steps = 0;
+    int steps = 0, early = c->unique;
     for (;;) {
         const irid_clip_region *r = &s.cur;
         const real *x = r->net, *y = r->net + np, *z = r->net + 2 * np;
@@ -182,6 +193,13 @@ IRID_FN void irid_bz_ray_search(irid_bz_rctx *c)
         } else if (steps >= IRID_BZ_RAY_MAX_STEPS || (r->u1 - r->u0 <= tol && r->v1 - r->v0 <= tol)) {
             irid_bz_ray_candidate(c, IRID_R(0.5) * (r->u0 + r->u1), IRID_R(0.5) * (r->v0 + r->v1));
             done = 1;
+        } else if (early && r->u1 - r->u0 <= IRID_R(IRID_BZ_RAY_EARLY_UV) &&
+                   r->v1 - r->v0 <= IRID_R(IRID_BZ_RAY_EARLY_UV)) {
+            /* at most one hit on the line: a converged Newton from here is it */
+            early = 0;
+            irid_bz_ray_candidate(c, IRID_R(0.5) * (r->u0 + r->u1), IRID_R(0.5) * (r->v0 + r->v1));
+            if (c->found)
+                break;
         } else {
             steps++;
             real a, b;
@@ -233,7 +251,7 @@ IRID_FN irid_v3 irid_bz_ray_at(irid_v3 o, irid_v3 d, real t)
  * so that the ray coordinates of the control points are small and their
  * rounding does not grow with the distance of the ray's own origin. */
 IRID_FN int irid_bz_ray_patch(const irid_patchset *s, int p, irid_v3 o, irid_v3 d, const irid_bz_frame *f,
-                              real tmin, real te, real *tbest, real *pu, real *pv)
+                              real tmin, real te, real *tbest, real *pu, real *pv, int unique)
 {
     irid_bz_rctx c;
     irid_bz_patch rel;
@@ -259,6 +277,7 @@ IRID_FN int irid_bz_ray_patch(const irid_patchset *s, int p, irid_v3 o, irid_v3 
     c.tlo = (tmin - te) * f->len;
     c.thi = *tbest >= IRID_REAL_MAX ? IRID_REAL_MAX : (*tbest - te) * f->len;
     c.found = 0;
+    c.unique = unique;
     c.bc = c.bu = c.bv = IRID_R(0);
     irid_bz_ray_search(&c);
     if (!c.found)
@@ -269,11 +288,56 @@ IRID_FN int irid_bz_ray_patch(const irid_patchset *s, int p, irid_v3 o, irid_v3 
     return 1;
 }
 
+/* Whether the line along the unit dn meets patch p at most once, by its
+ * chord cone (4 floats per patch: axis, and the sine of the half-angle with
+ * a margin, host/geom/patch_pieces.h irid_pieces_chord_cone; NULL: never). */
+IRID_FN int irid_bz_cone_unique(IRID_GLOBAL const float *cone, int p, irid_v3 dn)
+{
+    if (!cone)
+        return 0;
+    IRID_GLOBAL const float *k = cone + 4 * p;
+    return fabs((real)k[0] * dn.x + (real)k[1] * dn.y + (real)k[2] * dn.z) > (real)k[3];
+}
+
+/* Whether the ray o + t d, t in [tmin, tmax], may meet patch p's oriented
+ * box (16 floats per patch: three unit planes n.x + w, then the half-widths
+ * along them; host/geom/patch_pieces.h irid_pieces_obb, which widens them by
+ * the rounding of the control points): its three slabs, each widened by a
+ * bound of the rounding of n.o + w (32 ulps of its terms), and tmin, tmax
+ * widened by 1e-5 of themselves.  NULL: 1.  A thin slab around a small
+ * curved piece rejects rays that its axis-aligned box lets through. */
+IRID_FN int irid_bz_obb_ray(IRID_GLOBAL const float *obb, int p, irid_v3 o, irid_v3 d, real tmin, real tmax)
+{
+    if (!obb)
+        return 1;
+    IRID_GLOBAL const float *k = obb + 16 * p;
+    real t0 = tmin - IRID_R(1e-5) * fabs(tmin), t1 = tmax + IRID_R(1e-5) * fabs(tmax);
+    for (int i = 0; i < 3; i++) {
+        real nx = k[4 * i], ny = k[4 * i + 1], nz = k[4 * i + 2], w = k[4 * i + 3];
+        real num = nx * o.x + ny * o.y + nz * o.z + w, den = nx * d.x + ny * d.y + nz * d.z;
+        real H = (real)k[12 + i] +
+                 IRID_R(32) * IRID_REAL_EPS * (fabs(nx * o.x) + fabs(ny * o.y) + fabs(nz * o.z) + fabs(w)) +
+                 IRID_R(1e-30);
+        if (den == IRID_R(0)) {
+            if (fabs(num) > H)
+                return 0;
+            continue;
+        }
+        real ta = (-H - num) / den, tb = (H - num) / den;
+        t0 = fmax(t0, fmin(ta, tb));
+        t1 = fmin(t1, fmax(ta, tb));
+    }
+    return t0 <= t1;
+}
+
 /* The patch hit by the ray o + t d with tmin < t < *tbest, through the BVH
  * when b has nodes, else over every patch, or -1: the nearest one (*tbest,
- * *pu, *pv its hit), or with `any` the first one found. */
+ * *pu, *pv its hit), or with `any` the first one found; patch `skip` left
+ * out; cone: the patches' chord cones (irid_bz_cone_unique), or NULL; obb:
+ * their oriented boxes (irid_bz_obb_ray), or NULL. */
 IRID_FN int irid_bz_search(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
-                           real *tbest, real *pu, real *pv, int any, int skip)
+                           real *tbest, real *pu, real *pv, int any, int skip, IRID_GLOBAL const float *cone,
+                           IRID_GLOBAL const float *obb)
 {
     irid_bz_frame f = irid_bz_frame_make(d);
     irid_ray ray = irid_ray_make(o, d);
@@ -285,7 +349,8 @@ IRID_FN int irid_bz_search(const irid_patchset *s, const irid_bvh *b, irid_v3 o,
         int p;
         while ((p = irid_bvh_ray_next(&it, b, &ray, tmin, *tbest)) >= 0)
             if (p != skip && irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, *tbest, &te) &&
-                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, tbest, pu, pv)) {
+                irid_bz_obb_ray(obb, p, o, d, tmin, *tbest) &&
+                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, tbest, pu, pv, irid_bz_cone_unique(cone, p, f.dn))) {
                 hit = p;
                 if (any)
                     break;
@@ -293,7 +358,8 @@ IRID_FN int irid_bz_search(const irid_patchset *s, const irid_bvh *b, irid_v3 o,
     } else {
         for (int p = 0; p < s->count; p++)
             if (p != skip && irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, *tbest, &te) &&
-                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, tbest, pu, pv)) {
+                irid_bz_obb_ray(obb, p, o, d, tmin, *tbest) &&
+                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, tbest, pu, pv, irid_bz_cone_unique(cone, p, f.dn))) {
                 hit = p;
                 if (any)
                     break;
@@ -305,8 +371,9 @@ IRID_FN int irid_bz_search(const irid_patchset *s, const irid_bvh *b, irid_v3 o,
 /* Nearest hit with t > tmin of the ray o + t d, leaving patch `skip` out
  * (-1: none; a ray that leaves that patch and provably cannot meet it
  * again, kernels/render.cl leave_skip). */
-IRID_FN irid_bz_hit irid_bz_intersect_skip(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,
-                                           real tmin, int skip)
+IRID_FN irid_bz_hit irid_bz_intersect_cone(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,
+                                           real tmin, int skip, IRID_GLOBAL const float *cone,
+                                           IRID_GLOBAL const float *obb)
 {
     irid_bz_hit h;
     h.t = IRID_R(-1);
@@ -317,7 +384,7 @@ IRID_FN irid_bz_hit irid_bz_intersect_skip(const irid_patchset *s, const irid_bv
     if (!(irid_v3_dot(d, d) > IRID_R(0)))
         return h;
     real tbest = IRID_REAL_MAX, u = IRID_R(0), v = IRID_R(0);
-    h.patch = irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 0, skip);
+    h.patch = irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 0, skip, cone, obb);
     if (h.patch < 0)
         return h;
     h.t = tbest;
@@ -333,13 +400,26 @@ IRID_FN irid_bz_hit irid_bz_intersect_skip(const irid_patchset *s, const irid_bv
  * ray): the traversal and each patch's clipping are limited to t < tmax from
  * the start, and the first patch found ends the search, since any hit will
  * do.  The same hits as irid_bz_intersect's nearest with t < tmax. */
-IRID_FN int irid_bz_occluded_skip(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
-                                  real tmax, int skip)
+IRID_FN int irid_bz_occluded_cone(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
+                                  real tmax, int skip, IRID_GLOBAL const float *cone,
+                                  IRID_GLOBAL const float *obb)
 {
     if (!(irid_v3_dot(d, d) > IRID_R(0)) || !(tmax > tmin))
         return 0;
     real tbest = tmax, u, v;
-    return irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 1, skip) >= 0;
+    return irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 1, skip, cone, obb) >= 0;
+}
+
+IRID_FN irid_bz_hit irid_bz_intersect_skip(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,
+                                           real tmin, int skip)
+{
+    return irid_bz_intersect_cone(s, b, o, d, tmin, skip, 0, 0);
+}
+
+IRID_FN int irid_bz_occluded_skip(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
+                                  real tmax, int skip)
+{
+    return irid_bz_occluded_cone(s, b, o, d, tmin, tmax, skip, 0, 0);
 }
 
 IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,

@@ -108,6 +108,7 @@ typedef struct rscene {
     __global const float4 *mpiece_obb; /* ... its oriented box (host/geom/patch_pieces.h) */
     __global const int *mpiece_nbr;    /* ... its edge neighbours */
     __global const float4 *piece_cone; /* each exact piece's chord cone (leave_skip) */
+    __global const float4 *piece_obb;  /* ... and its oriented box (the intersection's slab test) */
     __global const int *mpiece_crowd;  /* ... the pieces of other sheets near it: first, count */
     __global const int *mpiece_crowd_list;
     __global const float *objects;
@@ -1362,6 +1363,27 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
  * the side it travels to (as every ray of render_tile does) then meets the
  * piece, if at all, behind its origin: to first order at -eps / (n . d),
  * and n . d >= sin 0.05 there. */
+/* the exact pieces' chord cones for the intersection's early Newton
+ * (bezier_intersect.h; IRID_RENDER_EARLY 0: none) */
+#ifndef IRID_RENDER_EARLY
+#define IRID_RENDER_EARLY 1
+#endif
+#if IRID_RENDER_EARLY
+#define IRID_RENDER_CONE(s) ((__global const float *)(s)->piece_cone)
+#else
+#define IRID_RENDER_CONE(s) ((__global const float *)0)
+#endif
+/* the exact pieces' oriented boxes for the intersection's slab test
+ * (bezier_intersect.h irid_bz_obb_ray; IRID_RENDER_OBB 0: none) */
+#ifndef IRID_RENDER_OBB
+#define IRID_RENDER_OBB 1
+#endif
+#if IRID_RENDER_OBB
+#define IRID_RENDER_POBB(s) ((__global const float *)(s)->piece_obb)
+#else
+#define IRID_RENDER_POBB(s) ((__global const float *)0)
+#endif
+
 IRID_FN int leave_skip(const rscene *s, irid_v3 d, const rhit *from)
 {
     if (!from || from->epiece < 0)
@@ -1377,7 +1399,7 @@ IRID_FN int leave_skip(const rscene *s, irid_v3 d, const rhit *from)
 IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, rhit *h,
                       const rhit *from)
 {
-    irid_bz_hit e = irid_bz_intersect_skip(&s->ps, &s->bvh, o, d, tmin, leave_skip(s, d, from));
+    irid_bz_hit e = irid_bz_intersect_cone(&s->ps, &s->bvh, o, d, tmin, leave_skip(s, d, from), IRID_RENDER_CONE(s), IRID_RENDER_POBB(s));
     int found = e.patch >= 0 && e.t < tmax;
     h->exhausted = 0;
     h->piece = -1;
@@ -1413,7 +1435,7 @@ IRID_FN int scene_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float t
  * crossing from outside, without refining it or its normal. */
 IRID_FN int scene_occluded(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax, const rhit *from)
 {
-    if (irid_bz_occluded_skip(&s->ps, &s->bvh, o, d, tmin, tmax, leave_skip(s, d, from)))
+    if (irid_bz_occluded_cone(&s->ps, &s->bvh, o, d, tmin, tmax, leave_skip(s, d, from), IRID_RENDER_CONE(s), IRID_RENDER_POBB(s)))
         return 1;
 #if IRID_RENDER_MARCH
     rhit m;
@@ -1617,6 +1639,7 @@ IRID_FN void rscene_init(rscene *S RSCENE_PARAMS)
     S->mpiece_nbr = mpiece_nbr;
     S->mpiece_crowd = mpiece_crowd;
     S->piece_cone = piece_cone;
+    S->piece_obb = piece_obb;
     S->mpiece_crowd_list = mpiece_crowd_list;
     S->objects = objects;
     S->stacks = stacks;

@@ -31,6 +31,9 @@
     /* ... and its chord cone: axis xyz, the sine of its half-angle + 0.05 (2: none; render.cl       \
      * leave_skip) */                                                                              \
     BUF(float4, piece_cone)                                                                        \
+    /* ... and its oriented box (IRID_PIECE_OBB_FLOATS / 4 per piece, host/geom/patch_pieces.h;     \
+     * bezier_intersect.h irid_bz_obb_ray) */                                                      \
+    BUF(float4, piece_obb)                                                                         \
     /* the ray-marched (shape-modulated) objects: patches, BVH, objects */                          \
     BUF(float, mctrl)                                                                              \
     BUF(int, mtable)                                                                               \

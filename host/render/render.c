@@ -90,6 +90,7 @@ typedef struct render_data {
     float *mpiece_obb; /* IRID_PIECE_OBB_FLOATS per marched piece */
     int *mpiece_nbr;   /* 4 per marched piece */
     float *piece_cone; /* 4 per exact piece (irid_pieces_chord_cone) */
+    float *piece_obb;  /* IRID_PIECE_OBB_FLOATS per exact piece (irid_pieces_obb) */
     int *mpiece_crowd; /* 2 per marched piece, into mpiece_crowd_list */
     int *mpiece_crowd_list;
     int ncrowd_list;
@@ -130,6 +131,7 @@ static void render_data_free(render_data *d)
     free(d->mpiece_nbr);
     free(d->mpiece_crowd);
     free(d->piece_cone);
+    free(d->piece_obb);
     free(d->mpiece_crowd_list);
     free(d->objects);
     free(d->stacks);
@@ -591,10 +593,12 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
     if (rc == 0) {
         irid_patch_model af;
         d->piece_cone = malloc(sizeof(float) * 4 * at_least_one(all.count));
-        rc = d->piece_cone ? irid_patches_copy(&all, &af, err) : irid_fail(err, "out of memory");
+        d->piece_obb = malloc(sizeof(float) * IRID_PIECE_OBB_FLOATS * at_least_one(all.count));
+        rc = d->piece_cone && d->piece_obb ? irid_patches_copy(&all, &af, err) : irid_fail(err, "out of memory");
         if (rc == 0) {
             irid_patches_round_to_float(&af);
             irid_pieces_chord_cone(&af, d->piece_cone);
+            irid_pieces_obb(&af, d->piece_obb);
             irid_patches_free(&af);
         }
     }
@@ -837,6 +841,7 @@ static rb_src scene_buffer(const render_data *d, const irid_render_job *job, rb_
     case RBUF_patch_object: return (rb_src){d->patch_object, (size_t)d->pb.count};
     case RBUF_piece_uv: return (rb_src){d->piece_uv, (size_t)d->pb.count};
     case RBUF_piece_cone: return (rb_src){d->piece_cone, (size_t)d->pb.count};
+    case RBUF_piece_obb: return (rb_src){d->piece_obb, IRID_PIECE_OBB_FLOATS / 4 * (size_t)d->pb.count};
     case RBUF_mctrl: return (rb_src){d->mpb.ctrl, 3 * (size_t)d->mpb.npts};
     case RBUF_mtable: return (rb_src){d->mpb.table, 4 * (size_t)d->mpb.count};
     case RBUF_mpbox: return (rb_src){d->mpb.pbox, 6 * (size_t)d->mpb.count};
