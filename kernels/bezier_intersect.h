@@ -306,28 +306,39 @@ IRID_FN int irid_bz_cone_unique(IRID_GLOBAL const float *cone, int p, irid_v3 dn
  * bound of the rounding of n.o + w (32 ulps of its terms), and tmin, tmax
  * widened by 1e-5 of themselves.  NULL: 1.  A thin slab around a small
  * curved piece rejects rays that its axis-aligned box lets through. */
-IRID_FN int irid_bz_obb_ray(IRID_GLOBAL const float *obb, int p, irid_v3 o, irid_v3 d, real tmin, real tmax)
+/* Clip [*t0, *t1] of the ray o + t d to the three slabs of an oriented box
+ * k (16 floats: three unit planes n.x + w, then the half-widths along
+ * them), each half-width grown by `grow` and by `ulps` ulps of the terms of
+ * n.o + w (a bound of its rounding).  Returns 0 where a slab the ray runs
+ * along (|n.d| < 1e-20) does not hold it; the interval may come out empty
+ * (*t0 > *t1).  Shared by the exact pieces' test below and the marched
+ * pieces' spans (render.cl piece_ray_span). */
+IRID_FN int irid_obb_clip(IRID_GLOBAL const float *k, irid_v3 o, irid_v3 d, real grow, real ulps, real *t0, real *t1)
 {
-    if (!obb)
-        return 1;
-    IRID_GLOBAL const float *k = obb + 16 * p;
-    real t0 = tmin - IRID_R(1e-5) * fabs(tmin), t1 = tmax + IRID_R(1e-5) * fabs(tmax);
     for (int i = 0; i < 3; i++) {
         real nx = k[4 * i], ny = k[4 * i + 1], nz = k[4 * i + 2], w = k[4 * i + 3];
         real num = nx * o.x + ny * o.y + nz * o.z + w, den = nx * d.x + ny * d.y + nz * d.z;
-        real H = (real)k[12 + i] +
-                 IRID_R(32) * IRID_REAL_EPS * (fabs(nx * o.x) + fabs(ny * o.y) + fabs(nz * o.z) + fabs(w)) +
-                 IRID_R(1e-30);
-        if (den == IRID_R(0)) {
+        real H = (real)k[12 + i] + grow;
+        if (ulps > IRID_R(0))
+            H += ulps * IRID_REAL_EPS * (fabs(nx * o.x) + fabs(ny * o.y) + fabs(nz * o.z) + fabs(w)) + IRID_R(1e-30);
+        if (fabs(den) < IRID_R(1e-20)) {
             if (fabs(num) > H)
                 return 0;
             continue;
         }
         real ta = (-H - num) / den, tb = (H - num) / den;
-        t0 = fmax(t0, fmin(ta, tb));
-        t1 = fmin(t1, fmax(ta, tb));
+        *t0 = fmax(*t0, fmin(ta, tb));
+        *t1 = fmin(*t1, fmax(ta, tb));
     }
-    return t0 <= t1;
+    return 1;
+}
+
+IRID_FN int irid_bz_obb_ray(IRID_GLOBAL const float *obb, int p, irid_v3 o, irid_v3 d, real tmin, real tmax)
+{
+    if (!obb)
+        return 1;
+    real t0 = tmin - IRID_R(1e-5) * fabs(tmin), t1 = tmax + IRID_R(1e-5) * fabs(tmax);
+    return irid_obb_clip(obb + 16 * p, o, d, IRID_R(0), IRID_R(32), &t0, &t1) && t0 <= t1;
 }
 
 /* The patch hit by the ray o + t d with tmin < t < *tbest, through the BVH

@@ -589,29 +589,16 @@ IRID_FN int piece_ray_span(const rscene *s, int q, const irid_ray *r, float grow
                            float *tenter, float *texit)
 {
     __global const float *bx = s->mps.pbox + IRID_BOX_FLOATS * q;
-    float o3[3] = {r->o.x, r->o.y, r->o.z}, d3[3] = {r->d.x, r->d.y, r->d.z}, i3[3] = {r->inv.x, r->inv.y, r->inv.z};
+    float o3[3] = {r->o.x, r->o.y, r->o.z}, i3[3] = {r->inv.x, r->inv.y, r->inv.z};
     float t0 = tmin, t1 = tmax;
     for (int k = 0; k < 3; k++) {
         float ta = (bx[k] - grow - o3[k]) * i3[k], tb = (bx[3 + k] + grow - o3[k]) * i3[k];
         t0 = fmax(t0, fmin(ta, tb));
         t1 = fmin(t1, fmax(ta, tb));
     }
-    __global const float4 *ob = s->mpiece_obb + IRID_PIECE_OBB_FLOATS / 4 * q;
-    float4 h = ob[3];
-    float hh[3] = {h.x, h.y, h.z};
-    for (int k = 0; k < 3; k++) {
-        float4 pl = ob[k];
-        float num = pl.x * o3[0] + pl.y * o3[1] + pl.z * o3[2] + pl.w, den = pl.x * d3[0] + pl.y * d3[1] + pl.z * d3[2];
-        float H = hh[k] + grow;
-        if (fabs(den) < 1e-20f) {
-            if (fabs(num) > H)
-                return 0;
-            continue;
-        }
-        float ta = (-H - num) / den, tb = (H - num) / den;
-        t0 = fmax(t0, fmin(ta, tb));
-        t1 = fmin(t1, fmax(ta, tb));
-    }
+    if (!irid_obb_clip((__global const float *)(s->mpiece_obb + IRID_PIECE_OBB_FLOATS / 4 * q), r->o, r->d, grow,
+                       0.0f, &t0, &t1))
+        return 0;
     float slack = 1e-5f * fmax(fabs(t0), fabs(t1)) + 1e-5f * grow;
     *tenter = fmax(t0 - slack, tmin);
     *texit = t1 + slack;
