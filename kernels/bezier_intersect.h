@@ -299,13 +299,6 @@ IRID_FN int irid_bz_cone_unique(IRID_GLOBAL const float *cone, int p, irid_v3 dn
     return fabs((real)k[0] * dn.x + (real)k[1] * dn.y + (real)k[2] * dn.z) > (real)k[3];
 }
 
-/* Whether the ray o + t d, t in [tmin, tmax], may meet patch p's oriented
- * box (16 floats per patch: three unit planes n.x + w, then the half-widths
- * along them; host/geom/patch_pieces.h irid_pieces_obb, which widens them by
- * the rounding of the control points): its three slabs, each widened by a
- * bound of the rounding of n.o + w (32 ulps of its terms), and tmin, tmax
- * widened by 1e-5 of themselves.  NULL: 1.  A thin slab around a small
- * curved piece rejects rays that its axis-aligned box lets through. */
 /* Clip [*t0, *t1] of the ray o + t d to the three slabs of an oriented box
  * k (16 floats: three unit planes n.x + w, then the half-widths along
  * them), each half-width grown by `grow` and by `ulps` ulps of the terms of
@@ -333,12 +326,32 @@ IRID_FN int irid_obb_clip(IRID_GLOBAL const float *k, irid_v3 o, irid_v3 d, real
     return 1;
 }
 
+/* Whether the ray o + t d, t in [tmin, tmax], may meet patch p's oriented
+ * box (16 floats per patch: three unit planes n.x + w, then the half-widths
+ * along them; host/geom/patch_pieces.h irid_pieces_obb, which widens them by
+ * the rounding of the control points): its three slabs, each widened by a
+ * bound of the rounding of n.o + w (32 ulps of its terms), and tmin, tmax
+ * widened by 1e-5 of themselves.  NULL: 1.  A thin slab around a small
+ * curved piece rejects rays that its axis-aligned box lets through. */
 IRID_FN int irid_bz_obb_ray(IRID_GLOBAL const float *obb, int p, irid_v3 o, irid_v3 d, real tmin, real tmax)
 {
     if (!obb)
         return 1;
     real t0 = tmin - IRID_R(1e-5) * fabs(tmin), t1 = tmax + IRID_R(1e-5) * fabs(tmax);
     return irid_obb_clip(obb + 16 * p, o, d, IRID_R(0), IRID_R(32), &t0, &t1) && t0 <= t1;
+}
+
+/* Patch p for irid_bz_search: its axis-aligned box, its oriented box, then
+ * clipping (early Newton where its cone proves one hit); 1 when it holds a
+ * hit nearer than *tbest (which shrinks to it). */
+IRID_FN int irid_bz_search_try(const irid_patchset *s, int p, irid_v3 o, irid_v3 d, const irid_ray *ray,
+                               const irid_bz_frame *f, real tmin, real *tbest, real *pu, real *pv,
+                               IRID_GLOBAL const float *cone, IRID_GLOBAL const float *obb)
+{
+    real te;
+    return irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, ray, tmin, *tbest, &te) &&
+           irid_bz_obb_ray(obb, p, o, d, tmin, *tbest) &&
+           irid_bz_ray_patch(s, p, o, d, f, tmin, te, tbest, pu, pv, irid_bz_cone_unique(cone, p, f->dn));
 }
 
 /* The patch hit by the ray o + t d with tmin < t < *tbest, through the BVH
@@ -353,24 +366,19 @@ IRID_FN int irid_bz_search(const irid_patchset *s, const irid_bvh *b, irid_v3 o,
     irid_bz_frame f = irid_bz_frame_make(d);
     irid_ray ray = irid_ray_make(o, d);
     int hit = -1;
-    real te;
     if (b->nodes > 0) {
         irid_bvh_iter it;
         irid_bvh_ray_begin(&it, b, &ray, tmin, *tbest);
         int p;
         while ((p = irid_bvh_ray_next(&it, b, &ray, tmin, *tbest)) >= 0)
-            if (p != skip && irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, *tbest, &te) &&
-                irid_bz_obb_ray(obb, p, o, d, tmin, *tbest) &&
-                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, tbest, pu, pv, irid_bz_cone_unique(cone, p, f.dn))) {
+            if (p != skip && irid_bz_search_try(s, p, o, d, &ray, &f, tmin, tbest, pu, pv, cone, obb)) {
                 hit = p;
                 if (any)
                     break;
             }
     } else {
         for (int p = 0; p < s->count; p++)
-            if (p != skip && irid_box_ray(s->pbox + IRID_BOX_FLOATS * p, &ray, tmin, *tbest, &te) &&
-                irid_bz_obb_ray(obb, p, o, d, tmin, *tbest) &&
-                irid_bz_ray_patch(s, p, o, d, &f, tmin, te, tbest, pu, pv, irid_bz_cone_unique(cone, p, f.dn))) {
+            if (p != skip && irid_bz_search_try(s, p, o, d, &ray, &f, tmin, tbest, pu, pv, cone, obb)) {
                 hit = p;
                 if (any)
                     break;
@@ -421,28 +429,16 @@ IRID_FN int irid_bz_occluded_cone(const irid_patchset *s, const irid_bvh *b, iri
     return irid_bz_search(s, b, o, d, tmin, &tbest, &u, &v, 1, skip, cone, obb) >= 0;
 }
 
-IRID_FN irid_bz_hit irid_bz_intersect_skip(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,
-                                           real tmin, int skip)
-{
-    return irid_bz_intersect_cone(s, b, o, d, tmin, skip, 0, 0);
-}
-
-IRID_FN int irid_bz_occluded_skip(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
-                                  real tmax, int skip)
-{
-    return irid_bz_occluded_cone(s, b, o, d, tmin, tmax, skip, 0, 0);
-}
-
 IRID_FN irid_bz_hit irid_bz_intersect(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d,
                                       real tmin)
 {
-    return irid_bz_intersect_skip(s, b, o, d, tmin, -1);
+    return irid_bz_intersect_cone(s, b, o, d, tmin, -1, 0, 0);
 }
 
 IRID_FN int irid_bz_occluded(const irid_patchset *s, const irid_bvh *b, irid_v3 o, irid_v3 d, real tmin,
                              real tmax)
 {
-    return irid_bz_occluded_skip(s, b, o, d, tmin, tmax, -1);
+    return irid_bz_occluded_cone(s, b, o, d, tmin, tmax, -1, 0, 0);
 }
 
 #endif /* IRID_BEZIER_INTERSECT_H */

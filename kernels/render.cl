@@ -1337,19 +1337,6 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
 }
 #endif
 
-/* The exact piece a ray that leaves an exact hit need not test again
- * (-1: none).  Every chord of a Bezier piece, S(u', v') - S(u, v), is
- * du U + dv V with U in the convex hull of the control net's u-differences
- * and V in that of its v-differences, so it lies in a plane spanned by such
- * U, V; where the ray's direction d has d . (u_i x v_j) of one sign for
- * every pair of differences, no chord is parallel to d and a line along d
- * meets the piece at most once.  The host stores the cone of the u_i x v_j
- * (piece_cone: axis, and the sine of its half-angle plus 0.05, 2 for none;
- * host/geom/patch_pieces.h irid_pieces_chord_cone), so the test is
- * |d . axis| above that.  A ray that leaves its hit by the ray offset on
- * the side it travels to (as every ray of render_tile does) then meets the
- * piece, if at all, behind its origin: to first order at -eps / (n . d),
- * and n . d >= sin 0.05 there. */
 /* the exact pieces' chord cones for the intersection's early Newton
  * (bezier_intersect.h; IRID_RENDER_EARLY 0: none) */
 #ifndef IRID_RENDER_EARLY
@@ -1371,6 +1358,19 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
 #define IRID_RENDER_POBB(s) ((__global const float *)0)
 #endif
 
+/* The exact piece a ray that leaves an exact hit need not test again
+ * (-1: none).  Every chord of a Bezier piece, S(u', v') - S(u, v), is
+ * du U + dv V with U in the convex hull of the control net's u-differences
+ * and V in that of its v-differences, so it lies in a plane spanned by such
+ * U, V; where the ray's direction d has d . (u_i x v_j) of one sign for
+ * every pair of differences, no chord is parallel to d and a line along d
+ * meets the piece at most once.  The host stores the cone of the u_i x v_j
+ * (piece_cone: axis, and the sine of its half-angle plus 0.05, 2 for none;
+ * host/geom/patch_pieces.h irid_pieces_chord_cone), so the test is
+ * |d . axis| above that.  A ray that leaves its hit by the ray offset on
+ * the side it travels to (as every ray of render_tile does) then meets the
+ * piece, if at all, behind its origin: to first order at -eps / (n . d),
+ * and n . d >= sin 0.05 there. */
 IRID_FN int leave_skip(const rscene *s, irid_v3 d, const rhit *from)
 {
     if (!from || from->epiece < 0)

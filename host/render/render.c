@@ -589,7 +589,8 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
     d->eps = 1e-5 * (diag > 0 && isfinite(diag) ? diag : 1.0);
     int rc = irid_patches_to_buffers(&all, &d->pb, err);
-    /* the exact pieces' chord cones, from the control points the kernel sees */
+    /* the exact pieces' chord cones and oriented boxes, from the control
+     * points the kernel sees */
     if (rc == 0) {
         irid_patch_model af;
         d->piece_cone = malloc(sizeof(float) * 4 * at_least_one(all.count));
