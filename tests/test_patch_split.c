@@ -6,8 +6,10 @@
  *  - the pieces' rectangles tile [0, 1]^2 (areas sum to 1, each inside);
  *  - every piece's control-net box is within max_extent, unless its patch
  *    reached max_pieces;
- *  - on the beetle's elytra (48 long degree 5 x 3 strips) the pieces' boxes
- *    are far smaller than the strips' (the reason for the split);
+ *  - on long strips (tests/data/patches/elytra_long_strips.bpt, an earlier
+ *    beetle's elytra: 48 degree 5 x 3 strips along the body's whole length)
+ *    the pieces' boxes are far smaller than the strips' (the reason for the
+ *    split), and the scene's own elytra split within max_extent;
  *  - bad options are errors;
  * and host/geom/patch_pieces.c, what the marcher knows of each piece:
  *  - its oriented box holds the piece (sampled surface points), and bounds
@@ -296,6 +298,13 @@ int main(void)
             check_model("elytra", &m, 0.25, 32);
             check_model("elytra, capped at 4 pieces", &m, 0.01, 4);
             check_pieces("elytra", &m, 0.16, 0, 0);
+        }
+        irid_patches_free(&m);
+        snprintf(path, sizeof path, "%s/tests/data/patches/elytra_long_strips.bpt", src);
+        irid_patches_init(&m);
+        if (CHECK(irid_patches_load(path, &m, &err) == 0, "long strips: %s", err.msg)) {
+            check_model("long strips", &m, 0.25, 32);
+            check_pieces("long strips", &m, 0.16, 0, 0);
             /* the point of the split: boxes a fraction of the strips' */
             irid_split_opts o = {0.25, 32};
             irid_patch_model out;
@@ -307,7 +316,8 @@ int main(void)
                 for (int p = 0; p < out.count; p++)
                     out_max = fmax(out_max, net_extent(&out, p));
                 CHECK(out_max <= 0.25 && in_max > 4 * out_max,
-                      "elytra: pieces' boxes (%.3g) at most a quarter of the strips' (%.3g)", out_max, in_max);
+                      "long strips: pieces' boxes (%.3g) at most a quarter of the strips' (%.3g)", out_max,
+                      in_max);
                 free(map);
                 irid_patches_free(&out);
             }

@@ -22,6 +22,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "kernels/bezier_intersect.h"
 #include "kernels/render_layout.h"
@@ -53,7 +54,9 @@ static void check_model(const char *name, const char *const *files, int nfiles)
     irid_patches_init(&all);
     for (int f = 0; f < nfiles; f++) {
         char path[1024];
-        snprintf(path, sizeof path, "%s/scenes/patches/%s", src ? src : ".", files[f]);
+        /* a bare name is a scene's patch file, a path from the source tree a test model */
+        snprintf(path, sizeof path, strchr(files[f], '/') ? "%s/%s" : "%s/scenes/patches/%s", src ? src : ".",
+                 files[f]);
         irid_patch_model m;
         if (!CHECK(irid_patches_load(path, &m, &err) == 0, "%s: %s", path, err.msg))
             return;
@@ -159,5 +162,8 @@ int main(void)
     static const char *const beetle[] = {"beetle_elytra.bpt", "beetle_body.bpt"};
     check_model("seashell", shell, 2);
     check_model("beetle", beetle, 2);
+    /* the earlier beetle's elytra: 48 strips along the body's whole length */
+    static const char *const strips[] = {"tests/data/patches/elytra_long_strips.bpt"};
+    check_model("long strips", strips, 1);
     return th_finish("test_piece_obb");
 }

@@ -1,13 +1,26 @@
-/* irid: test_scene_beetle -- the thickness band of eqs. 22-23 on the
- * beetle's elytra, measured on a render of scenes/beetle.json (128x96, 16
- * samples, the film made mirror-like, the light removed and the shape
- * modulation switched off -- its grooves put many normals into one pixel --
- * so that each pixel shows R(theta) times the sky): the pixels whose closest elytron
- * parameter u lies in [0.65, 0.75] have the colour of the buprestid stack
- * with every layer 10 nm thicker at their own viewing angle (CIEDE2000 < 3 for
- * 80% of them; the rest sit on the grooves' steep flanks, where a pixel
- * averages very different normals), and clearly not that of the unshifted
- * stack. */
+/* irid: test_scene_beetle -- scenes/beetle.json's elytra (issue 16: the band
+ * is a lengthwise stripe, the elytra read green).
+ *
+ * 1. The thickness band of eqs. 22-23, on a render of the scene at 128x96, 16
+ *    samples, with the film made mirror-like, the light removed and the
+ *    shape modulation switched off (its grooves put many normals into one
+ *    pixel), so that each pixel shows R(theta) times the sky:
+ *    - the pixels whose closest elytron parameter u lies in [0.65, 0.75] have
+ *      the colour of the buprestid stack with every layer 10 nm thicker at
+ *      their own viewing angle (CIEDE2000 < 3 for 80% of them; the rest sit
+ *      on steep flanks, where a pixel averages very different normals), and
+ *      clearly not that of the unshifted stack;
+ *    - the other way round, the elytra pixels whose colour is the thickened
+ *      stack's (within 3, and nearer it than the unshifted stack) have u in
+ *      the band's [0.6, 0.8] (90% of them: a pixel whose centre ray lands
+ *      just outside the band still averages some of it);
+ *    - the band is a stripe ALONG each elytron: on each side of the suture
+ *      its pixels' hit points span at least 70% of the length (in y) that
+ *      the elytron's own pixels span.  The earlier elytra (strips whose u ran
+ *      along the body) put a belt across it: 11%, which fails.
+ * 2. The scene as it is (light, grooves, rough film) at 96x72 and 16 samples:
+ *    the mean colour of the elytra's pixels off the band (u outside [0.55,
+ *    0.85]) has a CIELAB hue (D65 white) of 120 to 160 degrees: green. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,6 +32,59 @@
 
 #define W 128
 #define H 96
+#define HW 96
+#define HH 72
+
+/* The elytra's mean colour off the band in the scene as it is (part 2). */
+static void check_hue(irid_cl *cl, const char *path)
+{
+    irid_err err;
+    irid_scene sc;
+    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
+        return;
+    sc.camera.width = HW;
+    sc.camera.height = HH;
+    sc.render.spp = 16;
+    irid_render_job job;
+    float *xyz = malloc(sizeof(float) * 3 * HW * HH);
+    float *rays = malloc(sizeof(float) * 6 * HW * HH), *out = malloc(sizeof(float) * 8 * HW * HH);
+    irid_render_stats st;
+    int rc = irid_render_job_from_scene(&sc, &job, &err);
+    if (rc == 0)
+        rc = irid_render_run(cl, &job, xyz, &st, &err);
+    rp_camera_rays(&sc, HW, HH, rays);
+    if (rc == 0)
+        rc = irid_render_probe(cl, &job, rays, HW * HH, out, &err);
+    if (CHECK(rc == 0, "beetle renders as it is: %s", rc ? err.msg : "")) {
+        double sum[3] = {0, 0, 0}, white[3], lab[3];
+        int n = 0;
+        for (int i = 0; i < HW * HH; i++) {
+            const float *o = out + 8 * i;
+            if (o[0] < 0 || (int)o[4] != 0 || (o[5] >= 0.55f && o[5] <= 0.85f))
+                continue;
+            for (int k = 0; k < 3; k++)
+                sum[k] += xyz[3 * i + k];
+            n++;
+        }
+        irid_d65_white_xyz(white);
+        for (int k = 0; k < 3; k++)
+            sum[k] /= n > 0 ? n : 1;
+        irid_xyz_to_lab(sum, white, lab);
+        double hue = atan2(lab[2], lab[1]) * (180 / 3.14159265358979323846);
+        if (hue < 0)
+            hue += 360;
+        printf("elytra off the band: %d pixels, mean XYZ %.4f %.4f %.4f, CIELAB L %.1f a %.1f b %.1f, "
+               "hue %.1f deg\n",
+               n, sum[0], sum[1], sum[2], lab[0], lab[1], lab[2], hue);
+        CHECK(n >= 200, "the elytra cover pixels (%d)", n);
+        CHECK(hue >= 120 && hue <= 160, "the elytra's mean hue is green, 120-160 degrees (%.1f)", hue);
+    }
+    free(xyz);
+    free(rays);
+    free(out);
+    irid_render_job_free(&job);
+    irid_scene_free(&sc);
+}
 
 int main(void)
 {
@@ -50,16 +116,26 @@ int main(void)
     if (rc == 0)
         rc = irid_render_probe(&cl, &job, rays, W * H, out, &err);
     if (CHECK(rc == 0, "beetle renders: %s", rc ? err.msg : "")) {
+        /* the elytra's own stack (a preset or a stack file), and the same
+         * with every layer 10 nm thicker: the band's top */
         irid_stack base, shifted;
-        irid_stack_preset("buprestid", &base, &err);
-        irid_stack_preset("buprestid", &shifted, &err);
+        const char *ss = sc.objects[0].material.stack_source;
+        int ok = strncmp(ss, "preset:", 7) == 0
+                     ? irid_stack_preset(ss + 7, &base, &err) == 0 &&
+                           irid_stack_preset(ss + 7, &shifted, &err) == 0
+                     : irid_stack_load(ss, &base, &err) == 0 && irid_stack_load(ss, &shifted, &err) == 0;
+        if (!CHECK(ok, "the elytra's stack %s loads: %s", ss, err.msg))
+            return th_finish("test_scene_beetle");
         irid_stack_thicken(&shifted, 10.0);
         double white[3];
         irid_d65_white_xyz(white);
-        int n = 0, close_shift = 0, close_base = 0;
+        int n = 0, close_shift = 0, close_base = 0, like_shift = 0, like_in_band = 0;
+        /* y extents (hit points) of each elytron (x < 0, x > 0), of its
+         * pixels and of its band-coloured pixels */
+        double ylo[2] = {1e9, 1e9}, yhi[2] = {-1e9, -1e9}, blo[2] = {1e9, 1e9}, bhi[2] = {-1e9, -1e9};
         for (int i = 0; i < W * H; i++) {
-            const float *o = out + 8 * i, *d = rays + 6 * i + 3;
-            if (o[0] < 0 || (int)o[4] != 0 || o[5] < 0.65f || o[5] > 0.75f)
+            const float *o = out + 8 * i, *r = rays + 6 * i, *d = r + 3;
+            if (o[0] < 0 || (int)o[4] != 0)
                 continue;
             double nn[3] = {o[1], o[2], o[3]}, dn = d[0] * nn[0] + d[1] * nn[1] + d[2] * nn[2];
             if (dn > 0) {
@@ -67,11 +143,25 @@ int main(void)
                     nn[k] = -nn[k];
                 dn = -dn;
             }
+            double px = r[0] + o[0] * d[0], py = r[1] + o[0] * d[1];
+            int side = px > 0;
             double refl[3] = {d[0] - 2 * dn * nn[0], d[1] - 2 * dn * nn[1], d[2] - 2 * dn * nn[2]};
             double got[3] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}, ws[3], wb[3];
             rp_mirror_colour(&shifted, -dn, refl, sc.environment.up, ws);
             rp_mirror_colour(&base, -dn, refl, sc.environment.up, wb);
             double es = irid_ciede2000_xyz(got, ws, white), eb = irid_ciede2000_xyz(got, wb, white);
+            ylo[side] = fmin(ylo[side], py);
+            yhi[side] = fmax(yhi[side], py);
+            if (es < 3 && es < eb) {
+                like_shift++;
+                if (o[5] >= 0.6f && o[5] <= 0.8f) {
+                    like_in_band++;
+                    blo[side] = fmin(blo[side], py);
+                    bhi[side] = fmax(bhi[side], py);
+                }
+            }
+            if (o[5] < 0.65f || o[5] > 0.75f)
+                continue;
             close_shift += es < 3;
             close_base += eb < 3 && es >= eb;
             n++;
@@ -79,11 +169,25 @@ int main(void)
         printf("band pixels (u in [0.65, 0.75]): %d; within CIEDE2000 3 of the +10 nm stack: %d; "
                "closer to the unshifted stack: %d\n",
                n, close_shift, close_base);
+        printf("pixels coloured like the +10 nm stack: %d, with u in [0.6, 0.8]: %d\n", like_shift,
+               like_in_band);
         CHECK(n >= 30, "the band covers pixels (%d)", n);
         CHECK(close_shift >= 0.8 * n, "80%% of band pixels have the +10 nm stack's colour (%d of %d)",
               close_shift, n);
         CHECK(close_base < 0.1 * n, "few band pixels look like the unshifted stack (%d of %d)",
               close_base, n);
+        CHECK(like_in_band >= 0.9 * like_shift,
+              "90%% of the pixels coloured like the band lie in its u range (%d of %d)", like_in_band,
+              like_shift);
+        for (int side = 0; side < 2; side++) {
+            double len = yhi[side] - ylo[side], blen = bhi[side] - blo[side];
+            printf("elytron %s: its pixels span y %.3f..%.3f, the band's %.3f..%.3f (%.0f%%)\n",
+                   side ? "x > 0" : "x < 0", ylo[side], yhi[side], blo[side], bhi[side],
+                   len > 0 ? 100 * blen / len : 0);
+            CHECK(len > 0.5 && blen >= 0.7 * len,
+                  "the band runs along the %s elytron: %.0f%% of its length (at least 70%%)",
+                  side ? "x > 0" : "x < 0", len > 0 ? 100 * blen / len : 0);
+        }
         irid_stack_free(&base);
         irid_stack_free(&shifted);
     }
@@ -92,6 +196,7 @@ int main(void)
     free(out);
     irid_render_job_free(&job);
     irid_scene_free(&sc);
+    check_hue(&cl, path);
     irid_cl_close(&cl);
     return th_finish("test_scene_beetle");
 }

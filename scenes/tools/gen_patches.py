@@ -16,11 +16,12 @@ with a fixed format, so the output does not depend on the platform).
                 4 of degree 3 x 4)
   beetle_elytra.bpt, beetle_body.bpt
                 a Chrysochroa fulgidissima-like buprestid (paper 4.4), 176
-                patches in all: two elytra of 24 strips each (48, degree 5 x 3:
-                each strip runs the whole length, so the patch parameter u is
-                the elytron's and eq. 23's band is one stripe; the marched,
-                shape-modulated part), and bicubic pronotum (64), head (32),
-                six legs (24) and two antennae (8)
+                patches in all: two elytra of 8 segments each (16, degree 5 x 3:
+                each segment spans the elytron's whole width in u, so eq. 23's
+                band in u is one lengthwise stripe and eq. 24's u ridges are
+                longitudinal striae; the marched, shape-modulated part), and
+                bicubic pronotum (64), head (32), eyes (8), six legs of two
+                segments (48) and two antennae (8)
 Every other patch interpolates its parametric surface at evenly spaced
 points (4 x 4 for bicubic patches), so neighbouring patches share their
 edges.
@@ -131,25 +132,42 @@ def grid(f, nu, nv, du=3, dv=3):
 # Body axis along +y (head forward), back up (+z); length about 3 units.
 
 def elytron(side):
-    """One elytron: a long half-shell from the shoulder (u = 0) to the apex
-    (u = 1), across from the suture (v = 0) over the back to the side edge
-    turning under (v = 1).  side = -1 left, +1 right.  The normal S_u x S_v
-    must point out of the body (the renderer shows the reversed film on the
-    back of a patch), and mirroring x flips it: on the left elytron v runs
-    the other way, from the side edge (0) to the suture (1)."""
-    def g(u, v):
-        y = 0.55 - 2.2 * u                                   # shoulder to tail
-        half_w = 0.62 * math.sqrt(max(1e-9, 1 - (u ** 2.2))) * (0.85 + 0.15 * math.cos(2.5 * u))
-        ang = 0.5 * math.pi * 1.15 * v                        # from the top to past the side
+    """One elytron: a long half-shell from the shoulder to the apex, across
+    from the suture over the back to the side edge turning under.  side = -1
+    left, +1 right.
+
+    Each patch's u runs ACROSS the elytron, from the side edge (u = 0) to the
+    suture (u = 1), over its whole width, so eq. 23's band g(u) (u in
+    [0.6, 0.8]) is one stripe along each elytron, on its back between the
+    crest and the suture where a view from above sees it, and eq. 24's
+    ridges in u are longitudinal striae, as on the real beetle.  Along the body the elytron is
+    cut into 8 segments (v runs along each): 8 is few enough that the v
+    ridges of eq. 24 (5 and 10 per patch) are a few pixels apart or more at
+    1280 pixels, many enough that degree 3 follows the tapering outline.
+
+    The normal S_u x S_v must point out of the body (an opaque base shows no
+    film from the back): u runs towards the suture, -x on the right elytron
+    and +x on the left, so v runs backwards (-y) on the right and forwards on
+    the left."""
+    def g(a, c):
+        """a: along, the shoulder (0) to the apex (1); c: across, the suture
+        (0) to the side edge (1)."""
+        y = 0.55 - 2.2 * a
+        half_w = 0.62 * math.sqrt(max(1e-9, 1 - (a ** 2.2))) * (0.85 + 0.15 * math.cos(2.5 * a))
+        ang = 0.5 * math.pi * 1.15 * c                        # from the top to past the side
         x = side * half_w * math.sin(ang)
-        z = 0.42 * math.sqrt(max(0.0, 1 - u ** 2.4)) * math.cos(ang) + 0.02
+        z = 0.42 * math.sqrt(max(0.0, 1 - a ** 2.4)) * math.cos(ang) + 0.02
         return (x, y, z)
 
     def f(u, v):
-        return g(u, v if side > 0 else 1.0 - v)
-    # one patch along the whole length (degree 5), so that a patch's u is the
-    # elytron's: eq. 23's band is one stripe across it; 24 strips across
-    return grid(f, 1, 24, du=5, dv=3)
+        return g(v if side > 0 else 1.0 - v, 1.0 - u)
+    # degree 5 across (the cross-section turns through 103 degrees), 3 along
+    return grid(f, 1, 8, du=5, dv=3)
+
+
+def eye(side):
+    """A compound eye: a small dome on the side of the head, 4 patches."""
+    return dome(side * 0.27, 1.42, 0.0, 0.085, 0.09, 0.08, 2, 2, lat_max=0.4)
 
 
 def dome(cx, cy, cz, ax, ay, az, nu, nv, lat_max=0.5):
@@ -166,7 +184,7 @@ def dome(cx, cy, cz, ax, ay, az, nu, nv, lat_max=0.5):
     return grid(f, nu, nv)
 
 
-def tube(p0, p1, p2, radius, n_around=4):
+def tube(p0, p1, p2, radius, n_around=4, n_along=1):
     """A bent tube along the quadratic Bezier p0-p1-p2 (a leg or antenna):
     one ring of patches around it (u along, v around, clockwise seen along
     the tube, so that S_u x S_v points outwards)."""
@@ -184,7 +202,7 @@ def tube(p0, p1, p2, radius, n_around=4):
         th = -2 * math.pi * v
         r = radius * (1 - 0.35 * u)
         return tuple(c[k] + r * (math.cos(th) * n[k] + math.sin(th) * b[k]) for k in range(3))
-    return grid(f, 1, n_around)
+    return grid(f, n_along, n_around)
 
 
 def beetle():
@@ -192,12 +210,14 @@ def beetle():
     body = []
     body += dome(0.0, 0.85, 0.0, 0.58, 0.36, 0.36, 8, 8, lat_max=0.3)     # pronotum, 64
     body += dome(0.0, 1.38, -0.02, 0.33, 0.2, 0.22, 4, 8, lat_max=0.2)    # head, 32
-    for side in (-1, 1):                                                   # legs, 24
+    for side in (-1, 1):                                                   # eyes, 8
+        body += eye(side)
+    for side in (-1, 1):                                                   # legs, 48
         for k, y in enumerate((0.8, 0.2, -0.5)):
             hip = (side * 0.35, y, -0.12)
             knee = (side * (0.85 + 0.1 * k), y + 0.1 - 0.25 * k, -0.05)
             foot = (side * (1.1 + 0.1 * k), y - 0.2 - 0.2 * k, -0.45)
-            body += tube(hip, knee, foot, 0.06)
+            body += tube(hip, knee, foot, 0.06, n_along=2)
     for side in (-1, 1):                                                   # antennae, 8
         body += tube((side * 0.12, 1.52, 0.02), (side * 0.45, 1.95, 0.12),
                      (side * 0.7, 2.25, 0.02), 0.025)
@@ -212,7 +232,7 @@ def main():
     write_bpt("seashell_outside.bpt", outside, "the valve's lip (4) and outside (4)")
     elytra, body = beetle()
     write_bpt("beetle_elytra.bpt", elytra, "the two elytra")
-    write_bpt("beetle_body.bpt", body, "pronotum, head, legs, antennae")
+    write_bpt("beetle_body.bpt", body, "pronotum, head, eyes, legs, antennae")
     return 0
 
 
