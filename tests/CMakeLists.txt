@@ -35,7 +35,7 @@ if(NOT TARGET irid_bench)
 endif()
 set(IRID_CLI_TESTS
   cli_devices cli_distance cli_film cli_hardening cli_partial cli_scale cli_scene_generators
-  cli_set)
+  cli_set cli_gallery_tools)
 foreach(name ${IRID_CLI_TESTS})
   add_test(NAME ${name} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh $<TARGET_FILE:irid_cli> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:irid_bench>)
   set_tests_properties(${name} PROPERTIES

@@ -29,7 +29,7 @@ static const family families[] = {
     {"march", irid_bench_march, "march SCENE.json [--width W] [--height H] [--ref-spp N] [--spps A,B,...] [--force-march]"},
     {"converge", irid_bench_converge, "converge SCENE.json [--width W] [--height H] [--spps A,B,...] [--ref-spp N] [--windows K] [--window N] [--force-march] [--seed S]"},
     {"stability", irid_bench_stability, "stability [--quick]"},
-    {"compare", irid_bench_compare, "compare REF.exr IMAGE.exr [IMAGE.exr...] (irid render --piece EXRs)"},
+    {"compare", irid_bench_compare, "compare [--scene SCENE.json] REF.exr IMAGE.exr [IMAGE.exr...] (irid render --piece EXRs)"},
 };
 #define NFAMILIES ((int)(sizeof families / sizeof families[0]))
 
