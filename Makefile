@@ -60,9 +60,11 @@ fuzz: fuzz-build
 fuzz-replay: fuzz-build
 	FUZZ_BUILD=$(CURDIR)/build-fuzz bash tests/fuzz/run.sh replay
 
-# Every scene at its documented size: docs/gallery/*.png and times.md.
+# Every scene at 1280x720, checked against 4x the samples (mean CIEDE2000 at
+# most 1 over the objects' pixels, else it fails), Fig. 6 side by side and two
+# animations: docs/gallery/ and times.md (about 40 minutes on 2 cores).
 gallery: build
-	sh tools/gallery.sh ./$(BUILD)/irid
+	sh tools/gallery.sh ./$(BUILD)/irid ./$(BUILD)/irid-bench
 
 # Every benchmark: bench/REPORT.md and bench/plots/*.png (bench/README.md;
 # about 30 minutes on 2 cores, plus about 40 for converge and 20 for the Mitsuba peer). bench-quick: the same with small settings.

@@ -690,10 +690,10 @@ IRID_FN void piece_guess(const rscene *s, int q, irid_v3 p, float *u, float *v)
 
 /* how many other pieces a seeded answer is checked against by Newton
  * before clipping answers instead.  A descent costs about a hundredth of a
- * query by clipping; on the beetle, whose elytra strips are narrower
- * than their shell, a first query in the shell often has more than 6
- * pieces within it by their boxes: at 6, 0.1% of its queries were clipped
- * and clipping took 11% of the render (docs/renderer.md) */
+ * query by clipping; on an earlier beetle, whose elytra strips were
+ * narrower than their shell, a first query in the shell often had more
+ * than 6 pieces within it by their boxes: at 6, 0.1% of its queries were
+ * clipped and clipping took 11% of the render (docs/renderer.md) */
 #ifndef IRID_RENDER_VERIFY_PIECES
 #define IRID_RENDER_VERIFY_PIECES 24
 #endif
