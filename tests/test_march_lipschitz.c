@@ -1,8 +1,8 @@
 /* irid: test_march_lipschitz -- the march's local Lipschitz bounds
  * (render.march.mode "lipschitz"; host/render/render.c piece_lipschitz,
  * kernels/render.cl march), on a fan: a flat bilinear patch whose first row
- * is collapsed to a point (|S_v| -> 0 there, as at the seashell's umbo or the
- * tips of the beetle's elytra), marched with a shape chain that rises along
+ * is collapsed to a point (|S_v| -> 0 there, as at the seashell's umbo; at
+ * the tips of the beetle's elytra it is |S_u|), marched with a shape chain that rises along
  * v, H = D + 0.5 v (threshold 0.6: the surface runs from 0.63 to 0.95
  * softness radii off the patch; the least Lipschitz step, 1/8 of the fixed
  * step, set to 1/400 of the softness).  The global bound divides the chain's v-slope by the

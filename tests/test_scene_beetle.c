@@ -6,7 +6,8 @@
  *    shape modulation switched off (its grooves put many normals into one
  *    pixel), so that each pixel shows R(theta) times the sky:
  *    - the pixels whose closest elytron parameter u lies in [0.65, 0.75] have
- *      the colour of the buprestid stack with every layer 10 nm thicker at
+ *      the colour of the elytra's own stack (scenes/stacks/buprestid-green.json)
+ *      with every layer 10 nm thicker at
  *      their own viewing angle (CIEDE2000 < 3 for 80% of them; the rest sit
  *      on steep flanks, where a pixel averages very different normals), and
  *      clearly not that of the unshifted stack;

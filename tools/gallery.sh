@@ -24,7 +24,8 @@
 #
 # Usage: tools/gallery.sh [IRID [IRID_BENCH]]
 # GALLERY_QUICK=1: an eighth of the size in each direction, the samples
-#   divided by 4 (min 2) and 4 frames per animation: checks the script, not
+#   divided by 4 (min 2), and 4 frames per animation at a quarter of its size
+#   and 2 spp: checks the script, not
 #   the gallery (its output goes to build/gallery-quick/, docs/ is left alone;
 #   the convergence bound is not applied).
 set -eu

@@ -1,8 +1,9 @@
 /* irid: patch_split.h -- splitting Bezier patches into pieces with tight
  * boxes (de Casteljau subdivision in double), for the marcher.
  *
- * A long, curved patch (a beetle's elytron strip runs the length of the
- * body) has a box that overlaps many others, so a point query near it must
+ * A long, curved patch (such as the strips of an earlier beetle's elytra,
+ * tests/data/patches/elytra_long_strips.bpt, each the length of the body)
+ * has a box that overlaps many others, so a point query near it must
  * try many patches.  Its pieces, each the exact restriction of the patch to
  * a parameter rectangle [u0, u1] x [v0, v1], describe the same surface with
  * small boxes.  Each piece remembers its source patch and rectangle, so a
