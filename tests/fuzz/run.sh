@@ -79,6 +79,22 @@ fuzz)
   done
   ;;
 replay)
+  # The dictionaries that `fuzz` passes to libFuzzer, checked here (replay runs
+  # in CI): libFuzzer stops at a malformed line without running a single input
+  # (ParseDictionaryFile), so a bad entry would only show in a long fuzz run.
+  # A line is blank, a # comment, or an optional name= and one double-quoted
+  # string (escapes \\, \" and \xNN).
+  for t in "${targets[@]}"; do
+    d="$here/dict/$t.dict"
+    [ -f "$d" ] || { echo "fuzz-replay: no dictionary $d" >&2; status=1; continue; }
+    bad=$(grep -n -v -E '^[[:space:]]*(#.*)?$|^[[:space:]]*([A-Za-z0-9_]+[[:space:]]*=[[:space:]]*)?"([^"\\]|\\\\|\\"|\\x[0-9A-Fa-f]{2})*"[[:space:]]*$' "$d")
+    if [ -n "$bad" ]; then
+      echo "fuzz-replay: $d: lines libFuzzer cannot parse (an entry is a double-quoted string):" >&2
+      echo "$bad" | head -5 >&2
+      summary+=("$(printf '%-15s dictionary FAILED (%s)' "$t" "$d")")
+      status=1
+    fi
+  done
   for t in "${targets[@]}"; do
     bin="$FUZZ_BUILD/fuzz/fuzz_$t"
     [ -x "$bin" ] || { echo "fuzz-replay: no $bin (make fuzz-replay builds it)" >&2; exit 2; }
