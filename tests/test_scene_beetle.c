@@ -21,7 +21,13 @@
  *      along the body) put a belt across it: 11%, which fails.
  * 2. The scene as it is (light, grooves, rough film) at 96x72 and 16 samples:
  *    the mean colour of the elytra's pixels off the band (u outside [0.55,
- *    0.85]) has a CIELAB hue (D65 white) of 120 to 160 degrees: green. */
+ *    0.85]) has a CIELAB hue (D65 white) of 120 to 160 degrees: green.
+ * 3. Issue 12's near-black speckle: at 120x90 and 4 samples, the share of the
+ *    elytra's pixels darker than a tenth of their median Y, marched as the
+ *    scene is, is at most 1 percentage point above the same share with the
+ *    hypertexture removed (0.27% against 0.07%; the earlier long strips,
+ *    narrower than the softness so that the closest patch flipped between
+ *    them, give 1.62% and fail). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,6 +42,23 @@
 #define HW 96
 #define HH 72
 
+/* Render sc at its camera size into xyz (3 floats a pixel) and probe its
+ * camera rays (rays: 6 floats, out: 8 floats a pixel; render.h
+ * irid_render_probe) with the same job. */
+static int render_probe(irid_cl *cl, irid_scene *sc, irid_render_job *job, float *xyz, float *rays, float *out,
+                        irid_err *err)
+{
+    int w = sc->camera.width, h = sc->camera.height;
+    irid_render_stats st;
+    int rc = irid_render_job_from_scene(sc, job, err);
+    if (rc == 0)
+        rc = irid_render_run(cl, job, xyz, &st, err);
+    rp_camera_rays(sc, w, h, rays);
+    if (rc == 0)
+        rc = irid_render_probe(cl, job, rays, w * h, out, err);
+    return rc;
+}
+
 /* The elytra's mean colour off the band in the scene as it is (part 2). */
 static void check_hue(irid_cl *cl, const char *path)
 {
@@ -49,13 +72,7 @@ static void check_hue(irid_cl *cl, const char *path)
     irid_render_job job;
     float *xyz = malloc(sizeof(float) * 3 * HW * HH);
     float *rays = malloc(sizeof(float) * 6 * HW * HH), *out = malloc(sizeof(float) * 8 * HW * HH);
-    irid_render_stats st;
-    int rc = irid_render_job_from_scene(&sc, &job, &err);
-    if (rc == 0)
-        rc = irid_render_run(cl, &job, xyz, &st, &err);
-    rp_camera_rays(&sc, HW, HH, rays);
-    if (rc == 0)
-        rc = irid_render_probe(cl, &job, rays, HW * HH, out, &err);
+    int rc = render_probe(cl, &sc, &job, xyz, rays, out, &err);
     if (CHECK(rc == 0, "beetle renders as it is: %s", rc ? err.msg : "")) {
         double sum[3] = {0, 0, 0}, white[3], lab[3];
         int n = 0;
@@ -87,6 +104,71 @@ static void check_hue(irid_cl *cl, const char *path)
     irid_scene_free(&sc);
 }
 
+/* Part 3: the share of the elytra's pixels that are near-black (Y below a
+ * tenth of the elytra's median Y) at 120x90 and 4 samples, the scene as it
+ * is (marched, grooves) against the same with the hypertexture removed (the
+ * smooth patches, intersected exactly). */
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+static double dark_share(irid_cl *cl, const char *path, int marched, int *npix)
+{
+    enum { SW = 120, SH = 90 };
+    irid_err err;
+    irid_scene sc;
+    *npix = 0;
+    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
+        return -1;
+    sc.camera.width = SW;
+    sc.camera.height = SH;
+    sc.render.spp = 4;
+    if (!marched)
+        for (int o = 0; o < sc.nobjects; o++)
+            sc.objects[o].hypertexture.enabled = 0;
+    irid_render_job job;
+    float *xyz = malloc(sizeof(float) * 3 * SW * SH), *ys = malloc(sizeof(float) * SW * SH);
+    float *rays = malloc(sizeof(float) * 6 * SW * SH), *out = malloc(sizeof(float) * 8 * SW * SH);
+    int rc = render_probe(cl, &sc, &job, xyz, rays, out, &err);
+    double share = -1;
+    if (CHECK(rc == 0, "beetle renders (%s): %s", marched ? "marched" : "exact", rc ? err.msg : "")) {
+        int n = 0;
+        for (int i = 0; i < SW * SH; i++)
+            if (out[8 * i] >= 0 && (int)out[8 * i + 4] == 0)
+                ys[n++] = xyz[3 * i + 1];
+        if (n > 0) {
+            qsort(ys, (size_t)n, sizeof *ys, cmp_float);
+            float med = ys[n / 2];
+            int dark = 0;
+            for (int k = 0; k < n; k++)
+                dark += ys[k] < 0.1f * med;
+            share = (double)dark / n;
+            printf("%s: %d elytra pixels, median Y %.4f, %d near-black (%.2f%%)\n",
+                   marched ? "marched" : "exact, no hypertexture", n, med, dark, 100 * share);
+        }
+        *npix = n;
+    }
+    free(xyz);
+    free(ys);
+    free(rays);
+    free(out);
+    irid_render_job_free(&job);
+    irid_scene_free(&sc);
+    return share;
+}
+
+static void check_speckle(irid_cl *cl, const char *path)
+{
+    int nm, ne;
+    double m = dark_share(cl, path, 1, &nm), e = dark_share(cl, path, 0, &ne);
+    CHECK(nm > 500 && ne > 500, "the elytra cover pixels (%d marched, %d exact)", nm, ne);
+    CHECK(m >= 0 && e >= 0 && m <= e + 0.01,
+          "the marched elytra have at most 1 point more near-black pixels than the smooth ones "
+          "(%.2f%% against %.2f%%)", 100 * m, 100 * e);
+}
+
 int main(void)
 {
     irid_cl cl;
@@ -109,13 +191,7 @@ int main(void)
     irid_render_job job;
     float *xyz = malloc(sizeof(float) * 3 * W * H);
     float *rays = malloc(sizeof(float) * 6 * W * H), *out = malloc(sizeof(float) * 8 * W * H);
-    irid_render_stats st;
-    int rc = irid_render_job_from_scene(&sc, &job, &err);
-    if (rc == 0)
-        rc = irid_render_run(&cl, &job, xyz, &st, &err);
-    rp_camera_rays(&sc, W, H, rays);
-    if (rc == 0)
-        rc = irid_render_probe(&cl, &job, rays, W * H, out, &err);
+    int rc = render_probe(&cl, &sc, &job, xyz, rays, out, &err);
     if (CHECK(rc == 0, "beetle renders: %s", rc ? err.msg : "")) {
         /* the elytra's own stack (a preset or a stack file), and the same
          * with every layer 10 nm thicker: the band's top */
@@ -198,6 +274,7 @@ int main(void)
     irid_render_job_free(&job);
     irid_scene_free(&sc);
     check_hue(&cl, path);
+    check_speckle(&cl, path);
     irid_cl_close(&cl);
     return th_finish("test_scene_beetle");
 }

@@ -10,7 +10,9 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include "colour/spectrum.h"
 #include "geom/bezier_ref.h"
+#include "render/render.h"
 
 double irid_bench_wall_s(void)
 {
@@ -203,4 +205,20 @@ void irid_bench_ray_points(const irid_patch_model *m, unsigned long long seed, i
             for (int c = 0; c < 3; c++)
                 pts[3 * (start + i) + c] = (float)(s[c] + side * off * n[c] + (double)i * h * d[c] / ld);
     }
+}
+
+long irid_bench_object_mask(const float *frame, const float *bg, long n, unsigned char *mask)
+{
+    double white[3];
+    irid_d65_white_xyz(white);
+    long count = 0;
+    for (long i = 0; i < n; i++) {
+        float fa[3], fb[3];
+        irid_render_accum_mean(frame + 4 * i, 1, fa);
+        irid_render_accum_mean(bg + 4 * i, 1, fb);
+        double a[3] = {fa[0], fa[1], fa[2]}, b[3] = {fb[0], fb[1], fb[2]};
+        mask[i] = irid_ciede2000_xyz(a, b, white) > IRID_BENCH_OBJECT_DE;
+        count += mask[i];
+    }
+    return count;
 }

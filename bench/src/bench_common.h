@@ -19,6 +19,17 @@ double irid_bench_cpu_s(void);
  * skews wall times. */
 double irid_bench_load(void);
 
+/* A pixel is an object's when its colour differs from the background's by
+ * more than this CIEDE2000 (bench_converge.c's mask, irid-bench compare
+ * --scene). */
+#define IRID_BENCH_OBJECT_DE 0.5
+
+/* The objects' pixels of n accumulated pixels (4 floats each: the sums of
+ * X, Y, Z and the count, render.h) of a frame against the same pixels of its
+ * background: mask[i] = 1 where they differ by more than
+ * IRID_BENCH_OBJECT_DE.  Returns how many. */
+long irid_bench_object_mask(const float *frame, const float *bg, long n, unsigned char *mask);
+
 /* An integer option value in [lo, hi]: 0, or -1 when it is not one. */
 int irid_bench_parse_int(const char *s, int lo, int hi, int *out);
 

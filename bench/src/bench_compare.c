@@ -14,14 +14,13 @@
 #include <string.h>
 
 #include "bench.h"
+#include "bench_common.h"
 #include "cl/cl_runtime.h"
 #include "colour/spectrum.h"
 #include "render/merge.h"
 #include "render/render.h"
 #include "render/render_scene.h"
 #include "scene/scene.h"
-
-#define OBJECT_DE 0.5 /* a pixel is the objects' above this CIEDE2000 from the background */
 
 /* The background of the scene at path (every object's patches emptied, 1
  * sample) over the reference's crop: 4 floats per pixel into accum. */
@@ -99,13 +98,7 @@ int irid_bench_compare(const irid_bench_opts *o, int argc, char **argv)
             free(ref);
             return 1;
         }
-        for (long i = 0; i < n; i++) {
-            double a[3], b[3];
-            pixel_xyz(ref + 4 * i, a);
-            pixel_xyz(bg + 4 * i, b);
-            mask[i] = irid_ciede2000_xyz(a, b, white) > OBJECT_DE;
-            nmask += mask[i];
-        }
+        nmask = irid_bench_object_mask(ref, bg, n, mask);
         free(bg);
     }
     int status = 0;

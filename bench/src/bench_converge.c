@@ -69,7 +69,6 @@
 #include "render/render_scene.h"
 
 #define MASK_SPP 2         /* samples per pixel of the full-size mask */
-#define OBJECT_DE 0.5      /* a pixel is the object's above this CIEDE2000 from the background */
 #define GOAL_DE 2.0        /* the goal's mean CIEDE2000 */
 #define REF_SEED 0x5EED5EEDu  /* the reference's halves' seeds: the scene's XOR these */
 #define REF_SEED2 0x2EED2EEDu
@@ -359,14 +358,7 @@ int irid_bench_converge(const irid_bench_opts *cli, int argc, char **argv)
     if (render(&cl, path, w, h, MASK_SPP, 0, MARCHED, NULL, frame, &st, &err) != 0 ||
         render(&cl, path, w, h, 1, 0, BACKGROUND, NULL, bg, &st, &err) != 0)
         goto fail;
-    long nmask = 0;
-    for (size_t i = 0; i < n; i++) {
-        double a[3], b[3];
-        mean_xyz(frame + 4 * i, a);
-        mean_xyz(bg + 4 * i, b);
-        mask[i] = irid_ciede2000_xyz(a, b, white) > OBJECT_DE;
-        nmask += mask[i];
-    }
+    long nmask = irid_bench_object_mask(frame, bg, (long)n, mask);
 
     /* 2. the windows */
     double share = 0.75;
@@ -422,7 +414,7 @@ int irid_bench_converge(const irid_bench_opts *cli, int argc, char **argv)
                 rk[4 * p + c] += half[4 * p + c];
             mean_xyz(rk + 4 * p, full);
             mean_xyz(bg + 4 * i, back);
-            ok[p] = irid_ciede2000_xyz(full, back, white) > OBJECT_DE;
+            ok[p] = irid_ciede2000_xyz(full, back, white) > IRID_BENCH_OBJECT_DE;
             if (ok[p]) {
                 wsum += irid_ciede2000_xyz(a, b, white);
                 wn++;
