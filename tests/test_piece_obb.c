@@ -1,8 +1,9 @@
 /* irid: test_piece_obb -- the exact intersection's two shortcuts
  * (kernels/bezier_intersect.h) against the plain clipping search, both in
  * double on the host, on the paper's models split into pieces as the
- * renderer splits exact patches (host/render/render.c: at most 1/8 of the
- * object's diagonal, 16 pieces a patch), the boxes and cones made from the
+ * renderer splits exact patches (host/render/render.h: at most
+ * 1/IRID_RENDER_EXACT_SPLIT_DIV of the object's diagonal,
+ * IRID_RENDER_EXACT_SPLIT_MAX_PIECES pieces a patch), the boxes and cones made from the
  * float-rounded pieces as there:
  *   - the oriented-box slab test (irid_bz_obb_ray; the boxes of
  *     host/geom/patch_pieces.c irid_pieces_obb) never turns away a ray from
@@ -30,6 +31,7 @@
 #include "geom/patch_pieces.h"
 #include "geom/patch_split.h"
 #include "geom/patches.h"
+#include "render/render.h"
 #include "harness.h"
 #include "ref/rng.h"
 
@@ -67,7 +69,7 @@ static void check_model(const char *name, const char *const *files, int nfiles)
         irid_patches_free(&m);
     }
     irid_piece_map *map = NULL;
-    irid_split_opts so = {irid_patches_diagonal(&all) / 8.0, 16};
+    irid_split_opts so = {irid_patches_diagonal(&all) / IRID_RENDER_EXACT_SPLIT_DIV, IRID_RENDER_EXACT_SPLIT_MAX_PIECES};
     if (!CHECK(irid_patches_split(&all, &so, &pieces, &map, &err) == 0, "%s: split: %s", name, err.msg))
         return;
     free(map);

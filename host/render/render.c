@@ -491,7 +491,8 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
             rc_split = irid_patches_split(&ob->patches, &so, &split[o], &maps[o], err);
             total += split[o].count;
         } else if (!ob->march && !job->exact_split_off && irid_patches_max_degree(&ob->patches) > 1) {
-            irid_split_opts so = {irid_patches_diagonal(&ob->patches) / 8.0, 16};
+            irid_split_opts so = {irid_patches_diagonal(&ob->patches) / IRID_RENDER_EXACT_SPLIT_DIV,
+                                  IRID_RENDER_EXACT_SPLIT_MAX_PIECES};
             rc_split = irid_patches_split(&ob->patches, &so, &split[o], &maps[o], err);
             total += split[o].count;
         } else {

@@ -82,6 +82,13 @@ typedef void (*irid_render_progress_fn)(void *user, int tiles_done, int tiles_to
 #define IRID_RENDER_MAX_STACKS 16
 /* at most this many pieces per marched patch (irid_render_object.split_extent) */
 #define IRID_RENDER_SPLIT_MAX_PIECES 64
+/* exact (not marched) curved patches are split into pieces at most the
+ * object's diagonal / IRID_RENDER_EXACT_SPLIT_DIV wide, at most
+ * IRID_RENDER_EXACT_SPLIT_MAX_PIECES a patch (render.split "auto";
+ * docs/renderer.md: 1/32 and 256 against 1/8 and 16 took the seashell's
+ * render from 11.6 to 9.0-10.3 s CPU, the image the same to rounding) */
+#define IRID_RENDER_EXACT_SPLIT_DIV 32
+#define IRID_RENDER_EXACT_SPLIT_MAX_PIECES 256
 
 typedef struct irid_render_job {
     double from[3], at[3], up[3], fov_deg;
