@@ -42,37 +42,72 @@
 #define HW 96
 #define HH 72
 
-/* Render sc at its camera size into xyz (3 floats a pixel) and probe its
- * camera rays (rays: 6 floats, out: 8 floats a pixel; render.h
- * irid_render_probe) with the same job. */
-static int render_probe(irid_cl *cl, irid_scene *sc, irid_render_job *job, float *xyz, float *rays, float *out,
-                        irid_err *err)
+/* One render of the scene at w x h and spp, and a probe of its camera rays
+ * with the same job: xyz 3 floats a pixel, rays 6, out 8 (render.h
+ * irid_render_probe). */
+enum shot_kind {
+    AS_IS,     /* the scene as it is */
+    SMOOTH,    /* the hypertexture removed: the patches intersected exactly */
+    MIRROR     /* SMOOTH, no light and roughness 0: each pixel R(theta) x the sky */
+};
+typedef struct shot {
+    irid_scene sc;
+    irid_render_job job;
+    int w, h, loaded, jobbed;
+    float *xyz, *rays, *out;
+} shot;
+
+static int shot_render(irid_cl *cl, const char *path, int w, int h, int spp, enum shot_kind kind, shot *s,
+                       irid_err *err)
 {
-    int w = sc->camera.width, h = sc->camera.height;
+    memset(s, 0, sizeof *s);
+    if (irid_scene_load(path, &s->sc, err) != 0)
+        return -1;
+    s->loaded = 1;
+    s->w = s->sc.camera.width = w;
+    s->h = s->sc.camera.height = h;
+    s->sc.render.spp = spp;
+    if (kind == MIRROR)
+        s->sc.nlights = 0;
+    for (int o = 0; o < s->sc.nobjects; o++) {
+        if (kind != AS_IS)
+            s->sc.objects[o].hypertexture.enabled = 0;
+        if (kind == MIRROR)
+            s->sc.objects[o].material.roughness = 0;
+    }
+    s->xyz = malloc(sizeof(float) * 3 * w * h);
+    s->rays = malloc(sizeof(float) * 6 * w * h);
+    s->out = malloc(sizeof(float) * 8 * w * h);
+    if (!s->xyz || !s->rays || !s->out)
+        return irid_fail(err, "out of memory");
     irid_render_stats st;
-    int rc = irid_render_job_from_scene(sc, job, err);
-    if (rc == 0)
-        rc = irid_render_run(cl, job, xyz, &st, err);
-    rp_camera_rays(sc, w, h, rays);
-    if (rc == 0)
-        rc = irid_render_probe(cl, job, rays, w * h, out, err);
-    return rc;
+    if (irid_render_job_from_scene(&s->sc, &s->job, err) != 0)
+        return -1;
+    s->jobbed = 1;
+    if (irid_render_run(cl, &s->job, s->xyz, &st, err) != 0)
+        return -1;
+    rp_camera_rays(&s->sc, w, h, s->rays);
+    return irid_render_probe(cl, &s->job, s->rays, w * h, s->out, err);
+}
+
+static void shot_free(shot *s)
+{
+    free(s->xyz);
+    free(s->rays);
+    free(s->out);
+    if (s->jobbed)
+        irid_render_job_free(&s->job);
+    if (s->loaded)
+        irid_scene_free(&s->sc);
 }
 
 /* The elytra's mean colour off the band in the scene as it is (part 2). */
 static void check_hue(irid_cl *cl, const char *path)
 {
     irid_err err;
-    irid_scene sc;
-    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
-        return;
-    sc.camera.width = HW;
-    sc.camera.height = HH;
-    sc.render.spp = 16;
-    irid_render_job job;
-    float *xyz = malloc(sizeof(float) * 3 * HW * HH);
-    float *rays = malloc(sizeof(float) * 6 * HW * HH), *out = malloc(sizeof(float) * 8 * HW * HH);
-    int rc = render_probe(cl, &sc, &job, xyz, rays, out, &err);
+    shot sh;
+    int rc = shot_render(cl, path, HW, HH, 16, AS_IS, &sh, &err);
+    const float *xyz = sh.xyz, *out = sh.out;
     if (CHECK(rc == 0, "beetle renders as it is: %s", rc ? err.msg : "")) {
         double sum[3] = {0, 0, 0}, white[3], lab[3];
         int n = 0;
@@ -97,11 +132,7 @@ static void check_hue(irid_cl *cl, const char *path)
         CHECK(n >= 200, "the elytra cover pixels (%d)", n);
         CHECK(hue >= 120 && hue <= 160, "the elytra's mean hue is green, 120-160 degrees (%.1f)", hue);
     }
-    free(xyz);
-    free(rays);
-    free(out);
-    irid_render_job_free(&job);
-    irid_scene_free(&sc);
+    shot_free(&sh);
 }
 
 /* Part 3: the share of the elytra's pixels that are near-black (Y below a
@@ -118,22 +149,13 @@ static double dark_share(irid_cl *cl, const char *path, int marched, int *npix)
 {
     enum { SW = 120, SH = 90 };
     irid_err err;
-    irid_scene sc;
+    shot sh;
     *npix = 0;
-    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
-        return -1;
-    sc.camera.width = SW;
-    sc.camera.height = SH;
-    sc.render.spp = 4;
-    if (!marched)
-        for (int o = 0; o < sc.nobjects; o++)
-            sc.objects[o].hypertexture.enabled = 0;
-    irid_render_job job;
-    float *xyz = malloc(sizeof(float) * 3 * SW * SH), *ys = malloc(sizeof(float) * SW * SH);
-    float *rays = malloc(sizeof(float) * 6 * SW * SH), *out = malloc(sizeof(float) * 8 * SW * SH);
-    int rc = render_probe(cl, &sc, &job, xyz, rays, out, &err);
+    int rc = shot_render(cl, path, SW, SH, 4, marched ? AS_IS : SMOOTH, &sh, &err);
+    const float *xyz = sh.xyz, *out = sh.out;
+    float *ys = malloc(sizeof(float) * SW * SH);
     double share = -1;
-    if (CHECK(rc == 0, "beetle renders (%s): %s", marched ? "marched" : "exact", rc ? err.msg : "")) {
+    if (CHECK(rc == 0 && ys, "beetle renders (%s): %s", marched ? "marched" : "exact", rc ? err.msg : "")) {
         int n = 0;
         for (int i = 0; i < SW * SH; i++)
             if (out[8 * i] >= 0 && (int)out[8 * i + 4] == 0)
@@ -150,12 +172,8 @@ static double dark_share(irid_cl *cl, const char *path, int marched, int *npix)
         }
         *npix = n;
     }
-    free(xyz);
     free(ys);
-    free(rays);
-    free(out);
-    irid_render_job_free(&job);
-    irid_scene_free(&sc);
+    shot_free(&sh);
     return share;
 }
 
@@ -177,32 +195,24 @@ int main(void)
     char path[1024];
     snprintf(path, sizeof path, "%s/scenes/beetle.json", src ? src : ".");
     irid_err err;
-    irid_scene sc;
-    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
-        return th_finish("test_scene_beetle");
-    sc.camera.width = W;
-    sc.camera.height = H;
-    sc.render.spp = 16;
-    sc.nlights = 0;
-    for (int o = 0; o < sc.nobjects; o++) {
-        sc.objects[o].material.roughness = 0;
-        sc.objects[o].hypertexture.enabled = 0;
-    }
-    irid_render_job job;
-    float *xyz = malloc(sizeof(float) * 3 * W * H);
-    float *rays = malloc(sizeof(float) * 6 * W * H), *out = malloc(sizeof(float) * 8 * W * H);
-    int rc = render_probe(&cl, &sc, &job, xyz, rays, out, &err);
+    shot sh;
+    int rc = shot_render(&cl, path, W, H, 16, MIRROR, &sh, &err);
+    const irid_scene *scp = &sh.sc;
+    const float *xyz = sh.xyz, *rays = sh.rays, *out = sh.out;
     if (CHECK(rc == 0, "beetle renders: %s", rc ? err.msg : "")) {
         /* the elytra's own stack (a preset or a stack file), and the same
          * with every layer 10 nm thicker: the band's top */
         irid_stack base, shifted;
-        const char *ss = sc.objects[0].material.stack_source;
+        const char *ss = scp->objects[0].material.stack_source;
         int ok = strncmp(ss, "preset:", 7) == 0
                      ? irid_stack_preset(ss + 7, &base, &err) == 0 &&
                            irid_stack_preset(ss + 7, &shifted, &err) == 0
                      : irid_stack_load(ss, &base, &err) == 0 && irid_stack_load(ss, &shifted, &err) == 0;
-        if (!CHECK(ok, "the elytra's stack %s loads: %s", ss, err.msg))
+        if (!CHECK(ok, "the elytra's stack %s loads: %s", ss, err.msg)) {
+            shot_free(&sh);
+            irid_cl_close(&cl);
             return th_finish("test_scene_beetle");
+        }
         irid_stack_thicken(&shifted, 10.0);
         double white[3];
         irid_d65_white_xyz(white);
@@ -224,8 +234,8 @@ int main(void)
             int side = px > 0;
             double refl[3] = {d[0] - 2 * dn * nn[0], d[1] - 2 * dn * nn[1], d[2] - 2 * dn * nn[2]};
             double got[3] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}, ws[3], wb[3];
-            rp_mirror_colour(&shifted, -dn, refl, sc.environment.up, ws);
-            rp_mirror_colour(&base, -dn, refl, sc.environment.up, wb);
+            rp_mirror_colour(&shifted, -dn, refl, scp->environment.up, ws);
+            rp_mirror_colour(&base, -dn, refl, scp->environment.up, wb);
             double es = irid_ciede2000_xyz(got, ws, white), eb = irid_ciede2000_xyz(got, wb, white);
             ylo[side] = fmin(ylo[side], py);
             yhi[side] = fmax(yhi[side], py);
@@ -268,11 +278,7 @@ int main(void)
         irid_stack_free(&base);
         irid_stack_free(&shifted);
     }
-    free(xyz);
-    free(rays);
-    free(out);
-    irid_render_job_free(&job);
-    irid_scene_free(&sc);
+    shot_free(&sh);
     check_hue(&cl, path);
     check_speckle(&cl, path);
     irid_cl_close(&cl);
