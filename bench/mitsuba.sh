@@ -44,7 +44,7 @@ intro() {
     echo "light as Python emitters, the .bpt patches tessellated into meshes (with the patches' normals and"
     echo "(u, v)); its own path tracer (\`path\`, next-event estimation with MIS), its \`ldsampler\` (a"
     echo "(0,2)-sequence, so spp are powers of 4) and its 4 importance-sampled wavelengths per sample. irid"
-    echo "renders with the scene's settings (32 stratified wavelengths per sample; at a hit with two branches the one not taken probed for the light beyond it, docs/renderer.md). The error is the mean"
+    echo "renders with the scene's settings (its wavelengths per sample, 32 stratified for the plates, 16 drawn by the CIE observer for the seashell; both branches of the first hit traced, at later hits the branch not taken probed for the light beyond it, docs/renderer.md). The error is the mean"
     echo "CIEDE2000 over all pixels against one reference, irid at \`ref spp\` as two halves with seeds of"
     echo "their own (the rows use the scene's seed); \`ref residual\` = the halves' mean CIEDE2000 / 2, roughly"
     echo "the reference's own error, which every row's error includes in quadrature. Times: irid's are its"

@@ -1916,6 +1916,12 @@ __kernel void render_camera_rays(__global const float *cam, int img_w, int img_h
 #ifndef IRID_RENDER_LAM_IS
 #define IRID_RENDER_LAM_IS 0
 #endif
+#ifndef IRID_RENDER_SPLIT
+#define IRID_RENDER_SPLIT 0
+#endif
+/* the paths of a sample: the camera ray's, and with IRID_RENDER_SPLIT the
+ * first hit's second branch */
+#define IRID_RENDER_PASSES (1 + IRID_RENDER_SPLIT)
 
 /* The wavelengths of lane group g (render.wavelength_sampling "observer"):
  * lane l takes u = (g W + l + xi) / K, stratified as the uniform wavelengths
@@ -2085,233 +2091,285 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
         rhit hprev; /* the hit the path leaves (its closest piece seeds the next march) */
         hprev.piece = -1;
         hprev.epiece = -1;
-        for (int depth = 0; depth < max_depth; depth++) {
-            rhit h;
-            int hit = scene_hit(&S, o, d, eps, 3.0e38f, &h, depth > 0 ? &hprev : NULL), lfront = 0;
-            int lhit = rect_hit(&S, o, d, eps, hit ? h.t : 3.0e38f, &lfront, NULL);
-            if (lhit >= 0) { /* a rect light ends the path: its radiance, if seen through delta events */
-                __global const float *lt = lights + IRID_LIGHT_FLOATS * lhit;
-                for (int g = 0; g < IRID_RENDER_GROUPS && delta && lfront; g++)
-                    L[g] += thr[g] * spectrum_at(&S, lt[IRID_LIGHT_SPEC_K], lt[IRID_LIGHT_SPEC_V], lam[g]) *
-                            RV(lt[IRID_LIGHT_INTENSITY] * env_w);
-                break;
-            }
-            if (!hit) {
+#if IRID_RENDER_SPLIT
+        /* render.branches "split": the first hit's second branch, traced after
+         * the first one's path ends (pass 1, from depth 1) */
+        int split_pending = 0, split_delta = 0;
+        irid_v3 split_o = o, split_d = d;
+        rvec split_thr[IRID_RENDER_GROUPS];
+        rhit split_h = hprev;
+#endif
+        for (int pass = 0; pass < IRID_RENDER_PASSES; pass++) {
+#if IRID_RENDER_SPLIT
+            if (pass == 1) {
+                if (!split_pending)
+                    break;
+                o = split_o;
+                d = split_d;
+                delta = split_delta;
+                hprev = split_h;
+                env_w = 1.0f;
                 for (int g = 0; g < IRID_RENDER_GROUPS; g++)
-                    L[g] += thr[g] * RV(env_w) * (environment(&S, d, lam[g]) + (delta ? sun_disc(&S, d, lam[g]) : RV(0)));
-                break;
+                    thr[g] = split_thr[g];
             }
-            irid_v3 x = irid_v3_add(o, irid_v3_scale(d, h.t));
-            __global const float *ob = objects + IRID_OBJ_FLOATS * h.obj;
-            irid_v3 n = h.n_undefined ? irid_v3_scale(d, -1.0f) : h.n;
-            int front = irid_v3_dot(n, d) < 0.0f;
-            if (!front)
-                n = irid_v3_scale(n, -1.0f);
-            float cos_i = fmax(-irid_v3_dot(n, d), 1e-6f);
-            /* the back shows the reversed film only through a clear (dielectric)
-             * base; an opaque base (black, diffuse), a one-sided material or an
-             * opaque substrate shows only the base's own back: black, or the
-             * diffuse base's Lambertian albedo */
-            int base = (int)ob[IRID_OBJ_BASE];
-            int film = front || (ob[IRID_OBJ_ONESIDED] == 0.0f && ob[IRID_OBJ_STACK_BACK] >= 0.0f &&
-                                 base == IRID_RBASE_DIELECTRIC);
-            float alpha = ob[IRID_OBJ_ROUGH], a2 = alpha * alpha;
-            rvec R[IRID_RENDER_GROUPS], T[IRID_RENDER_GROUPS];
-            /* over a black base a rough film's path goes on by its GGX sample
-             * alone (the film at the sampled half vector weights it; nothing is
-             * transmitted), so R and T at the incidence angle are not needed:
-             * the choice below then reflects with probability 1 either way */
-            int film_at_i = film && !(base == IRID_RBASE_BLACK && alpha > 0.0f);
-            if (film_at_i) {
-                film_side(&S, ob, front, cos_i, x, h.u, h.v, lam, R, T);
-            } else if (film) {
-                for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
-                    R[g] = RV(1);
-                    T[g] = RV(0);
+#endif
+            for (int depth = pass; depth < max_depth; depth++) {
+                rhit h;
+                int hit = scene_hit(&S, o, d, eps, 3.0e38f, &h, depth > 0 ? &hprev : NULL), lfront = 0;
+                int lhit = rect_hit(&S, o, d, eps, hit ? h.t : 3.0e38f, &lfront, NULL);
+                if (lhit >= 0) { /* a rect light ends the path: its radiance, if seen through delta events */
+                    __global const float *lt = lights + IRID_LIGHT_FLOATS * lhit;
+                    for (int g = 0; g < IRID_RENDER_GROUPS && delta && lfront; g++)
+                        L[g] += thr[g] * spectrum_at(&S, lt[IRID_LIGHT_SPEC_K], lt[IRID_LIGHT_SPEC_V], lam[g]) *
+                                RV(lt[IRID_LIGHT_INTENSITY] * env_w);
+                    break;
                 }
-            } else {
-                for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
-                    R[g] = RV(0);
-                    T[g] = RV(1);
+                if (!hit) {
+                    for (int g = 0; g < IRID_RENDER_GROUPS; g++)
+                        L[g] += thr[g] * RV(env_w) * (environment(&S, d, lam[g]) + (delta ? sun_disc(&S, d, lam[g]) : RV(0)));
+                    break;
                 }
-            }
-            irid_v3 xo = irid_v3_add(x, irid_v3_scale(n, eps));
-            /* direct light */
-            for (int li = 0; li < nlights; li++) {
-                __global const float *lt = lights + IRID_LIGHT_FLOATS * li;
-                irid_v3 lp = irid_v3_make(lt[IRID_LIGHT_POS], lt[IRID_LIGHT_POS + 1],
-                                          lt[IRID_LIGHT_POS + 2]);
-                irid_v3 wi;
-                float dist = 3.0e38f, fall = 1.0f;
-                if (lt[IRID_LIGHT_TYPE] >= (float)IRID_RLIGHT_SUN) { /* the sky's sun, a rect */
-                    if (!light_sample(lt, xo, &rng, &wi, &dist, &fall))
+                irid_v3 x = irid_v3_add(o, irid_v3_scale(d, h.t));
+                __global const float *ob = objects + IRID_OBJ_FLOATS * h.obj;
+                irid_v3 n = h.n_undefined ? irid_v3_scale(d, -1.0f) : h.n;
+                int front = irid_v3_dot(n, d) < 0.0f;
+                if (!front)
+                    n = irid_v3_scale(n, -1.0f);
+                float cos_i = fmax(-irid_v3_dot(n, d), 1e-6f);
+                /* the back shows the reversed film only through a clear (dielectric)
+                 * base; an opaque base (black, diffuse), a one-sided material or an
+                 * opaque substrate shows only the base's own back: black, or the
+                 * diffuse base's Lambertian albedo */
+                int base = (int)ob[IRID_OBJ_BASE];
+                int film = front || (ob[IRID_OBJ_ONESIDED] == 0.0f && ob[IRID_OBJ_STACK_BACK] >= 0.0f &&
+                                     base == IRID_RBASE_DIELECTRIC);
+                float alpha = ob[IRID_OBJ_ROUGH], a2 = alpha * alpha;
+                rvec R[IRID_RENDER_GROUPS], T[IRID_RENDER_GROUPS];
+                /* over a black base a rough film's path goes on by its GGX sample
+                 * alone (the film at the sampled half vector weights it; nothing is
+                 * transmitted), so R and T at the incidence angle are not needed:
+                 * the choice below then reflects with probability 1 either way */
+                int film_at_i = film && !(base == IRID_RBASE_BLACK && alpha > 0.0f);
+                if (film_at_i) {
+                    film_side(&S, ob, front, cos_i, x, h.u, h.v, lam, R, T);
+                } else if (film) {
+                    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                        R[g] = RV(1);
+                        T[g] = RV(0);
+                    }
+                } else {
+                    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                        R[g] = RV(0);
+                        T[g] = RV(1);
+                    }
+                }
+                irid_v3 xo = irid_v3_add(x, irid_v3_scale(n, eps));
+                /* direct light */
+                for (int li = 0; li < nlights; li++) {
+                    __global const float *lt = lights + IRID_LIGHT_FLOATS * li;
+                    irid_v3 lp = irid_v3_make(lt[IRID_LIGHT_POS], lt[IRID_LIGHT_POS + 1],
+                                              lt[IRID_LIGHT_POS + 2]);
+                    irid_v3 wi;
+                    float dist = 3.0e38f, fall = 1.0f;
+                    if (lt[IRID_LIGHT_TYPE] >= (float)IRID_RLIGHT_SUN) { /* the sky's sun, a rect */
+                        if (!light_sample(lt, xo, &rng, &wi, &dist, &fall))
+                            continue;
+                    } else if (lt[IRID_LIGHT_TYPE] == (float)IRID_RLIGHT_DIRECTIONAL) {
+                        wi = v3_norm(lp);
+                    } else {
+                        if (lt[IRID_LIGHT_TYPE] == (float)IRID_RLIGHT_SPHERE) { /* a point on the sphere */
+                            float e1, e2;
+                            irid_rand2(&rng, &e1, &e2);
+                            float z = 1.0f - 2.0f * e1, ph = 2.0f * PI_F * e2;
+                            float r = sqrt(fmax(0.0f, 1.0f - z * z)), rad = lt[IRID_LIGHT_RADIUS];
+                            lp = irid_v3_add(lp, irid_v3_make(rad * r * cos(ph), rad * r * sin(ph), rad * z));
+                        }
+                        irid_v3 to = irid_v3_sub(lp, xo);
+                        dist = irid_v3_len(to);
+                        wi = irid_v3_scale(to, 1.0f / dist);
+                        fall = 1.0f / (dist * dist);
+                    }
+                    float cos_l = irid_v3_dot(n, wi);
+                    if (cos_l <= 0.0f)
                         continue;
-                } else if (lt[IRID_LIGHT_TYPE] == (float)IRID_RLIGHT_DIRECTIONAL) {
-                    wi = v3_norm(lp);
-                } else {
-                    if (lt[IRID_LIGHT_TYPE] == (float)IRID_RLIGHT_SPHERE) { /* a point on the sphere */
-                        float e1, e2;
-                        irid_rand2(&rng, &e1, &e2);
-                        float z = 1.0f - 2.0f * e1, ph = 2.0f * PI_F * e2;
-                        float r = sqrt(fmax(0.0f, 1.0f - z * z)), rad = lt[IRID_LIGHT_RADIUS];
-                        lp = irid_v3_add(lp, irid_v3_make(rad * r * cos(ph), rad * r * sin(ph), rad * z));
+                    if (scene_occluded(&S, xo, wi, eps, dist, &h))
+                        continue;
+                    float scale = lt[IRID_LIGHT_INTENSITY] * fall * cos_l;
+                    rvec Rl[IRID_RENDER_GROUPS], Tl[IRID_RENDER_GROUPS], Rx[IRID_RENDER_GROUPS];
+                    int need_t = base == IRID_RBASE_DIFFUSE;
+                    int need_r = film && alpha > 0.0f;
+                    float spec_w = 0.0f;
+                    if (need_r) { /* the film's R at the half-vector angle */
+                        irid_v3 hv = v3_norm(irid_v3_sub(wi, d));
+                        float nh = fmax(irid_v3_dot(n, hv), 0.0f), cd = fmax(irid_v3_dot(wi, hv), 1e-6f);
+                        spec_w = ggx_d(nh, a2) * ggx_g1(cos_i, a2) * ggx_g1(cos_l, a2) /
+                                 (4.0f * cos_i * cos_l);
+                        /* a narrow lobe is far from most light samples: where its
+                         * weight is below IRID_SPEC_RR (a few hundredths, against a
+                         * diffuse base's rho/pi) the film is evaluated with
+                         * probability spec_w / IRID_SPEC_RR and weighted by its
+                         * inverse (Russian roulette, unbiased) */
+                        if (spec_w < IRID_SPEC_RR) {
+                            if (irid_rand(&rng) * IRID_SPEC_RR < spec_w)
+                                spec_w = IRID_SPEC_RR;
+                            else
+                                need_r = 0;
+                        }
+                        if (need_r)
+                            film_side(&S, ob, front, cd, x, h.u, h.v, lam, Rl, Tl);
                     }
-                    irid_v3 to = irid_v3_sub(lp, xo);
-                    dist = irid_v3_len(to);
-                    wi = irid_v3_scale(to, 1.0f / dist);
-                    fall = 1.0f / (dist * dist);
+                    if (need_t && film) /* the film's T on the way in to the base */
+                        film_side(&S, ob, front, cos_l, x, h.u, h.v, lam, Rx, Tl);
+                    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                        rvec Le = spectrum_at(&S, lt[IRID_LIGHT_SPEC_K], lt[IRID_LIGHT_SPEC_V], lam[g]) *
+                                  RV(scale);
+                        rvec f = RV(0);
+                        if (need_r)
+                            f += Rl[g] * RV(spec_w);
+                        if (need_t) {
+                            rvec Tin = film ? Tl[g] : RV(1);
+                            rvec rho = spectrum_at(&S, ob[IRID_OBJ_ALBEDO_K], ob[IRID_OBJ_ALBEDO_V], lam[g]);
+                            f += Tin * T[g] * rho * RV(1.0f / PI_F) *
+                                 (film ? diffuse_gain(&S, (int)ob[IRID_OBJ_STACK], rho, lam[g]) : RV(1));
+                        }
+                        L[g] += thr[g] * f * Le;
+                    }
                 }
-                float cos_l = irid_v3_dot(n, wi);
-                if (cos_l <= 0.0f)
-                    continue;
-                if (scene_occluded(&S, xo, wi, eps, dist, &h))
-                    continue;
-                float scale = lt[IRID_LIGHT_INTENSITY] * fall * cos_l;
-                rvec Rl[IRID_RENDER_GROUPS], Tl[IRID_RENDER_GROUPS], Rx[IRID_RENDER_GROUPS];
-                int need_t = base == IRID_RBASE_DIFFUSE;
-                int need_r = film && alpha > 0.0f;
-                float spec_w = 0.0f;
-                if (need_r) { /* the film's R at the half-vector angle */
-                    irid_v3 hv = v3_norm(irid_v3_sub(wi, d));
-                    float nh = fmax(irid_v3_dot(n, hv), 0.0f), cd = fmax(irid_v3_dot(wi, hv), 1e-6f);
-                    spec_w = ggx_d(nh, a2) * ggx_g1(cos_i, a2) * ggx_g1(cos_l, a2) /
-                             (4.0f * cos_i * cos_l);
-                    /* a narrow lobe is far from most light samples: where its
-                     * weight is below IRID_SPEC_RR (a few hundredths, against a
-                     * diffuse base's rho/pi) the film is evaluated with
-                     * probability spec_w / IRID_SPEC_RR and weighted by its
-                     * inverse (Russian roulette, unbiased) */
-                    if (spec_w < IRID_SPEC_RR) {
-                        if (irid_rand(&rng) * IRID_SPEC_RR < spec_w)
-                            spec_w = IRID_SPEC_RR;
+                /* A clear (dielectric) base is a parallel-sided slab under the film
+                 * whose far face meets the ambient: light the film transmits into it
+                 * reflects at that face (R_b, Fresnel at the slab's angle) and goes
+                 * back to the film, which reflects R_o and transmits T_o of it (the
+                 * film seen from the slab's side), and so on.  Summed exactly:
+                 *   R_eff = R + T R_b T_o / (1 - R_b R_o),  T_eff = T (1 - R_b) / (1 - R_b R_o)
+                 * when the film faces the ray, and, when the ray meets the slab's far
+                 * face first (from behind, the film seen from the slab's side, R, T):
+                 *   R_eff = R_b + (1 - R_b)^2 R / (1 - R_b R),  T_eff = (1 - R_b) T / (1 - R_b R).
+                 * A lossless stack then conserves energy: R_eff + T_eff = 1
+                 * (docs/renderer.md).  Without a film it is the bare slab. */
+                if (base == IRID_RBASE_DIELECTRIC && alpha == 0.0f) {
+                    float nb = ob[IRID_OBJ_BASE_N];
+                    rvec Rb[IRID_RENDER_GROUPS];
+                    for (int g = 0; g < IRID_RENDER_GROUPS; g++) { /* per wavelength for a dispersive ambient */
+                        rvec n0 = ambient_n(&S, (int)ob[IRID_OBJ_STACK], x, h.u, h.v, lam[g]);
+                        rvec s2 = (n0 / RV(nb)) * (n0 / RV(nb)) * RV(fmax(1.0f - cos_i * cos_i, 0.0f));
+                        rvec cb = sqrt(fmax(RV(1) - s2, RV(0)));
+                        rvec rs = (RV(nb) * cb - n0 * RV(cos_i)) / (RV(nb) * cb + n0 * RV(cos_i));
+                        rvec rp = (n0 * cb - RV(nb * cos_i)) / (n0 * cb + RV(nb * cos_i));
+                        Rb[g] = IRID_SEL(s2 < RV(1), RV(0.5f) * (rs * rs + rp * rp), RV(1));
+                    }
+                    if (film && front) {
+                        rvec Ro[IRID_RENDER_GROUPS], To[IRID_RENDER_GROUPS];
+                        if (ob[IRID_OBJ_STACK_BACK] >= 0.0f && ob[IRID_OBJ_ONESIDED] == 0.0f)
+                            film_side(&S, ob, 0, cos_i, x, h.u, h.v, lam, Ro, To);
                         else
-                            need_r = 0;
-                    }
-                    if (need_r)
-                        film_side(&S, ob, front, cd, x, h.u, h.v, lam, Rl, Tl);
-                }
-                if (need_t && film) /* the film's T on the way in to the base */
-                    film_side(&S, ob, front, cos_l, x, h.u, h.v, lam, Rx, Tl);
-                for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
-                    rvec Le = spectrum_at(&S, lt[IRID_LIGHT_SPEC_K], lt[IRID_LIGHT_SPEC_V], lam[g]) *
-                              RV(scale);
-                    rvec f = RV(0);
-                    if (need_r)
-                        f += Rl[g] * RV(spec_w);
-                    if (need_t) {
-                        rvec Tin = film ? Tl[g] : RV(1);
-                        rvec rho = spectrum_at(&S, ob[IRID_OBJ_ALBEDO_K], ob[IRID_OBJ_ALBEDO_V], lam[g]);
-                        f += Tin * T[g] * rho * RV(1.0f / PI_F) *
-                             (film ? diffuse_gain(&S, (int)ob[IRID_OBJ_STACK], rho, lam[g]) : RV(1));
-                    }
-                    L[g] += thr[g] * f * Le;
-                }
-            }
-            /* A clear (dielectric) base is a parallel-sided slab under the film
-             * whose far face meets the ambient: light the film transmits into it
-             * reflects at that face (R_b, Fresnel at the slab's angle) and goes
-             * back to the film, which reflects R_o and transmits T_o of it (the
-             * film seen from the slab's side), and so on.  Summed exactly:
-             *   R_eff = R + T R_b T_o / (1 - R_b R_o),  T_eff = T (1 - R_b) / (1 - R_b R_o)
-             * when the film faces the ray, and, when the ray meets the slab's far
-             * face first (from behind, the film seen from the slab's side, R, T):
-             *   R_eff = R_b + (1 - R_b)^2 R / (1 - R_b R),  T_eff = (1 - R_b) T / (1 - R_b R).
-             * A lossless stack then conserves energy: R_eff + T_eff = 1
-             * (docs/renderer.md).  Without a film it is the bare slab. */
-            if (base == IRID_RBASE_DIELECTRIC && alpha == 0.0f) {
-                float nb = ob[IRID_OBJ_BASE_N];
-                rvec Rb[IRID_RENDER_GROUPS];
-                for (int g = 0; g < IRID_RENDER_GROUPS; g++) { /* per wavelength for a dispersive ambient */
-                    rvec n0 = ambient_n(&S, (int)ob[IRID_OBJ_STACK], x, h.u, h.v, lam[g]);
-                    rvec s2 = (n0 / RV(nb)) * (n0 / RV(nb)) * RV(fmax(1.0f - cos_i * cos_i, 0.0f));
-                    rvec cb = sqrt(fmax(RV(1) - s2, RV(0)));
-                    rvec rs = (RV(nb) * cb - n0 * RV(cos_i)) / (RV(nb) * cb + n0 * RV(cos_i));
-                    rvec rp = (n0 * cb - RV(nb * cos_i)) / (n0 * cb + RV(nb * cos_i));
-                    Rb[g] = IRID_SEL(s2 < RV(1), RV(0.5f) * (rs * rs + rp * rp), RV(1));
-                }
-                if (film && front) {
-                    rvec Ro[IRID_RENDER_GROUPS], To[IRID_RENDER_GROUPS];
-                    if (ob[IRID_OBJ_STACK_BACK] >= 0.0f && ob[IRID_OBJ_ONESIDED] == 0.0f)
-                        film_side(&S, ob, 0, cos_i, x, h.u, h.v, lam, Ro, To);
-                    else
-                        for (int g = 0; g < IRID_RENDER_GROUPS; g++)
-                            Ro[g] = RV(0), To[g] = RV(0);
-                    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
-                        rvec den = RV(1) - Rb[g] * Ro[g];
-                        rvec Tf = T[g];
-                        R[g] = R[g] + Tf * Rb[g] * To[g] / den;
-                        T[g] = Tf * (RV(1) - Rb[g]) / den;
-                    }
-                } else {
-                    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
-                        rvec den = RV(1) - Rb[g] * R[g];
-                        rvec Rf = R[g];
-                        R[g] = Rb[g] + (RV(1) - Rb[g]) * (RV(1) - Rb[g]) * Rf / den;
-                        T[g] = (RV(1) - Rb[g]) * T[g] / den;
-                    }
-                }
-            }
-            /* continue the path: reflect off the film, or go through it (the
-             * branch chosen by its share of the throughput) */
-            float rm = 0.0f, tm = 0.0f;
-            for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
-                rm += lanes_mean(R[g] * thr[g]);
-                tm += base != IRID_RBASE_BLACK ? lanes_mean(T[g] * thr[g]) : 0.0f;
-            }
-            if (!(rm + tm > 1e-12f))
-                break;
-            float pr = rm / (rm + tm);
-            int refl = irid_rand(&rng) < pr;
-            int kc = refl ? RBRANCH_REFLECT : base == IRID_RBASE_DIFFUSE ? RBRANCH_DIFFUSE : RBRANCH_THROUGH;
-            float pc = refl ? pr : 1.0f - pr;
-            rbranch bc = branch_dir(kc, n, d, x, eps, cos_i, a2, &rng);
-            rvec fc[IRID_RENDER_GROUPS];
-            if (bc.ok)
-                branch_weight(&S, ob, kc, &bc, front, film, x, h.u, h.v, lam, R, T, fc);
-#if IRID_RENDER_PROBE
-            /* The branch not taken still sees what lies straight beyond it:
-             * its ray is traced as a shadow ray, and where it escapes (the
-             * environment, or a rect light through delta events) that light is
-             * added with the branch's own weight.  Each branch's escaping
-             * light is then counted at every hit, whichever branch continues
-             * (the continuing one counts its own with weight pc, env_w below),
-             * so the choice of branch adds noise only to the light that comes
-             * back from other surfaces (docs/renderer.md, "Per sample").  At
-             * the last hit the path would not see its next segment: no probe. */
-            int probe = depth + 1 < max_depth && pr > 0.0f && pr < 1.0f;
-            if (probe) {
-                int ko = refl ? (base == IRID_RBASE_DIFFUSE ? RBRANCH_DIFFUSE : RBRANCH_THROUGH) : RBRANCH_REFLECT;
-                rbranch bo = branch_dir(ko, n, d, x, eps, cos_i, a2, &rng);
-                /* a rect light first (it is not geometry): the ray escapes to it
-                 * when nothing lies before it, to the environment when nothing lies
-                 * on the ray at all */
-                float tl = 3.0e38f;
-                int pf = 0, pl = bo.ok ? rect_hit(&S, bo.o, bo.d, eps, 3.0e38f, &pf, &tl) : -1;
-                if (bo.ok && !scene_occluded(&S, bo.o, bo.d, eps, pl >= 0 ? tl : 3.0e38f, &h)) {
-                    int pd = delta && bo.delta;
-                    if (pl < 0 || (pd && pf)) {
-                        rvec fo[IRID_RENDER_GROUPS];
-                        branch_weight(&S, ob, ko, &bo, front, film, x, h.u, h.v, lam, R, T, fo);
-                        __global const float *lt = lights + IRID_LIGHT_FLOATS * (pl < 0 ? 0 : pl);
+                            for (int g = 0; g < IRID_RENDER_GROUPS; g++)
+                                Ro[g] = RV(0), To[g] = RV(0);
                         for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
-                            rvec Le = pl >= 0 ? spectrum_at(&S, lt[IRID_LIGHT_SPEC_K], lt[IRID_LIGHT_SPEC_V], lam[g]) *
-                                                    RV(lt[IRID_LIGHT_INTENSITY])
-                                              : environment(&S, bo.d, lam[g]) + (pd ? sun_disc(&S, bo.d, lam[g]) : RV(0));
-                            L[g] += thr[g] * fo[g] * Le;
+                            rvec den = RV(1) - Rb[g] * Ro[g];
+                            rvec Tf = T[g];
+                            R[g] = R[g] + Tf * Rb[g] * To[g] / den;
+                            T[g] = Tf * (RV(1) - Rb[g]) / den;
+                        }
+                    } else {
+                        for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                            rvec den = RV(1) - Rb[g] * R[g];
+                            rvec Rf = R[g];
+                            R[g] = Rb[g] + (RV(1) - Rb[g]) * (RV(1) - Rb[g]) * Rf / den;
+                            T[g] = (RV(1) - Rb[g]) * T[g] / den;
                         }
                     }
                 }
-            }
-            env_w = probe ? pc : 1.0f;
+                /* continue the path: reflect off the film, or go through it (the
+                 * branch chosen by its share of the throughput) */
+                float rm = 0.0f, tm = 0.0f;
+                for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                    rm += lanes_mean(R[g] * thr[g]);
+                    tm += base != IRID_RBASE_BLACK ? lanes_mean(T[g] * thr[g]) : 0.0f;
+                }
+                if (!(rm + tm > 1e-12f))
+                    break;
+                float pr = rm / (rm + tm);
+                int kt = base == IRID_RBASE_DIFFUSE ? RBRANCH_DIFFUSE : RBRANCH_THROUGH;
+#if IRID_RENDER_SPLIT
+                /* render.branches "split": at the first hit, when it has two
+                 * branches and the path a further segment, both are traced, each
+                 * with its own weight and no choice: reflection now, the
+                 * transmitted branch after this path ends (pass 1).  The choice
+                 * there would put the colour of R or of T, whichever is taken,
+                 * into everything the path sees next (docs/renderer.md, "Per
+                 * sample"). */
+                int split = pass == 0 && depth == 0 && depth + 1 < max_depth && pr > 0.0f && pr < 1.0f;
+#else
+                const int split = 0;
 #endif
-            if (!bc.ok)
-                break;
-            for (int g = 0; g < IRID_RENDER_GROUPS; g++)
-                thr[g] *= fc[g] * RV(1.0f / pc);
-            d = bc.d;
-            o = bc.o;
-            delta = delta && bc.delta;
-            hprev = h;
+                int refl = split || irid_rand(&rng) < pr;
+                int kc = refl ? RBRANCH_REFLECT : kt;
+                float pc = split ? 1.0f : refl ? pr : 1.0f - pr;
+                rbranch bc = branch_dir(kc, n, d, x, eps, cos_i, a2, &rng);
+                rvec fc[IRID_RENDER_GROUPS];
+                if (bc.ok)
+                    branch_weight(&S, ob, kc, &bc, front, film, x, h.u, h.v, lam, R, T, fc);
+#if IRID_RENDER_SPLIT
+                if (split) {
+                    rbranch bt = branch_dir(kt, n, d, x, eps, cos_i, a2, &rng);
+                    if (bt.ok) {
+                        rvec ft[IRID_RENDER_GROUPS];
+                        branch_weight(&S, ob, kt, &bt, front, film, x, h.u, h.v, lam, R, T, ft);
+                        split_pending = 1;
+                        split_o = bt.o;
+                        split_d = bt.d;
+                        split_delta = delta && bt.delta;
+                        split_h = h;
+                        for (int g = 0; g < IRID_RENDER_GROUPS; g++)
+                            split_thr[g] = thr[g] * ft[g];
+                    }
+                }
+#endif
+#if IRID_RENDER_PROBE
+                /* The branch not taken still sees what lies straight beyond it:
+                 * its ray is traced as a shadow ray, and where it escapes (the
+                 * environment, or a rect light through delta events) that light is
+                 * added with the branch's own weight.  Each branch's escaping
+                 * light is then counted at every hit, whichever branch continues
+                 * (the continuing one counts its own with weight pc, env_w below),
+                 * so the choice of branch adds noise only to the light that comes
+                 * back from other surfaces (docs/renderer.md, "Per sample").  At
+                 * the last hit the path would not see its next segment: no probe. */
+                int probe = !split && depth + 1 < max_depth && pr > 0.0f && pr < 1.0f;
+                if (probe) {
+                    int ko = refl ? kt : RBRANCH_REFLECT;
+                    rbranch bo = branch_dir(ko, n, d, x, eps, cos_i, a2, &rng);
+                    /* a rect light first (it is not geometry): the ray escapes to it
+                     * when nothing lies before it, to the environment when nothing lies
+                     * on the ray at all */
+                    float tl = 3.0e38f;
+                    int pf = 0, pl = bo.ok ? rect_hit(&S, bo.o, bo.d, eps, 3.0e38f, &pf, &tl) : -1;
+                    if (bo.ok && !scene_occluded(&S, bo.o, bo.d, eps, pl >= 0 ? tl : 3.0e38f, &h)) {
+                        int pd = delta && bo.delta;
+                        if (pl < 0 || (pd && pf)) {
+                            rvec fo[IRID_RENDER_GROUPS];
+                            branch_weight(&S, ob, ko, &bo, front, film, x, h.u, h.v, lam, R, T, fo);
+                            __global const float *lt = lights + IRID_LIGHT_FLOATS * (pl < 0 ? 0 : pl);
+                            for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                                rvec Le = pl >= 0 ? spectrum_at(&S, lt[IRID_LIGHT_SPEC_K], lt[IRID_LIGHT_SPEC_V], lam[g]) *
+                                                        RV(lt[IRID_LIGHT_INTENSITY])
+                                                  : environment(&S, bo.d, lam[g]) + (pd ? sun_disc(&S, bo.d, lam[g]) : RV(0));
+                                L[g] += thr[g] * fo[g] * Le;
+                            }
+                        }
+                    }
+                }
+                env_w = probe ? pc : 1.0f;
+#endif
+                if (!bc.ok)
+                    break;
+                for (int g = 0; g < IRID_RENDER_GROUPS; g++)
+                    thr[g] *= fc[g] * RV(1.0f / pc);
+                d = bc.d;
+                o = bc.o;
+                delta = delta && bc.delta;
+                hprev = h;
+            }
         }
 #if IRID_RENDER_SPECTRAL
         { /* per-bin sums of radiance and counts of samples */

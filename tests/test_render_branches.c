@@ -1,21 +1,27 @@
-/* irid: test_render_branches -- the probe of the branch not taken at a hit
- * (render.branches "probe", the default; kernels/render.cl render_tile), at
- * the library level, on scenes/plates-uniform.json (Fig. 6(a): films over
+/* irid: test_render_branches -- the ways a path goes on from a hit whose
+ * film both reflects and transmits into a base (render.branches;
+ * kernels/render.cl render_tile): "split" (the default: both branches of the
+ * first hit traced, each with its own weight, later hits as "probe"),
+ * "probe" (one branch goes on, the other's ray traced as a shadow ray for
+ * the light beyond it) and "one" (the path tracer as it was before either),
+ * at the library level, on scenes/plates-uniform.json (Fig. 6(a): films over
  * black and diffuse bases and a clear slab, under a gradient sky) and
  * scenes/seashell.json (a nacre film over a white diffuse base inside a
  * concave valve), each small:
- *  - unbiased: at 256 spp the probed render's mean Y over the object's
- *    pixels is within 0.5% of a 1024-spp render that traces one branch per
- *    hit (render.branches "one", the path tracer as it was before the probe),
- *    and its mean CIEDE2000 against it is at most that of a 256-spp
- *    one-branch render with another seed plus 0.05 (the probe changes the
- *    noise, not the image);
- *  - less noise: at 16 spp its mean CIEDE2000 over the object's pixels
- *    against that reference is below 0.8 times the one-branch render's at
- *    16 spp (measured at 160x90 and 160x120: plates 0.054 against 0.160,
- *    seashell 0.83 against 1.20 at 16 spp; at this test's sizes over the
- *    object's pixels: plates 0.32 against 0.96, seashell 2.97 against 4.18),
- *    the error measure of issue 13;
+ *  - unbiased: at 256 spp the split and the probed renders' mean Y over the
+ *    object's pixels are within 0.5% of a 1024-spp render that traces one
+ *    branch per hit, and their mean CIEDE2000 against it is at most that of
+ *    a 256-spp one-branch render with another seed plus 0.05 (they change
+ *    the noise, not the image);
+ *  - less noise, the error measure of issue 13: at 16 spp the probed
+ *    render's mean CIEDE2000 over the object's pixels against that reference
+ *    is below 0.8 times the one-branch render's (measured at 160x90 and
+ *    160x120: plates 0.054 against 0.160, seashell 0.83 against 1.20 at
+ *    16 spp; at this test's sizes over the object's pixels: plates 0.32
+ *    against 0.96, seashell 2.97 against 4.18), and on the seashell, whose
+ *    valve sees itself, the split render's is below 0.8 times the probed
+ *    one's (320x240, 16 spp, over the frame: 0.52 against 0.83); on the
+ *    plates, which see little of each other, it is at most 1.1 times it;
  *  - "one" is the old path tracer: its render and the probed one differ
  *    (the check can fail), and a scene without an environment or rect light
  *    (nothing to probe) renders bit for bit the same either way;
@@ -42,6 +48,8 @@
 #include "render/render_scene.h"
 #include "scene/scene.h"
 
+static const char *const mode_name[] = {"split", "probe", "one"};
+
 /* A nacre plate (white base, mirror-like film) that mirrors a rect light,
  * with a wall behind the light and no environment. */
 static const char rect_scene[] =
@@ -59,21 +67,21 @@ static const char rect_scene[] =
     "{\"constant\": 0.5}}}}],\n"
     " \"render\": {\"spp\": 1024, \"wavelengths\": 16, \"max_depth\": 3, \"seed\": 5}}\n";
 
-static int render_rect(irid_cl *cl, int one, unsigned seed_xor, float *acc)
+static int render_rect(irid_cl *cl, irid_branches mode, unsigned seed_xor, float *acc)
 {
     irid_err err;
     irid_scene sc;
     irid_render_job job;
     if (!CHECK(irid_scene_parse(rect_scene, "rect.json", NULL, &sc, &err) == 0, "rect.json: %s", err.msg))
         return -1;
-    sc.render.branch_one = one;
+    sc.render.branches = mode;
     sc.render.seed ^= seed_xor;
     int rc = -1;
     if (CHECK(irid_render_job_from_scene(&sc, &job, &err) == 0, "rect.json: %s", err.msg)) {
         irid_render_region r = irid_render_region_full(&job);
         irid_render_stats st;
         rc = irid_render_run_region(cl, 1, &job, &r, acc, &st, NULL, &err);
-        CHECK(rc == 0, "render rect.json (branches %s): %s", one ? "one" : "probe", rc ? err.msg : "");
+        CHECK(rc == 0, "render rect.json (branches %s): %s", mode_name[mode], rc ? err.msg : "");
         irid_render_job_free(&job);
     }
     irid_scene_free(&sc);
@@ -83,9 +91,10 @@ static int render_rect(irid_cl *cl, int one, unsigned seed_xor, float *acc)
 typedef struct setup {
     const char *file;
     int w, h;
+    int sees_itself; /* light comes back from the object's other surfaces */
 } setup;
 
-static int render(irid_cl *cl, const char *path, int w, int h, int spp, unsigned seed_xor, int one,
+static int render(irid_cl *cl, const char *path, int w, int h, int spp, unsigned seed_xor, irid_branches mode,
                   int no_env, float *acc)
 {
     irid_err err;
@@ -97,7 +106,7 @@ static int render(irid_cl *cl, const char *path, int w, int h, int spp, unsigned
     sc.camera.height = h;
     sc.render.spp = spp;
     sc.render.seed ^= seed_xor;
-    sc.render.branch_one = one;
+    sc.render.branches = mode;
     if (no_env)
         sc.environment.intensity = 0;
     int rc = -1;
@@ -106,7 +115,7 @@ static int render(irid_cl *cl, const char *path, int w, int h, int spp, unsigned
         irid_render_region r = irid_render_region_full(&job);
         irid_render_stats st;
         rc = irid_render_run_region(cl, 1, &job, &r, acc, &st, NULL, &err);
-        CHECK(rc == 0, "render %s (spp %d, branches %s): %s", path, spp, one ? "one" : "probe", rc ? err.msg : "");
+        CHECK(rc == 0, "render %s (spp %d, branches %s): %s", path, spp, mode_name[mode], rc ? err.msg : "");
         irid_render_job_free(&job);
     }
     irid_scene_free(&sc);
@@ -154,20 +163,26 @@ static void scene_case(irid_cl *cl, const setup *s, const double white[3])
     char path[1024];
     snprintf(path, sizeof path, "%s/scenes/%s", src ? src : ".", s->file);
     const int npix = s->w * s->h;
-    enum { REF = 1024, MID = 256, LOW = 16 };
-    float *ref = calloc(4 * (size_t)npix, sizeof(float)), *mid_p = calloc(4 * (size_t)npix, sizeof(float));
-    float *mid_o = calloc(4 * (size_t)npix, sizeof(float)), *low_p = calloc(4 * (size_t)npix, sizeof(float));
-    float *low_o = calloc(4 * (size_t)npix, sizeof(float));
+    enum { REF = 1024, MID = 256, LOW = 16, NM = 3 };
+    /* [mode]: split, probe, one (irid_branches order) */
+    float *ref = calloc(4 * (size_t)npix, sizeof(float)), *mid[NM], *low[NM];
     unsigned char *obj = calloc((size_t)npix, 1);
-    if (!ref || !mid_p || !mid_o || !low_p || !low_o || !obj) {
+    int ok = ref && obj;
+    for (int m = 0; m < NM; m++) {
+        mid[m] = calloc(4 * (size_t)npix, sizeof(float));
+        low[m] = calloc(4 * (size_t)npix, sizeof(float));
+        ok = ok && mid[m] && low[m];
+    }
+    if (!ok) {
         CHECK(0, "out of memory");
         goto done;
     }
-    if (render(cl, path, s->w, s->h, REF, 0x5eed0001u, 1, 0, ref) != 0 ||
-        render(cl, path, s->w, s->h, MID, 0x5eed0002u, 1, 0, mid_o) != 0 ||
-        render(cl, path, s->w, s->h, MID, 0x5eed0003u, 0, 0, mid_p) != 0 ||
-        render(cl, path, s->w, s->h, LOW, 0, 1, 0, low_o) != 0 || render(cl, path, s->w, s->h, LOW, 0, 0, 0, low_p) != 0)
+    if (render(cl, path, s->w, s->h, REF, 0x5eed0001u, IRID_BRANCHES_ONE, 0, ref) != 0)
         goto done;
+    for (int m = 0; m < NM; m++)
+        if (render(cl, path, s->w, s->h, MID, 0x5eed0002u + (unsigned)m, (irid_branches)m, 0, mid[m]) != 0 ||
+            render(cl, path, s->w, s->h, LOW, 0, (irid_branches)m, 0, low[m]) != 0)
+            goto done;
     /* the object's pixels: those whose reference differs from the top-left
      * pixel's (the sky there) by CIEDE2000 > 0.5 */
     double corner[3];
@@ -180,29 +195,43 @@ static void scene_case(irid_cl *cl, const setup *s, const double white[3])
         nobj += obj[i];
     }
     CHECK(nobj > npix / 10, "%s: the object covers part of the frame (%d of %d pixels)", s->file, nobj, npix);
-    double y_ref = mean_y(ref, obj, npix), y_p = mean_y(mid_p, obj, npix), y_o = mean_y(mid_o, obj, npix);
-    double e_mid_p = mean_de(mid_p, ref, obj, npix, white), e_mid_o = mean_de(mid_o, ref, obj, npix, white);
-    double e_low_p = mean_de(low_p, ref, obj, npix, white), e_low_o = mean_de(low_o, ref, obj, npix, white);
-    printf("%s (%dx%d, %d object pixels): mean Y against the one-branch %d-spp reference %.6f: probed %d spp "
-           "%.6f (%+.3f%%), one branch %.6f (%+.3f%%); mean CIEDE2000 at %d spp: probed %.4f, one branch %.4f; at "
-           "%d spp: probed %.4f, one branch %.4f\n",
-           s->file, s->w, s->h, nobj, REF, y_ref, MID, y_p, 100 * (y_p / y_ref - 1), y_o, 100 * (y_o / y_ref - 1),
-           MID, e_mid_p, e_mid_o, LOW, e_low_p, e_low_o);
-    CHECK(fabs(y_p / y_ref - 1) < 0.005, "%s: the probed render's mean Y is within 0.5%% of the one-branch "
-                                         "reference (%.6f against %.6f)", s->file, y_p, y_ref);
-    CHECK(e_mid_p <= e_mid_o + 0.05, "%s: at %d spp the probed render is no farther from the reference than a "
-                                     "one-branch render with another seed, +0.05 (%.4f against %.4f)",
-          s->file, MID, e_mid_p, e_mid_o);
-    CHECK(e_low_p < 0.8 * e_low_o, "%s: at %d spp the probe lowers the mean CIEDE2000 below 0.8 times the "
-                                   "one-branch render's (%.4f against %.4f)", s->file, LOW, e_low_p, e_low_o);
-    CHECK(memcmp(low_p, low_o, sizeof(float) * 4 * (size_t)npix) != 0,
-          "%s: the probed and one-branch renders differ", s->file);
+    double y_ref = mean_y(ref, obj, npix), y[NM], e_mid[NM], e_low[NM];
+    for (int m = 0; m < NM; m++) {
+        y[m] = mean_y(mid[m], obj, npix);
+        e_mid[m] = mean_de(mid[m], ref, obj, npix, white);
+        e_low[m] = mean_de(low[m], ref, obj, npix, white);
+        printf("%s (%dx%d, %d object pixels), branches %s: mean Y %.6f at %d spp against the one-branch %d-spp "
+               "reference's %.6f (%+.3f%%); mean CIEDE2000 %.4f at %d spp, %.4f at %d spp\n",
+               s->file, s->w, s->h, nobj, mode_name[m], y[m], MID, REF, y_ref, 100 * (y[m] / y_ref - 1), e_mid[m],
+               MID, e_low[m], LOW);
+    }
+    const int one = IRID_BRANCHES_ONE, probe = IRID_BRANCHES_PROBE, split = IRID_BRANCHES_SPLIT;
+    for (int m = split; m <= probe; m++) {
+        CHECK(fabs(y[m] / y_ref - 1) < 0.005, "%s: the %s render's mean Y is within 0.5%% of the one-branch "
+                                              "reference (%.6f against %.6f)", s->file, mode_name[m], y[m], y_ref);
+        CHECK(e_mid[m] <= e_mid[one] + 0.05, "%s: at %d spp the %s render is no farther from the reference than "
+                                            "a one-branch render with another seed, +0.05 (%.4f against %.4f)",
+              s->file, MID, mode_name[m], e_mid[m], e_mid[one]);
+        CHECK(memcmp(low[m], low[one], sizeof(float) * 4 * (size_t)npix) != 0,
+              "%s: the %s and one-branch renders differ", s->file, mode_name[m]);
+    }
+    CHECK(e_low[probe] < 0.8 * e_low[one], "%s: at %d spp the probe lowers the mean CIEDE2000 below 0.8 times the "
+                                           "one-branch render's (%.4f against %.4f)", s->file, LOW, e_low[probe],
+          e_low[one]);
+    if (s->sees_itself)
+        CHECK(e_low[split] < 0.8 * e_low[probe], "%s: at %d spp the split lowers the mean CIEDE2000 below 0.8 "
+                                                 "times the probed render's (%.4f against %.4f)", s->file, LOW,
+              e_low[split], e_low[probe]);
+    else
+        CHECK(e_low[split] <= 1.1 * e_low[probe], "%s: at %d spp the split render's mean CIEDE2000 is at most 1.1 "
+                                                  "times the probed one's (%.4f against %.4f)", s->file, LOW,
+              e_low[split], e_low[probe]);
 done:
     free(ref);
-    free(mid_p);
-    free(mid_o);
-    free(low_p);
-    free(low_o);
+    for (int m = 0; m < NM; m++) {
+        free(mid[m]);
+        free(low[m]);
+    }
     free(obj);
 }
 
@@ -212,7 +241,7 @@ int main(void)
     th_open(&cl);
     double white[3];
     irid_d65_white_xyz(white);
-    static const setup cases[] = {{"plates-uniform.json", 64, 36}, {"seashell.json", 48, 36}};
+    static const setup cases[] = {{"plates-uniform.json", 64, 36, 0}, {"seashell.json", 48, 36, 1}};
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
         scene_case(&cl, &cases[k], white);
 
@@ -224,36 +253,43 @@ int main(void)
         snprintf(path, sizeof path, "%s/scenes/seashell.json", src ? src : ".");
         enum { W = 24, H = 18 };
         float *a = calloc(4 * W * H, sizeof(float)), *b = calloc(4 * W * H, sizeof(float));
-        if (a && b && render(&cl, path, W, H, 4, 0, 0, 1, a) == 0 && render(&cl, path, W, H, 4, 0, 1, 1, b) == 0)
+        if (a && b && render(&cl, path, W, H, 4, 0, IRID_BRANCHES_PROBE, 1, a) == 0 &&
+            render(&cl, path, W, H, 4, 0, IRID_BRANCHES_ONE, 1, b) == 0)
             CHECK(memcmp(a, b, sizeof(float) * 4 * W * H) == 0,
                   "without an environment the probed and one-branch renders are bit-identical");
         free(a);
         free(b);
     }
-    /* a rect light in a mirror, with a wall behind it */
+    /* a rect light in a mirror, with a wall behind it: the split and the
+     * probed frames against the one-branch frame */
     {
         enum { N = 32 * 24 };
         float *a = calloc(4 * N, sizeof(float)), *b = calloc(4 * N, sizeof(float));
-        if (a && b && render_rect(&cl, 0, 0x11u, a) == 0 && render_rect(&cl, 1, 0x22u, b) == 0) {
-            double ya = 0, yb = 0, la = 0, lb = 0;
-            int nl = 0;
-            for (int i = 0; i < N; i++) {
-                double pa = a[4 * i + 1] / a[4 * i + 3], pb = b[4 * i + 1] / b[4 * i + 3];
-                ya += pa / N;
-                yb += pb / N;
-                if (pb > 0.2) { /* the pixels that mirror the light */
-                    la += pa;
-                    lb += pb;
-                    nl++;
+        if (a && b && render_rect(&cl, IRID_BRANCHES_ONE, 0x22u, b) == 0) {
+            for (int mode = IRID_BRANCHES_SPLIT; mode <= IRID_BRANCHES_PROBE; mode++) {
+                if (render_rect(&cl, (irid_branches)mode, 0x11u + (unsigned)mode, a) != 0)
+                    continue;
+                double ya = 0, yb = 0, la = 0, lb = 0;
+                int nl = 0;
+                for (int i = 0; i < N; i++) {
+                    double pa = a[4 * i + 1] / a[4 * i + 3], pb = b[4 * i + 1] / b[4 * i + 3];
+                    ya += pa / N;
+                    yb += pb / N;
+                    if (pb > 0.2) { /* the pixels that mirror the light */
+                        la += pa;
+                        lb += pb;
+                        nl++;
+                    }
                 }
+                printf("rect light in a mirror: mean Y %s %.5f, one branch %.5f; over the %d pixels that mirror "
+                       "the light: %.5f, %.5f\n", mode_name[mode], ya, yb, nl, nl ? la / nl : 0.0,
+                       nl ? lb / nl : 0.0);
+                CHECK(nl > 10, "some pixels mirror the light (%d)", nl);
+                CHECK(fabs(ya / yb - 1) < 0.01, "the %s frame's mean Y within 1%% of one branch's (%.5f, %.5f)",
+                      mode_name[mode], ya, yb);
+                CHECK(nl > 0 && fabs(la / lb - 1) < 0.01, "%s: over the mirrored light within 1%% (%.5f, %.5f)",
+                      mode_name[mode], nl ? la / nl : 0.0, nl ? lb / nl : 0.0);
             }
-            printf("rect light in a mirror: mean Y probed %.5f, one branch %.5f; over the %d pixels that mirror "
-                   "the light: %.5f, %.5f\n", ya, yb, nl, nl ? la / nl : 0.0, nl ? lb / nl : 0.0);
-            CHECK(nl > 10, "some pixels mirror the light (%d)", nl);
-            CHECK(fabs(ya / yb - 1) < 0.01, "the probed frame's mean Y within 1%% of one branch's (%.5f, %.5f)", ya,
-                  yb);
-            CHECK(nl > 0 && fabs(la / lb - 1) < 0.01, "over the mirrored light within 1%% (%.5f, %.5f)",
-                  nl ? la / nl : 0.0, nl ? lb / nl : 0.0);
         }
         free(a);
         free(b);

@@ -1134,10 +1134,17 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
                        (d.env[IRID_ENV_MAP_W] > 0.0f && d.env[IRID_ENV_MAP_INTENSITY] > 0.0f);
     for (int l = 0; l < d.nlights; l++)
         escape_light |= d.lights[IRID_LIGHT_FLOATS * l + IRID_LIGHT_TYPE] == (float)IRID_RLIGHT_RECT;
-    const int probe = !job->branch_one && d.any_base && escape_light;
+    const int probe = job->branches != IRID_RENDER_BRANCHES_ONE && d.any_base && escape_light;
     if (probe) {
         size_t n = strlen(opts);
         snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_PROBE=1");
+    }
+    /* both branches of the first hit (render.branches "split"): wherever a hit
+     * can have two (a base under some film) and a path more than one segment */
+    const int split = job->branches == IRID_RENDER_BRANCHES_SPLIT && d.any_base && job->max_depth > 1;
+    if (split) {
+        size_t n = strlen(opts);
+        snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_SPLIT=1");
     }
     if (job->lam_observer) {
         size_t n = strlen(opts);
@@ -1177,10 +1184,15 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
         size_t fl = strlen(features);
         snprintf(features + fl, fcap - fl, "; wavelengths %s; %s",
                  job->lam_observer ? "importance-sampled by the CIE observer" : "uniform over 380-780 nm",
-                 probe ? "the branch not taken at a hit probed for the light beyond it"
-                       : job->branch_one ? "one branch per hit (render.branches \"one\")"
-                                         : "one branch per hit (nothing to probe: no base under a film, or no "
-                                           "environment or rect light)");
+                 split && probe ? "both branches of the first hit traced, at later hits the branch not taken "
+                                  "probed for the light beyond it"
+                 : split ? "both branches of the first hit traced, one branch per later hit (nothing to probe: "
+                           "no environment or rect light)"
+                 : probe ? "the branch not taken at a hit probed for the light beyond it"
+                 : job->branches == IRID_RENDER_BRANCHES_ONE ? "one branch per hit (render.branches \"one\")"
+                                                             : "one branch per hit (nothing to split or probe: no base "
+                                                               "under a film, a single segment, or no environment or "
+                                                               "rect light)");
     }
     char *prelude = NULL;
     size_t pl = (job->modulation_code ? strlen(job->modulation_code) : 0) +

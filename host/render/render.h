@@ -90,6 +90,14 @@ typedef void (*irid_render_progress_fn)(void *user, int tiles_done, int tiles_to
 #define IRID_RENDER_EXACT_SPLIT_DIV 32
 #define IRID_RENDER_EXACT_SPLIT_MAX_PIECES 256
 
+/* How a path goes on from a hit whose film both reflects and transmits into a
+ * base (render.branches; kernels/render.cl render_tile, docs/renderer.md). */
+typedef enum irid_render_branches {
+    IRID_RENDER_BRANCHES_SPLIT, /* both traced at the first hit, each with its own weight; later hits as PROBE */
+    IRID_RENDER_BRANCHES_PROBE, /* one goes on, chosen by its share; the other probed for the light beyond it */
+    IRID_RENDER_BRANCHES_ONE    /* one goes on, the other is not traced */
+} irid_render_branches;
+
 typedef struct irid_render_job {
     double from[3], at[3], up[3], fov_deg;
     int width, height;
@@ -131,8 +139,7 @@ typedef struct irid_render_job {
                               * (render.wavelength_sampling "observer"); 0 (default): uniform */
     int exact_split_off;     /* 1: exactly intersected patches are not split (render.split "off");
                               * 0 (default): curved ones are split into pieces with tight boxes */
-    int branch_one;          /* 1: only the chosen branch of a hit is traced (render.branches "one");
-                              * 0 (default): the other is probed for the light beyond it */
+    irid_render_branches branches; /* render.branches (below); default split */
     int independent_samples; /* 0 (default): scrambled Sobol pairs for a sample's first draws
                               * (kernels/rng.h); 1: a hash per draw */
     double adaptive_error; /* > 0: adaptive sampling (irid_render_run_region): a pixel stops at its

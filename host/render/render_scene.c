@@ -169,7 +169,9 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
     job->seed = r->seed;
     job->independent_samples = r->sampler == IRID_SAMPLER_INDEPENDENT;
     job->film_direct = r->film_direct;
-    job->branch_one = r->branch_one;
+    job->branches = r->branches == IRID_BRANCHES_ONE     ? IRID_RENDER_BRANCHES_ONE
+                    : r->branches == IRID_BRANCHES_PROBE ? IRID_RENDER_BRANCHES_PROBE
+                                                         : IRID_RENDER_BRANCHES_SPLIT;
     job->exact_split_off = r->split_off;
     job->lam_observer = r->lam_observer;
     job->adaptive_error = r->adaptive_error;

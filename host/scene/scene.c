@@ -1436,7 +1436,7 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
                                        "normal", "tile", "sampler", "adaptive", "film", "branches", "split",
                                        "wavelength_sampling", "comment", NULL};
     static const char *const films[] = {"auto", "direct", NULL};
-    static const char *const branches[] = {"probe", "one", NULL};
+    static const char *const branches[] = {"split", "probe", "one", NULL};
     static const char *const splits[] = {"auto", "off", NULL};
     static const char *const lams[] = {"uniform", "observer", NULL};
     static const char *const adaptive_keys[] = {"error", "min_spp", "comment", NULL};
@@ -1449,7 +1449,7 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     const char *path = "render";
     if (need_object(c, v, path, "an object") != 0 || check_keys(c, v, path, keys, NULL, "") != 0)
         return -1;
-    int normal = (int)r->normal, sampler = (int)r->sampler, film = r->film_direct, branch = r->branch_one,
+    int normal = (int)r->normal, sampler = (int)r->sampler, film = r->film_direct, branch = (int)r->branches,
         split = r->split_off, lamu = r->lam_observer;
     if (get_int(c, v, path, "spp", 1, 1 << 20, &r->spp) < 0 ||
         get_enum(c, v, path, "sampler", samplers, "sampler", &sampler) < 0 ||
@@ -1466,7 +1466,7 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     r->normal = (irid_normal_mode)normal;
     r->sampler = (irid_sampler)sampler;
     r->film_direct = film;
-    r->branch_one = branch;
+    r->branches = (irid_branches)branch;
     r->split_off = split;
     r->lam_observer = lamu;
     json_t *ja = json_object_get(v, "adaptive");

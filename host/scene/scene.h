@@ -212,6 +212,14 @@ typedef enum irid_march_distance {
     IRID_MARCH_DIST_CLIP      /* Bezier clipping from scratch at every step */
 } irid_march_distance;
 
+/* render.branches: how a path goes on from a hit whose film both reflects and
+ * transmits into a base (docs/renderer.md, "Per sample") */
+typedef enum irid_branches {
+    IRID_BRANCHES_SPLIT, /* "split" (default): both traced at the first hit, then "probe" */
+    IRID_BRANCHES_PROBE, /* "probe": one branch goes on, the other probed for the light beyond it */
+    IRID_BRANCHES_ONE    /* "one": one branch goes on, the other is not traced */
+} irid_branches;
+
 typedef enum irid_sampler {
     IRID_SAMPLER_SOBOL,      /* scrambled Sobol pairs for a sample's first draws (kernels/rng.h) */
     IRID_SAMPLER_INDEPENDENT /* a hash per draw */
@@ -234,7 +242,7 @@ typedef struct irid_scene_render {
     int tile;          /* square tile edge in pixels, 1..4096; default 64 */
     irid_sampler sampler; /* default sobol */
     int film_direct;      /* render.film "direct": no film tables; default 0 ("auto") */
-    int branch_one;       /* render.branches "one": the branch not taken is not probed; default 0 ("probe") */
+    irid_branches branches; /* default split */
     int split_off;        /* render.split "off": exactly intersected patches are not split; default 0 ("auto") */
     int lam_observer;     /* render.wavelength_sampling "observer"; default 0 ("uniform") */
     double adaptive_error; /* render.adaptive.error: a pixel stops once its estimated error (about
