@@ -23,7 +23,7 @@ do for [i = 1:words(scenes)] {
     set title sprintf("%s", sc) noenhanced
     # each renderer's rows of this scene, in the order rendered (spp rising)
     rows(r) = sprintf("< awk -F, '$1 == \"%s\" && $3 == \"%s\"' '%s'", sc, r, data)
-    plot rows("irid") using 7:6 with linespoints pt 7 ps 1.4 lw 2 lc rgb "#0072b2" title "irid (32 wavelengths per sample)", \
+    plot rows("irid") using 7:6 with linespoints pt 7 ps 1.4 lw 2 lc rgb "#0072b2" title "irid (the scene's wavelengths: plates 32, seashell 16)", \
          rows("mitsuba") using 7:6 with linespoints pt 5 ps 1.3 lw 2 lc rgb "#d55e00" title "Mitsuba 3 (4 wavelengths per sample)", \
          data using ((strcol(1) eq sc) ? $7 : NaN):6:(sprintf(" %s spp", strcol(4))) with labels left offset 0.5,0.4 font "sans,9" notitle
 }
