@@ -1500,6 +1500,14 @@ IRID_FN rvec sun_disc(const rscene *s, irid_v3 d, rvec lam)
     return RV(e[IRID_ENV_INTENSITY]) * table_at(e + IRID_ENV_TABLE, 4, 3, lam);
 }
 
+/* The solid-angle density with which light_sample draws a direction in the
+ * sun's disc (uniform over its cone, 1 - cos r = h). */
+IRID_FN float sun_pdf(const rscene *s)
+{
+    float h = s->env[IRID_ENV_SKY_SUN_H];
+    return h > 0.0f ? 1.0f / (2.0f * PI_F * h) : 0.0f;
+}
+
 IRID_FN rvec environment(const rscene *s, irid_v3 d, rvec lam)
 {
     __global const float *e = s->env;
@@ -1526,6 +1534,34 @@ IRID_FN float ggx_d(float nh, float a2)
 IRID_FN float ggx_g1(float nv, float a2)
 {
     return 2.0f * nv / (nv + sqrt(a2 + (1.0f - a2) * nv * nv));
+}
+
+#ifndef IRID_RENDER_MIS
+#define IRID_RENDER_MIS 0
+#endif
+/* Multiple importance sampling of the lights that rays can also meet (rect
+ * lights, the sky's sun; render.mis, docs/renderer.md "Per sample"):
+ * IRID_RENDER_MIS 1 ("glossy") weights the rough film's GGX reflection
+ * against the light samples, 2 ("all") the diffuse base's cosine lobe too.
+ * The power heuristic's weight of a sample drawn with density a where
+ * another technique has density b, both per solid angle. */
+IRID_FN float mis_power(float a, float b)
+{
+    float a2 = a * a, s = a2 + b * b;
+    return s > 0.0f ? a2 / s : 0.0f;
+}
+
+/* The solid-angle density with which branch_dir's GGX reflection of the
+ * incoming d about n yields w: D(h) (n.h) / (4 w.h), h the half vector. */
+IRID_FN float ggx_pdf(irid_v3 n, irid_v3 d, irid_v3 w, float a2)
+{
+    irid_v3 hv = irid_v3_sub(w, d);
+    float hl = irid_v3_len(hv);
+    if (!(hl > 0.0f))
+        return 0.0f;
+    hv = irid_v3_scale(hv, 1.0f / hl);
+    float nh = irid_v3_dot(n, hv), wh = irid_v3_dot(w, hv);
+    return nh > 0.0f && wh > 0.0f ? ggx_d(nh, a2) * nh / (4.0f * wh) : 0.0f;
 }
 
 /* Direct light from the sky's sun and from rect lights: a direction wi
@@ -1601,6 +1637,26 @@ IRID_FN int rect_hit(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tm
     if (tl)
         *tl = tmax;
     return best;
+}
+
+/* The solid-angle density with which light_sample draws the point at
+ * distance t along the unit d on rect light lt (A |cos_e| / t^2 inverted). */
+IRID_FN float rect_pdf(__global const float *lt, irid_v3 d, float t)
+{
+    irid_v3 u = irid_v3_make(lt[IRID_LIGHT_EDGE_U], lt[IRID_LIGHT_EDGE_U + 1], lt[IRID_LIGHT_EDGE_U + 2]);
+    irid_v3 v = irid_v3_make(lt[IRID_LIGHT_EDGE_V], lt[IRID_LIGHT_EDGE_V + 1], lt[IRID_LIGHT_EDGE_V + 2]);
+    float ce = fabs(irid_v3_dot(irid_v3_cross(u, v), d)); /* A |cos_e| */
+    return ce > 0.0f ? t * t / ce : 0.0f;
+}
+
+/* The weight of light that a ray meets on a rect light or the sun's disc
+ * (irid_v3 d from the event it left): 1 when that event was the camera or
+ * mirror-like (q < 0: no light sample could have drawn it), else the power
+ * heuristic of q, the density of the event's direction, against the light
+ * sample's density pl. */
+IRID_FN float mis_hit_w(float q, float pl)
+{
+    return q < 0.0f ? 1.0f : mis_power(q, pl);
 }
 
 /* The scene's arguments (kernels/render_buffers.h), in the same order for
@@ -2006,6 +2062,22 @@ IRID_FN rbranch branch_dir(int kind, irid_v3 n, irid_v3 d, irid_v3 x, float eps,
     return b;
 }
 
+/* The density of branch b's direction (kind: RBRANCH_*) for mis_hit_w: for
+ * a mirror-like or straight-through one -1 (weight 1) on a path of such
+ * events from the camera, 0 (weight 0: not counted) after any other event,
+ * as without multiple importance sampling (docs/renderer.md); else the GGX
+ * or cosine density times cr or ct, the branch's share (render_tile,
+ * mis_cr). */
+IRID_FN float branch_pdf(int kind, const rbranch *b, int path_delta, irid_v3 n, irid_v3 d, float a2, float cr,
+                         float ct)
+{
+    if (b->delta)
+        return path_delta ? -1.0f : 0.0f;
+    if (kind == RBRANCH_REFLECT)
+        return cr * ggx_pdf(n, d, b->d, a2);
+    return ct * fmax(irid_v3_dot(n, b->d), 0.0f) * (1.0f / PI_F);
+}
+
 /* A branch's weight per wavelength, without the path's throughput and the
  * branch's probability: R (mirror, with a clear base's slab), the film's R at
  * v.h times the GGX factor, T T_out rho gain into a diffuse base and out
@@ -2088,6 +2160,11 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
         /* the weight of what the next segment sees where it escapes: 1, or the
          * chosen branch's probability when the other branch was probed */
         float env_w = 1.0f;
+#if IRID_RENDER_MIS
+        /* the density of the direction the path's last event drew (mis_hit_w;
+         * -1: the camera ray or a mirror-like event) */
+        float mis_q = -1.0f;
+#endif
         rhit hprev; /* the hit the path leaves (its closest piece seeds the next march) */
         hprev.piece = -1;
         hprev.epiece = -1;
@@ -2098,6 +2175,9 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
         irid_v3 split_o = o, split_d = d;
         rvec split_thr[IRID_RENDER_GROUPS];
         rhit split_h = hprev;
+#if IRID_RENDER_MIS
+        float split_q = -1.0f;
+#endif
 #endif
         for (int pass = 0; pass < IRID_RENDER_PASSES; pass++) {
 #if IRID_RENDER_SPLIT
@@ -2109,6 +2189,9 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                 delta = split_delta;
                 hprev = split_h;
                 env_w = 1.0f;
+#if IRID_RENDER_MIS
+                mis_q = split_q;
+#endif
                 for (int g = 0; g < IRID_RENDER_GROUPS; g++)
                     thr[g] = split_thr[g];
             }
@@ -2116,17 +2199,31 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
             for (int depth = pass; depth < max_depth; depth++) {
                 rhit h;
                 int hit = scene_hit(&S, o, d, eps, 3.0e38f, &h, depth > 0 ? &hprev : NULL), lfront = 0;
-                int lhit = rect_hit(&S, o, d, eps, hit ? h.t : 3.0e38f, &lfront, NULL);
-                if (lhit >= 0) { /* a rect light ends the path: its radiance, if seen through delta events */
+                float tlh = 3.0e38f;
+                int lhit = rect_hit(&S, o, d, eps, hit ? h.t : 3.0e38f, &lfront, &tlh);
+                if (lhit >= 0) { /* a rect light ends the path: its radiance, weighted as below */
                     __global const float *lt = lights + IRID_LIGHT_FLOATS * lhit;
-                    for (int g = 0; g < IRID_RENDER_GROUPS && delta && lfront; g++)
+#if IRID_RENDER_MIS
+                    /* against the light sample of the event the ray left (mis_hit_w) */
+                    float lw = lfront ? env_w * mis_hit_w(mis_q, rect_pdf(lt, d, tlh)) : 0.0f;
+#else
+                    /* seen through delta events only: after others the light sample counted it */
+                    float lw = delta && lfront ? env_w : 0.0f;
+#endif
+                    for (int g = 0; g < IRID_RENDER_GROUPS && lw > 0.0f; g++)
                         L[g] += thr[g] * spectrum_at(&S, lt[IRID_LIGHT_SPEC_K], lt[IRID_LIGHT_SPEC_V], lam[g]) *
-                                RV(lt[IRID_LIGHT_INTENSITY] * env_w);
+                                RV(lt[IRID_LIGHT_INTENSITY] * lw);
                     break;
                 }
                 if (!hit) {
+#if IRID_RENDER_MIS
+                    float sw = mis_hit_w(mis_q, sun_pdf(&S));
+#else
+                    float sw = delta ? 1.0f : 0.0f;
+#endif
                     for (int g = 0; g < IRID_RENDER_GROUPS; g++)
-                        L[g] += thr[g] * RV(env_w) * (environment(&S, d, lam[g]) + (delta ? sun_disc(&S, d, lam[g]) : RV(0)));
+                        L[g] += thr[g] * RV(env_w) *
+                                (environment(&S, d, lam[g]) + (sw > 0.0f ? sun_disc(&S, d, lam[g]) * RV(sw) : RV(0)));
                     break;
                 }
                 irid_v3 x = irid_v3_add(o, irid_v3_scale(d, h.t));
@@ -2164,6 +2261,33 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     }
                 }
                 irid_v3 xo = irid_v3_add(x, irid_v3_scale(n, eps));
+#if IRID_RENDER_MIS
+                /* The densities of the two branches' direction samples from here, for
+                 * the weights of the light samples below and of what the branches'
+                 * rays meet: each branch's own where both are traced (split, probe),
+                 * times its probability where one is chosen, none at the last hit
+                 * (no ray goes on); a mirror-like or straight-through branch has none
+                 * that a light sample could share. */
+                float mis_cr = 0.0f, mis_ct = 0.0f;
+                if (depth + 1 < max_depth) {
+                    float rm0 = 0.0f, tm0 = 0.0f;
+                    for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
+                        rm0 += lanes_mean(R[g] * thr[g]);
+                        tm0 += base != IRID_RBASE_BLACK ? lanes_mean(T[g] * thr[g]) : 0.0f;
+                    }
+                    float p0 = rm0 + tm0 > 1e-12f ? rm0 / (rm0 + tm0) : 0.0f;
+#if IRID_RENDER_PROBE
+                    int traced = 1; /* the probe traces the branch not taken */
+#else
+                    int traced = IRID_RENDER_SPLIT ? pass == 0 && depth == 0 : 0; /* the split first hit */
+#endif
+                    int both = p0 > 0.0f && p0 < 1.0f && traced;
+                    mis_cr = alpha > 0.0f ? (both ? 1.0f : p0) : 0.0f;
+                    /* the diffuse base's cosine lobe only with render.mis "all" (2):
+                     * against these lights its rays raised the error (docs/renderer.md) */
+                    mis_ct = IRID_RENDER_MIS >= 2 && base == IRID_RBASE_DIFFUSE ? (both ? 1.0f : 1.0f - p0) : 0.0f;
+                }
+#endif
                 /* direct light */
                 for (int li = 0; li < nlights; li++) {
                     __global const float *lt = lights + IRID_LIGHT_FLOATS * li;
@@ -2198,12 +2322,19 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     rvec Rl[IRID_RENDER_GROUPS], Tl[IRID_RENDER_GROUPS], Rx[IRID_RENDER_GROUPS];
                     int need_t = base == IRID_RBASE_DIFFUSE;
                     int need_r = film && alpha > 0.0f;
-                    float spec_w = 0.0f;
+                    float spec_w = 0.0f, w_r = 1.0f, w_t = 1.0f;
+#if IRID_RENDER_MIS
+                    if (lt[IRID_LIGHT_TYPE] >= (float)IRID_RLIGHT_SUN) { /* a light that rays meet too */
+                        float pl = 1.0f / fall;
+                        w_r = mis_power(pl, mis_cr * ggx_pdf(n, d, wi, a2));
+                        w_t = mis_power(pl, mis_ct * cos_l * (1.0f / PI_F));
+                    }
+#endif
                     if (need_r) { /* the film's R at the half-vector angle */
                         irid_v3 hv = v3_norm(irid_v3_sub(wi, d));
                         float nh = fmax(irid_v3_dot(n, hv), 0.0f), cd = fmax(irid_v3_dot(wi, hv), 1e-6f);
                         spec_w = ggx_d(nh, a2) * ggx_g1(cos_i, a2) * ggx_g1(cos_l, a2) /
-                                 (4.0f * cos_i * cos_l);
+                                 (4.0f * cos_i * cos_l) * w_r;
                         /* a narrow lobe is far from most light samples: where its
                          * weight is below IRID_SPEC_RR (a few hundredths, against a
                          * diffuse base's rho/pi) the film is evaluated with
@@ -2229,7 +2360,7 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                         if (need_t) {
                             rvec Tin = film ? Tl[g] : RV(1);
                             rvec rho = spectrum_at(&S, ob[IRID_OBJ_ALBEDO_K], ob[IRID_OBJ_ALBEDO_V], lam[g]);
-                            f += Tin * T[g] * rho * RV(1.0f / PI_F) *
+                            f += Tin * T[g] * rho * RV(w_t / PI_F) *
                                  (film ? diffuse_gain(&S, (int)ob[IRID_OBJ_STACK], rho, lam[g]) : RV(1));
                         }
                         L[g] += thr[g] * f * Le;
@@ -2320,6 +2451,9 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                         split_d = bt.d;
                         split_delta = delta && bt.delta;
                         split_h = h;
+#if IRID_RENDER_MIS
+                        split_q = branch_pdf(kt, &bt, delta, n, d, a2, mis_cr, mis_ct);
+#endif
                         for (int g = 0; g < IRID_RENDER_GROUPS; g++)
                             split_thr[g] = thr[g] * ft[g];
                     }
@@ -2345,15 +2479,24 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     float tl = 3.0e38f;
                     int pf = 0, pl = bo.ok ? rect_hit(&S, bo.o, bo.d, eps, 3.0e38f, &pf, &tl) : -1;
                     if (bo.ok && !scene_occluded(&S, bo.o, bo.d, eps, pl >= 0 ? tl : 3.0e38f, &h)) {
+                        __global const float *lt = lights + IRID_LIGHT_FLOATS * (pl < 0 ? 0 : pl);
+#if IRID_RENDER_MIS
+                        /* a light that this ray meets: weighted against the light sample */
+                        float qo = branch_pdf(ko, &bo, delta, n, d, a2, mis_cr, mis_ct);
+                        float lw = pl >= 0 ? (pf ? mis_hit_w(qo, rect_pdf(lt, bo.d, tl)) : 0.0f) : 1.0f;
+                        float sw = pl >= 0 ? 0.0f : mis_hit_w(qo, sun_pdf(&S));
+#else
                         int pd = delta && bo.delta;
-                        if (pl < 0 || (pd && pf)) {
+                        float lw = pl >= 0 ? (pd && pf ? 1.0f : 0.0f) : 1.0f, sw = pd ? 1.0f : 0.0f;
+#endif
+                        if (lw > 0.0f) {
                             rvec fo[IRID_RENDER_GROUPS];
                             branch_weight(&S, ob, ko, &bo, front, film, x, h.u, h.v, lam, R, T, fo);
-                            __global const float *lt = lights + IRID_LIGHT_FLOATS * (pl < 0 ? 0 : pl);
                             for (int g = 0; g < IRID_RENDER_GROUPS; g++) {
                                 rvec Le = pl >= 0 ? spectrum_at(&S, lt[IRID_LIGHT_SPEC_K], lt[IRID_LIGHT_SPEC_V], lam[g]) *
-                                                        RV(lt[IRID_LIGHT_INTENSITY])
-                                                  : environment(&S, bo.d, lam[g]) + (pd ? sun_disc(&S, bo.d, lam[g]) : RV(0));
+                                                        RV(lt[IRID_LIGHT_INTENSITY] * lw)
+                                                  : environment(&S, bo.d, lam[g]) +
+                                                        (sw > 0.0f ? sun_disc(&S, bo.d, lam[g]) * RV(sw) : RV(0));
                                 L[g] += thr[g] * fo[g] * Le;
                             }
                         }
@@ -2365,6 +2508,9 @@ __kernel void render_tile(__global const float *cam, int img_w, int img_h, int t
                     break;
                 for (int g = 0; g < IRID_RENDER_GROUPS; g++)
                     thr[g] *= fc[g] * RV(1.0f / pc);
+#if IRID_RENDER_MIS
+                mis_q = branch_pdf(kc, &bc, delta, n, d, a2, mis_cr, mis_ct);
+#endif
                 d = bc.d;
                 o = bc.o;
                 delta = delta && bc.delta;

@@ -21,7 +21,7 @@ set(IRID_TESTS
   test_march_lipschitz test_march_ball test_render_adaptive test_render_branches test_render_buffers test_render_camera
   test_render_envmap test_render_film_table test_render_march test_render_plate test_render_wavelengths
   test_render_scenes test_render_spectral test_runtime test_scale test_scene test_scene_beetle
-  test_render_sky test_rng_lds test_scene_plates test_scene_seashell test_scene_set test_shape_warning
+  test_render_sky test_render_mis test_rng_lds test_scene_plates test_scene_seashell test_scene_set test_shape_warning
   test_piece_obb)
 foreach(name ${IRID_TESTS})
   irid_test(${name})

@@ -27,7 +27,8 @@ done
 if [ -e "$dir/render.cl" ]; then
     for w in 1 16; do
         if "$clang" -cc1 -triple "$triple" -cl-std=CL1.2 -finclude-default-header -I "$dir" -DIRID_WIDTH=$w \
-            -DIRID_RENDER_PROBE=1 -DIRID_RENDER_LAM_IS=1 -DIRID_FILM_TRANSMIT=1 -DIRID_RENDER_FILM_TABLES=1 \
+            -DIRID_RENDER_PROBE=1 -DIRID_RENDER_SPLIT=1 -DIRID_RENDER_MIS=2 -DIRID_RENDER_LAM_IS=1 \
+            -DIRID_FILM_TRANSMIT=1 -DIRID_RENDER_FILM_TABLES=1 \
             -DIRID_RENDER_MARCH=1 -DIRID_RENDER_MARCH_HINT=1 -DIRID_BZ_GENERAL=3 \
             -emit-llvm-bc -o /dev/null "$dir/render.cl"; then
             pass=$((pass+1))

@@ -1146,6 +1146,17 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
         size_t n = strlen(opts);
         snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_SPLIT=1");
     }
+    /* lights that rays meet too (rect lights, the sky's sun): their light
+     * samples and the branches' rays weighted by the power heuristic
+     * (render.mis) */
+    int meetable = 0;
+    for (int l = 0; l < d.nlights; l++)
+        meetable |= d.lights[IRID_LIGHT_FLOATS * l + IRID_LIGHT_TYPE] >= (float)IRID_RLIGHT_SUN;
+    const int mis = job->mis != 2 && meetable;
+    if (mis) {
+        size_t n = strlen(opts);
+        snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_MIS=%d", job->mis == 1 ? 2 : 1);
+    }
     if (job->lam_observer) {
         size_t n = strlen(opts);
         snprintf(opts + n, sizeof opts - n, " -DIRID_RENDER_LAM_IS=1");
@@ -1193,6 +1204,14 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
                                                              : "one branch per hit (nothing to split or probe: no base "
                                                                "under a film, a single segment, or no environment or "
                                                                "rect light)");
+        fl = strlen(features);
+        snprintf(features + fl, fcap - fl, "; %s",
+                 mis && job->mis == 1 ? "rect lights and the sun by light samples and by the branches' rays, "
+                                        "weighted by the power heuristic (render.mis \"all\")"
+                 : mis ? "rect lights and the sun by light samples and by the rough film's reflected rays, weighted "
+                         "by the power heuristic; the diffuse base's by light samples alone"
+                 : meetable ? "rect lights and the sun by light samples alone (render.mis \"off\")"
+                            : "every light by light samples alone (no rect light or sun)");
     }
     char *prelude = NULL;
     size_t pl = (job->modulation_code ? strlen(job->modulation_code) : 0) +

@@ -137,6 +137,10 @@ typedef struct irid_render_job {
                               * of unmodulated films (irid_render_object.film_uniform) */
     int lam_observer;        /* 1: wavelengths importance-sampled by the CIE observer
                               * (render.wavelength_sampling "observer"); 0 (default): uniform */
+    int mis;                 /* rect lights and the sun (render.mis): 0 (default, "glossy") their light
+                              * samples weighted against the rough film's reflection by the power
+                              * heuristic, 1 ("all") the diffuse base's lobe too, 2 ("off") light
+                              * samples alone */
     int exact_split_off;     /* 1: exactly intersected patches are not split (render.split "off");
                               * 0 (default): curved ones are split into pieces with tight boxes */
     irid_render_branches branches; /* render.branches (below); default split */

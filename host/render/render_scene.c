@@ -169,6 +169,7 @@ int irid_render_job_from_scene(const irid_scene *sc, irid_render_job *job, irid_
     job->seed = r->seed;
     job->independent_samples = r->sampler == IRID_SAMPLER_INDEPENDENT;
     job->film_direct = r->film_direct;
+    job->mis = r->mis;
     job->branches = r->branches == IRID_BRANCHES_ONE     ? IRID_RENDER_BRANCHES_ONE
                     : r->branches == IRID_BRANCHES_PROBE ? IRID_RENDER_BRANCHES_PROBE
                                                          : IRID_RENDER_BRANCHES_SPLIT;

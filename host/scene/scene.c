@@ -1434,10 +1434,11 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
 {
     static const char *const keys[] = {"spp", "wavelengths", "max_depth", "seed", "march",
                                        "normal", "tile", "sampler", "adaptive", "film", "branches", "split",
-                                       "wavelength_sampling", "comment", NULL};
+                                       "wavelength_sampling", "mis", "comment", NULL};
     static const char *const films[] = {"auto", "direct", NULL};
     static const char *const branches[] = {"split", "probe", "one", NULL};
     static const char *const splits[] = {"auto", "off", NULL};
+    static const char *const mises[] = {"glossy", "all", "off", NULL};
     static const char *const lams[] = {"uniform", "observer", NULL};
     static const char *const adaptive_keys[] = {"error", "min_spp", "comment", NULL};
     static const char *const samplers[] = {"sobol", "independent", NULL};
@@ -1450,12 +1451,13 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     if (need_object(c, v, path, "an object") != 0 || check_keys(c, v, path, keys, NULL, "") != 0)
         return -1;
     int normal = (int)r->normal, sampler = (int)r->sampler, film = r->film_direct, branch = (int)r->branches,
-        split = r->split_off, lamu = r->lam_observer;
+        split = r->split_off, lamu = r->lam_observer, mis = r->mis;
     if (get_int(c, v, path, "spp", 1, 1 << 20, &r->spp) < 0 ||
         get_enum(c, v, path, "sampler", samplers, "sampler", &sampler) < 0 ||
         get_enum(c, v, path, "film", films, "film evaluation", &film) < 0 ||
         get_enum(c, v, path, "branches", branches, "branch sampling", &branch) < 0 ||
         get_enum(c, v, path, "split", splits, "patch splitting", &split) < 0 ||
+        get_enum(c, v, path, "mis", mises, "multiple importance sampling", &mis) < 0 ||
         get_enum(c, v, path, "wavelength_sampling", lams, "wavelength sampling", &lamu) < 0 ||
         get_int(c, v, path, "wavelengths", IRID_SCENE_MIN_WAVELENGTHS,
                 IRID_SCENE_MAX_WAVELENGTHS, &r->wavelengths) < 0 ||
@@ -1468,6 +1470,7 @@ static int parse_render(const ctx *c, json_t *v, irid_scene_render *r)
     r->film_direct = film;
     r->branches = (irid_branches)branch;
     r->split_off = split;
+    r->mis = mis;
     r->lam_observer = lamu;
     json_t *ja = json_object_get(v, "adaptive");
     if (ja) {

@@ -243,6 +243,7 @@ typedef struct irid_scene_render {
     irid_sampler sampler; /* default sobol */
     int film_direct;      /* render.film "direct": no film tables; default 0 ("auto") */
     irid_branches branches; /* default split */
+    int mis;              /* render.mis: 0 "glossy" (default), 1 "all", 2 "off" (render/render.h irid_render_job) */
     int split_off;        /* render.split "off": exactly intersected patches are not split; default 0 ("auto") */
     int lam_observer;     /* render.wavelength_sampling "observer"; default 0 ("uniform") */
     double adaptive_error; /* render.adaptive.error: a pixel stops once its estimated error (about
