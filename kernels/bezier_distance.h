@@ -252,9 +252,16 @@ IRID_FN irid_v3 irid_bz_polish_j(const irid_bz_dctx *c, real *pu, real *pv, int 
             newton = irid_bz_descent_step(&j, irid_v3_add(j.s, c->w), fu, fv, &du, &dv);
             scale = IRID_R(1);
             fresh = 0;
-            /* a Newton step below `stop` in both parameters: converged */
-            if (newton && fabs(du) < stop && fabs(dv) < stop)
+            /* a Newton step below `stop` in both parameters: converged; the
+             * step is taken to first order without a new jet (its error is
+             * of the order of the step squared) */
+            if (newton && fabs(du) < stop && fabs(dv) < stop) {
+                real un = irid_clamp01(u + du), vn = irid_clamp01(v + dv);
+                j.s = irid_v3_add(j.s, irid_v3_add(irid_v3_scale(j.su, un - u), irid_v3_scale(j.sv, vn - v)));
+                u = un;
+                v = vn;
                 break;
+            }
         }
         real un = irid_clamp01(u + scale * du), vn = irid_clamp01(v + scale * dv);
         if (un == u && vn == v)
@@ -911,7 +918,7 @@ IRID_FN irid_bz_dist irid_bz_distance(const irid_patchset *s, const irid_bvh *b,
 /* a seeded descent stops once a Newton step moves both parameters by less
  * than this (a few units of the precision: the step is then rounding) */
 #ifndef IRID_BZ_HINT_STOP
-#define IRID_BZ_HINT_STOP (IRID_R(16) * IRID_REAL_EPS)
+#define IRID_BZ_HINT_STOP IRID_R(1e-4)
 #endif
 
 typedef struct irid_bz_hint {

@@ -20,12 +20,20 @@
 
 #include "bezier.h"
 
+/* min and max for the box tests below, whose operands are never NaN (boxes
+ * are finite, checked where the host builds them, and irid_safe_recip keeps
+ * 0 * inf out): a plain comparison, which a CPU does in one instruction,
+ * where fmin and fmax must also order NaNs (on PoCL's CPU device two more
+ * per call).  The box tests run at every node of every traversal. */
+IRID_FN real irid_minr(real a, real b) { return a < b ? a : b; }
+IRID_FN real irid_maxr(real a, real b) { return a > b ? a : b; }
+
 /* Squared distance from (x, y, z) to a box (0 inside). */
 IRID_FN real irid_box_dist2(IRID_GLOBAL const float *b, irid_v3 q)
 {
-    real dx = fmax(fmax((real)b[0] - q.x, q.x - (real)b[3]), IRID_R(0));
-    real dy = fmax(fmax((real)b[1] - q.y, q.y - (real)b[4]), IRID_R(0));
-    real dz = fmax(fmax((real)b[2] - q.z, q.z - (real)b[5]), IRID_R(0));
+    real dx = irid_maxr(irid_maxr((real)b[0] - q.x, q.x - (real)b[3]), IRID_R(0));
+    real dy = irid_maxr(irid_maxr((real)b[1] - q.y, q.y - (real)b[4]), IRID_R(0));
+    real dz = irid_maxr(irid_maxr((real)b[2] - q.z, q.z - (real)b[5]), IRID_R(0));
     return dx * dx + dy * dy + dz * dz;
 }
 
@@ -60,8 +68,8 @@ IRID_FN int irid_box_ray_span(IRID_GLOBAL const float *b, const irid_ray *r, rea
     real t0x = ((real)b[0] - r->o.x) * r->inv.x, t1x = ((real)b[3] - r->o.x) * r->inv.x;
     real t0y = ((real)b[1] - r->o.y) * r->inv.y, t1y = ((real)b[4] - r->o.y) * r->inv.y;
     real t0z = ((real)b[2] - r->o.z) * r->inv.z, t1z = ((real)b[5] - r->o.z) * r->inv.z;
-    real tn = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), tmin));
-    real tf = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmin(fmax(t0z, t1z), tmax));
+    real tn = irid_maxr(irid_maxr(irid_minr(t0x, t1x), irid_minr(t0y, t1y)), irid_maxr(irid_minr(t0z, t1z), tmin));
+    real tf = irid_minr(irid_minr(irid_maxr(t0x, t1x), irid_maxr(t0y, t1y)), irid_minr(irid_maxr(t0z, t1z), tmax));
     /* A little slack for rounding in the products: a ray that grazes a face
      * of a flat box (a planar patch has a box of zero thickness) must pass. */
     real slack = IRID_R(1e-6) * fmax(fabs(tn), fabs(tf)) + IRID_R(1e-30);
