@@ -320,8 +320,8 @@ IRID_FN int irid_obb_clip(IRID_GLOBAL const float *k, irid_v3 o, irid_v3 d, real
             continue;
         }
         real ta = (-H - num) / den, tb = (H - num) / den;
-        *t0 = fmax(*t0, fmin(ta, tb));
-        *t1 = fmin(*t1, fmax(ta, tb));
+        *t0 = irid_maxr(*t0, irid_minr(ta, tb));
+        *t1 = irid_minr(*t1, irid_maxr(ta, tb));
     }
     return 1;
 }

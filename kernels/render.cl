@@ -576,10 +576,10 @@ IRID_FN float piece_lb2(const rscene *s, int q, irid_v3 p)
 {
     __global const float4 *o = s->mpiece_obb + IRID_PIECE_OBB_FLOATS / 4 * q;
     float4 h = o[3];
-    float l0 = fmax(fabs(o[0].x * p.x + o[0].y * p.y + o[0].z * p.z + o[0].w) - h.x, 0.0f);
-    float l1 = fmax(fabs(o[1].x * p.x + o[1].y * p.y + o[1].z * p.z + o[1].w) - h.y, 0.0f);
-    float l2 = fmax(fabs(o[2].x * p.x + o[2].y * p.y + o[2].z * p.z + o[2].w) - h.z, 0.0f);
-    return fmax(irid_box_dist2(s->mps.pbox + IRID_BOX_FLOATS * q, p), l0 * l0 + l1 * l1 + l2 * l2);
+    float l0 = irid_maxr(fabs(o[0].x * p.x + o[0].y * p.y + o[0].z * p.z + o[0].w) - h.x, 0.0f);
+    float l1 = irid_maxr(fabs(o[1].x * p.x + o[1].y * p.y + o[1].z * p.z + o[1].w) - h.y, 0.0f);
+    float l2 = irid_maxr(fabs(o[2].x * p.x + o[2].y * p.y + o[2].z * p.z + o[2].w) - h.z, 0.0f);
+    return irid_maxr(irid_box_dist2(s->mps.pbox + IRID_BOX_FLOATS * q, p), l0 * l0 + l1 * l1 + l2 * l2);
 }
 
 /* The interval of the ray within [tmin, tmax] where piece q's boxes, each
@@ -593,14 +593,14 @@ IRID_FN int piece_ray_span(const rscene *s, int q, const irid_ray *r, float grow
     float t0 = tmin, t1 = tmax;
     for (int k = 0; k < 3; k++) {
         float ta = (bx[k] - grow - o3[k]) * i3[k], tb = (bx[3 + k] + grow - o3[k]) * i3[k];
-        t0 = fmax(t0, fmin(ta, tb));
-        t1 = fmin(t1, fmax(ta, tb));
+        t0 = irid_maxr(t0, irid_minr(ta, tb));
+        t1 = irid_minr(t1, irid_maxr(ta, tb));
     }
     if (!irid_obb_clip((__global const float *)(s->mpiece_obb + IRID_PIECE_OBB_FLOATS / 4 * q), r->o, r->d, grow,
                        0.0f, &t0, &t1))
         return 0;
-    float slack = 1e-5f * fmax(fabs(t0), fabs(t1)) + 1e-5f * grow;
-    *tenter = fmax(t0 - slack, tmin);
+    float slack = 1e-5f * irid_maxr(fabs(t0), fabs(t1)) + 1e-5f * grow;
+    *tenter = irid_maxr(t0 - slack, tmin);
     *texit = t1 + slack;
     return t0 <= t1 + slack;
 }
@@ -623,7 +623,7 @@ IRID_FN void march_spans(const rscene *s, const irid_ray *r, float tmin, float t
         int first = s->mbvh.link[IRID_BVH_LINK_INTS * leaf], count = s->mbvh.link[IRID_BVH_LINK_INTS * leaf + 1];
         for (int k = 0; k < count; k++) {
             float pa, pc;
-            if (piece_ray_span(s, s->mbvh.prim[first + k], r, grow, fmax(a, tmin), fmin(c, tmax), &pa, &pc))
+            if (piece_ray_span(s, s->mbvh.prim[first + k], r, grow, irid_maxr(a, tmin), irid_minr(c, tmax), &pa, &pc))
                 irid_bvh_spans_add(sp, pa, pc);
         }
     }
