@@ -84,43 +84,34 @@ IRID_FN real irid_bz_binom(int n, int k)
 
 /* Bernstein basis of degree n >= 1 at t: b[i] = B_i^n(t), db its first and
  * ddb its second derivative (ddb is all zero for n = 1).  Built by the
- * triangle B_i^r = (1-t) B_i^{r-1} + t B_{i-1}^{r-1}, keeping rows n-1 and
- * n-2 for the derivatives
+ * triangle B_i^r = (1-t) B_i^{r-1} + t B_{i-1}^{r-1} up to degree n - 1,
+ * keeping the row of degree n - 2, for the derivatives
  *   dB_i^n  = n (B_{i-1}^{n-1} - B_i^{n-1}),
- *   ddB_i^n = n (n-1) (B_{i-2}^{n-2} - 2 B_{i-1}^{n-2} + B_i^{n-2}). */
+ *   ddB_i^n = n (n-1) (B_{i-2}^{n-2} - 2 B_{i-1}^{n-2} + B_i^{n-2}).
+ * The rows are stored from index 2 with zeros below and above them, so the
+ * loops read B_{-2} .. B_{n} without a test (in the general-degree kernels
+ * the tests of the earlier form cost as much as the jet's sums); f, the row
+ * of degree n - 2, is unused when n = 1, its factor n (n - 1) being 0. */
 IRID_FN void irid_bz_basis2(int n, real t, real *b, real *db, real *ddb)
 {
     real s = IRID_R(1) - t;
-    real b1[IRID_BZ_HCOLS], b2[IRID_BZ_HCOLS];
-    b[0] = IRID_R(1);
-    b1[0] = IRID_R(1);
-    b2[0] = IRID_R(0);
-    for (int r = 1; r <= n; r++) {
-        /* b holds the basis of degree r - 1 here */
-        if (r - 1 == n - 2)
-            for (int i = 0; i < r; i++)
-                b2[i] = b[i];
-        if (r - 1 == n - 1)
-            for (int i = 0; i < r; i++)
-                b1[i] = b[i];
-        b[r] = t * b[r - 1];
-        for (int i = r - 1; i > 0; i--)
-            b[i] = s * b[i] + t * b[i - 1];
-        b[0] = s * b[0];
-    }
+    real e[IRID_BZ_MAXDEG + 3], f[IRID_BZ_MAXDEG + 3];
+    for (int k = 0; k < IRID_BZ_MAXDEG + 3; k++)
+        e[k] = IRID_R(0);
+    e[2] = IRID_R(1);
+    for (int m = 1; m <= n - 2; m++)
+        for (int i = m; i >= 0; i--)
+            e[i + 2] = s * e[i + 2] + t * e[i + 1];
+    for (int k = 0; k < IRID_BZ_MAXDEG + 3; k++)
+        f[k] = e[k];
+    if (n >= 2)
+        for (int i = n - 1; i >= 0; i--)
+            e[i + 2] = s * e[i + 2] + t * e[i + 1];
     real fn = (real)n, fnn = (real)(n * (n - 1));
     for (int i = 0; i <= n; i++) {
-        real lo = i > 0 ? b1[i - 1] : IRID_R(0);
-        real hi = i < n ? b1[i] : IRID_R(0);
-        db[i] = fn * (lo - hi);
-        if (n >= 2) {
-            real c0 = i >= 2 ? b2[i - 2] : IRID_R(0);
-            real c1 = (i >= 1 && i - 1 <= n - 2) ? b2[i - 1] : IRID_R(0);
-            real c2 = i <= n - 2 ? b2[i] : IRID_R(0);
-            ddb[i] = fnn * (c0 - IRID_R(2) * c1 + c2);
-        } else {
-            ddb[i] = IRID_R(0);
-        }
+        b[i] = s * e[i + 2] + t * e[i + 1];
+        db[i] = fn * (e[i + 1] - e[i + 2]);
+        ddb[i] = fnn * (f[i] - IRID_R(2) * f[i + 1] + f[i + 2]);
     }
 }
 

@@ -1008,32 +1008,57 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
 #define IRID_MARCH_RELAX 1.6f
 #endif
 
-/* The ball jump of a ray that leaves a surface (a shadow ray, a bounce, the
- * probe).  Sphere tracing climbs out of a thin shell slowly: a ray that
- * starts a small e above the offset surface D = reach gets unbounding
- * spheres of radius about e, e (1 + c), e (1 + c)^2, ... (c the cosine of
- * its angle to the normal), some ten distance queries before it clears the
- * shell of the pieces around its start.  Instead, one query at a point cb
- * on the normal through the closest point S, a height rb above it (rb
- * below the softness, so the query stays in the shell where the seeded
- * answer is its distance; checked against the other pieces whose boxes
- * are nearer, as an answer outside the shell is, by verify_by_newton),
- * gives the ball B(cb, db - reach) clear of the surface.  Where the
- * surface does not curve towards the ray faster than this ball, db = rb,
- * the start lies inside it by about e, and the ray stays inside for a
- * chord of about 2 (rb - reach) c: one query for the whole climb.  The
- * segment taken is [t, t + tb) with [t, t + r) in the start's own ball of
- * radius r and [t + t1, t + tb) in B(cb, db - reach), t1 <= r; returns tb,
- * or 0 where the two balls leave a gap (the march then steps as before).
- * IRID_RENDER_MARCH_BALL 0 turns it off; IRID_RENDER_BALL_HEIGHT is rb in
- * softness radii. */
+/* Tangent balls.  Sphere tracing is slow wherever a ray runs close to the
+ * surface without meeting it head on: a ray that starts a small e above the
+ * offset surface D = reach (a shadow ray, a bounce, the probe) gets
+ * unbounding spheres of radius about e, e (1 + c), e (1 + c)^2, ... (c the
+ * cosine of its angle to the normal), and a ray that approaches at a
+ * grazing angle, or runs along a concave surface (inside the seashell's
+ * valve), gets spheres that shrink with its height.  Instead, one query at
+ * a point cb on the normal through the closest point S, a height rb above
+ * it (rb below the softness, so the query stays in the shell, where a
+ * seeded answer is trusted on its own sheet and checked against the other
+ * sheets near its piece, as hyper does for every query there), gives the
+ * ball B(cb, db - reach) clear of the surface.  Where the surface does not
+ * curve towards the ray faster than this ball, db = rb and the ray, a
+ * height g above the offset surface, stays inside for a chord of about
+ * a c + sqrt(a^2 c^2 + 2 rb g) (a = rb - dist, c the cosine of the ray to
+ * the normal, negative on the way in): 2 rb c for a ray that leaves, g / |c|
+ * (the distance to the tangent plane) for one that approaches, instead of
+ * the sphere's g.  The segment taken is [t, t + tb) with [t, t + r) in the
+ * point's own ball of radius r and [t + t1, t + tb) in B(cb, db - reach),
+ * t1 <= r; returns tb, or 0 where the two balls leave a gap (the march then
+ * steps as before).  The march asks for one where that chord, for db = rb
+ * (march_ball_gain), is at least IRID_RENDER_BALL_GAIN times the sphere's
+ * step, and stops asking on a ray after IRID_RENDER_BALL_MISSES balls fell
+ * short of that.  IRID_RENDER_MARCH_BALL 0 turns it off;
+ * IRID_RENDER_BALL_HEIGHT is rb in softness radii. */
 #ifndef IRID_RENDER_MARCH_BALL
 #define IRID_RENDER_MARCH_BALL 1
 #endif
 #ifndef IRID_RENDER_BALL_HEIGHT
 #define IRID_RENDER_BALL_HEIGHT 0.9f
 #endif
+#ifndef IRID_RENDER_BALL_GAIN
+#define IRID_RENDER_BALL_GAIN 3.0f
+#endif
+#ifndef IRID_RENDER_BALL_MISSES
+#define IRID_RENDER_BALL_MISSES 2
+#endif
 #if IRID_RENDER_MARCH_BALL
+/* The chord of the ball above dq's closest point that the ray from p along
+ * d would run through if the surface kept clear of it (db = rb): the
+ * estimate that decides whether the query at cb is worth its cost. */
+IRID_FN float march_ball_gain(const rscene *s, irid_v3 p, irid_v3 d, const irid_bz_dist *dq, float reach)
+{
+    float rb = IRID_RENDER_BALL_HEIGHT * object_soft(s, dq->patch), g = dq->dist;
+    if (!(g > 0.0f && g < rb))
+        return 0.0f;
+    float c = irid_v3_dot(d, irid_v3_sub(p, dq->point)) / g, a = rb - g, R = rb - reach;
+    float disc = a * a * c * c + R * R - a * a;
+    return disc > 0.0f ? a * c + sqrt(disc) : 0.0f;
+}
+
 IRID_FN float march_ball(const rscene *s, irid_v3 p, irid_v3 d, const irid_bz_dist *dq, float reach, float r,
                          const irid_bz_hint *hint)
 {
@@ -1041,15 +1066,12 @@ IRID_FN float march_ball(const rscene *s, irid_v3 p, irid_v3 d, const irid_bz_di
     if (!(dq->dist > 0.0f && dq->dist < rb))
         return 0.0f;
     irid_v3 nrm = irid_v3_scale(irid_v3_sub(p, dq->point), 1.0f / dq->dist);
-    float c = irid_v3_dot(nrm, d);
-    if (!(c > 0.1f))
-        return 0.0f;
     irid_v3 cb = irid_v3_add(dq->point, irid_v3_scale(nrm, rb));
     irid_bz_dist db;
     irid_bz_hint hb = *hint;
     int objb;
     hyper(s, cb, &db, &objb, &hb);
-    if (db.patch < 0 || !verify_by_newton(s, cb, &db, soft, 0))
+    if (db.patch < 0)
         return 0.0f;
     /* the answer's rounding: a few ulps of the coordinates */
     float R = db.dist - reach - ulp_floor(fmax(fmax(fabs(cb.x), fabs(cb.y)), fabs(cb.z)));
@@ -1098,13 +1120,15 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
      * NaN: the refinement then starts by bisection */
     float Hprev = NAN;
     /* over-relaxed skips (Keinert et al. 2014, "Enhanced Sphere Tracing"):
-     * a skip of safe length r goes IRID_MARCH_RELAX r instead; at the next
-     * point, unless the two unbounding balls (radius r at relax_t, its own
-     * safe radius here) overlap, the ray goes back to relax_t + r and skips
-     * without relaxation from then on (relax_on 0): so no surface is passed,
-     * and a ray that approaches a surface wastes one query at most.  Rays
-     * that leave a surface (shadow and bounce rays) grow their skips by
-     * about 1 + 1.6 sin(angle) per step instead of 1 + sin(angle). */
+     * a skip of safe length r goes omega r instead, omega fitted to the rate
+     * c at which the distance falls along the ray (below; at most
+     * IRID_MARCH_RELAX); at the next point, unless the two unbounding balls
+     * (radius r at relax_t, its own safe radius here) overlap, the ray goes
+     * back to relax_t + r and skips without relaxation from then on
+     * (relax_on 0): so no surface is passed, and a ray that approaches a
+     * surface wastes one query at most.  A fixed omega of 1.6 fails as soon
+     * as c > 0.25; fitted, a ray that approaches a plane at c = 0.5 closes
+     * its gap by 0.4 per step instead of 0.5. */
     float relax_t = -1.0f, relax_r = 0.0f, relax_H = 0.0f;
     int relax_on = 1;
     irid_bz_dist dq;
@@ -1113,7 +1137,7 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     irid_bz_hint hint;
     irid_bz_hint_init(&hint);
 #if IRID_RENDER_MARCH_BALL
-    int ball_try = from && from->piece >= 0; /* one ball per ray that leaves a marched hit */
+    int ball_misses = 0; /* balls that fell short of their estimate */
 #endif
     /* a ray that leaves a marched hit (a shadow ray, a bounce, the probe)
      * starts at its closest point: the first query is seeded there, as a
@@ -1200,12 +1224,13 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
             leaving = 0;
             float r = fmax(dq.dist - reach, 0.0f);
 #if IRID_RENDER_MARCH_BALL
-            /* a ray that moves away from its closest point near the surface
-             * (a shadow ray or a bounce leaving a hit): one ball, tangent at
-             * that point, instead of a sphere-traced climb (march_ball) */
-            if (ball_try && relax_t < 0.0f) {
-                ball_try = 0;
+            /* near the surface, where the ray leaves it or runs along it: one
+             * ball tangent at the closest point instead of many small
+             * spheres (march_ball) */
+            if (ball_misses < IRID_RENDER_BALL_MISSES && relax_t < 0.0f &&
+                march_ball_gain(s, p, d, &dq, reach) > IRID_RENDER_BALL_GAIN * r) {
                 float tb = march_ball(s, p, d, &dq, reach, r, &hint);
+                ball_misses += !(tb > IRID_RENDER_BALL_GAIN * r);
                 if (tb > r) {
                     s->st->balls++;
                     t_prev = t;
@@ -1222,7 +1247,13 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
                 /* still within the shell of the closest piece, so inside its
                  * inflated box: no box search needed (and a relaxed skip is
                  * checked at the next point, in the same box) */
-                float tr = tn + (IRID_MARCH_RELAX - 1.0f) * r;
+                /* relaxed by omega = 0.9 * 2 / (1 + c) (c the rate at which the
+                 * distance falls along the ray, -d . grad d), at most
+                 * IRID_MARCH_RELAX: past a plane approached at that rate the
+                 * two balls still overlap, so the check below keeps the skip */
+                float cr = dq.dist > 0.0f ? -irid_v3_dot(d, irid_v3_sub(p, dq.point)) / dq.dist : 1.0f;
+                float om = clamp(1.8f / (1.0f + cr), 1.0f, IRID_MARCH_RELAX);
+                float tr = tn + (om - 1.0f) * r;
                 if (relax_on && dq.dist + (tr - t) < ob[IRID_OBJ_SOFT]) {
                     relax_t = t;
                     relax_r = r + fmax(tol, floor_t);

@@ -452,7 +452,7 @@ int irid_cmd_render(const irid_cli *cli, int argc, char **argv)
     if (st.march_steps > 0) {
         double ns = st.samples > 0 ? (double)st.samples : (double)rw * rh * (reg.sample1 - reg.sample0);
         printf("march: %.3g steps and %.3g distance queries per sample (%.1f%% by Bezier clipping), "
-               "%lld ray segments out of steps; per sample %.3g rays left a surface by one ball and %.3g "
+               "%lld ray segments out of steps; per sample %.3g tangent balls taken and %.3g "
                "stale seeds restarted\n",
                st.march_steps / ns, st.march_queries / ns,
                st.march_queries ? 100.0 * st.march_clipped / st.march_queries : 0.0, st.march_exhausted,
