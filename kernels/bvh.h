@@ -220,17 +220,24 @@ IRID_FN int irid_bvh_ray_next(irid_bvh_iter *it, const irid_bvh *b, const irid_r
 
 typedef struct irid_bvh_spans {
     real t0[IRID_BVH_SPANS], t1[IRID_BVH_SPANS];
+    int piece[IRID_BVH_SPANS]; /* the primitive whose interval starts the span (-1: none given) */
     int n;
     int widened; /* 1: a span was widened over a gap (the spans cover more than the boxes) */
 } irid_bvh_spans;
 
-IRID_FN void irid_bvh_spans_add(irid_bvh_spans *sp, real a, real b)
+/* Add [a, b], the interval of primitive q (-1: none), to the spans.  Each
+ * span keeps the primitive whose interval begins it, a seed for whatever
+ * the ray meets first there. */
+IRID_FN void irid_bvh_spans_add_prim(irid_bvh_spans *sp, real a, real b, int q)
 {
     int i = 0;
     while (i < sp->n && sp->t1[i] < a)
         i++;
     if (i < sp->n && sp->t0[i] <= b) { /* overlaps span i: join it and any it reaches */
-        sp->t0[i] = fmin(sp->t0[i], a);
+        if (a < sp->t0[i]) {
+            sp->t0[i] = a;
+            sp->piece[i] = q;
+        }
         sp->t1[i] = fmax(sp->t1[i], b);
         int j = i + 1;
         while (j < sp->n && sp->t0[j] <= sp->t1[i]) {
@@ -241,6 +248,7 @@ IRID_FN void irid_bvh_spans_add(irid_bvh_spans *sp, real a, real b)
         for (int m = j; m < sp->n; m++, k++) {
             sp->t0[k] = sp->t0[m];
             sp->t1[k] = sp->t1[m];
+            sp->piece[k] = sp->piece[m];
         }
         sp->n = k;
         return;
@@ -248,21 +256,27 @@ IRID_FN void irid_bvh_spans_add(irid_bvh_spans *sp, real a, real b)
     if (sp->n == IRID_BVH_SPANS) { /* full: widen the nearer neighbour over the gap */
         real gl = i > 0 ? a - sp->t1[i - 1] : IRID_R(3.0e38);
         real gr = i < sp->n ? sp->t0[i] - b : IRID_R(3.0e38);
-        if (gl <= gr)
+        if (gl <= gr) {
             sp->t1[i - 1] = b;
-        else
+        } else {
             sp->t0[i] = a;
+            sp->piece[i] = q;
+        }
         sp->widened = 1;
         return;
     }
     for (int m = sp->n; m > i; m--) {
         sp->t0[m] = sp->t0[m - 1];
         sp->t1[m] = sp->t1[m - 1];
+        sp->piece[m] = sp->piece[m - 1];
     }
     sp->t0[i] = a;
     sp->t1[i] = b;
+    sp->piece[i] = q;
     sp->n++;
 }
+
+IRID_FN void irid_bvh_spans_add(irid_bvh_spans *sp, real a, real b) { irid_bvh_spans_add_prim(sp, a, b, -1); }
 
 /* The leaves whose boxes a ray meets within [tmin, tmax], depth first, as
  * an iterator: irid_bvh_leaves_next returns the next such leaf node with
@@ -311,6 +325,15 @@ IRID_FN void irid_bvh_spans_make(irid_bvh_spans *sp, const irid_bvh *b, const ir
     real a, c;
     while (irid_bvh_leaves_next(&it, b, r, tmin, tmax, &a, &c) >= 0)
         irid_bvh_spans_add(sp, a, c);
+}
+
+/* The primitive that begins the span holding t (-1: none, or t in no span). */
+IRID_FN int irid_bvh_spans_prim(const irid_bvh_spans *sp, real t)
+{
+    for (int i = 0; i < sp->n; i++)
+        if (sp->t1[i] >= t)
+            return sp->t0[i] <= t ? sp->piece[i] : -1;
+    return -1;
 }
 
 /* Where the ray next enters a leaf box, from the spans: the smallest

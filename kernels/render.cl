@@ -624,7 +624,7 @@ IRID_FN void march_spans(const rscene *s, const irid_ray *r, float tmin, float t
         for (int k = 0; k < count; k++) {
             float pa, pc;
             if (piece_ray_span(s, s->mbvh.prim[first + k], r, grow, irid_maxr(a, tmin), irid_minr(c, tmax), &pa, &pc))
-                irid_bvh_spans_add(sp, pa, pc);
+                irid_bvh_spans_add_prim(sp, pa, pc, s->mbvh.prim[first + k]);
         }
     }
 }
@@ -1185,8 +1185,15 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
          * common case near a surface) needs no search of the other pieces */
         float mshell = s->objects[IRID_OBJ_MSHELL];
         int nearest;
-        float lb2_last = dq.patch >= 0 ? piece_lb2(s, dq.patch, p) : 3.0e38f;
-        float lb = lb2_last < mshell * mshell ? sqrt(lb2_last) : march_lower_bound(s, p, mshell, -1, &nearest);
+        /* before the ray's first query the piece to test is the one it left
+         * (its seed), else the one that begins this span, within whose grown
+         * boxes the span starts (up to the span's slack, hence the wider cap
+         * then): near it the query is due and the BVH search is not needed */
+        int ref = dq.patch >= 0 ? dq.patch : hint.patch >= 0 ? hint.patch : irid_bvh_spans_prim(&spans, t);
+        float lb2_last = ref >= 0 ? piece_lb2(s, ref, p) : 3.0e38f;
+        float capq = dq.patch >= 0 ? mshell : 1.001f * mshell + ulp_floor(t);
+        float lb = lb2_last < capq * capq ? fmin(sqrt(lb2_last), 0.5f * mshell)
+                                          : march_lower_bound(s, p, mshell, -1, &nearest);
         if (relax_t >= 0.0f && lb >= mshell && relax_r + (lb - mshell) < t - relax_t) {
             t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
             continue;

@@ -339,7 +339,7 @@ static void test_bvh(void)
     printf("leaf spans: %d queries, %d rays with widened spans\n", nspan_q, nwidened);
     /* more disjoint intervals than spans, in random order: the spans stay
      * sorted and disjoint, cover every interval, and say they were widened */
-    int bad_add = 0, widened_all = 1;
+    int bad_add = 0, bad_prim = 0, widened_all = 1;
     for (int trial = 0; trial < 200; trial++) {
         irid_bvh_spans sp;
         sp.n = 0;
@@ -349,10 +349,19 @@ static void test_bvh(void)
         for (int k = 0; k < m; k++) {
             iv[2 * k] = 100 * unit();
             iv[2 * k + 1] = iv[2 * k] + (trial % 2 ? 0.5 : 10) * unit();
-            irid_bvh_spans_add(&sp, iv[2 * k], iv[2 * k + 1]);
+            irid_bvh_spans_add_prim(&sp, iv[2 * k], iv[2 * k + 1], k);
         }
         for (int k = 0; k + 1 < sp.n; k++)
             bad_add += !(sp.t0[k] <= sp.t1[k] && sp.t1[k] < sp.t0[k + 1]);
+        /* each span names the interval that begins it (the march's seed
+         * there), found by irid_bvh_spans_prim inside it and -1 in the gaps */
+        for (int j = 0; j < sp.n; j++) {
+            int q = sp.piece[j];
+            bad_prim += !(q >= 0 && q < m && iv[2 * q] == sp.t0[j]);
+            bad_prim += irid_bvh_spans_prim(&sp, 0.5 * (sp.t0[j] + sp.t1[j])) != q;
+            if (j + 1 < sp.n)
+                bad_prim += irid_bvh_spans_prim(&sp, 0.5 * (sp.t1[j] + sp.t0[j + 1])) != -1;
+        }
         for (int k = 0; k < m; k++) {
             int in = 0;
             for (int j = 0; j < sp.n; j++)
@@ -370,6 +379,7 @@ static void test_bvh(void)
     }
     CHECK(bad_add == 0 && widened_all, "leaf spans: sorted, disjoint, at most %d, covering every interval added (%d bad)",
           IRID_BVH_SPANS, bad_add);
+    CHECK(bad_prim == 0, "leaf spans: each names the interval that begins it (%d bad)", bad_prim);
     CHECK(bad_spans == 0 && nspan_q == 1000, "a ray's leaf spans give the first leaf-box entry from %d starts (%d bad)",
           nspan_q, bad_spans);
     free(seen);
