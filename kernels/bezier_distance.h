@@ -1008,9 +1008,13 @@ IRID_FN int irid_bz_hint_newton(const irid_patchset *s, const irid_bz_hint *h, r
  * times.  A descent that ends on the very edge it came over, or on an edge
  * where the surface ends, has its answer on that edge: it is polished along
  * the edge (the other parameter held) and accepted when that converged (a
- * crease between two patches, or the rim of an open surface).  Anything
- * else (a corner, no convergence, no neighbour table) falls back to
- * clipping from scratch as before. */
+ * crease between two patches, or the rim of an open surface); a polish that
+ * runs along the edge into a corner moves over to the neighbour across the
+ * other edge at that corner, where the rim or crease goes on (a long rim cut
+ * into pieces: on the long-strip beetle these were nearly all of the
+ * queries that fell back to clipping).  Anything else (a corner of the
+ * surface, no convergence, no neighbour table) falls back to clipping from
+ * scratch as before. */
 #ifndef IRID_BZ_HANDOVERS
 #define IRID_BZ_HANDOVERS 3
 #endif
@@ -1033,9 +1037,11 @@ IRID_FN int irid_bz_exit_edge(const irid_bz_dctx *c, real u, real v)
 }
 
 /* Polish along edge e of the loaded patch from (u, v) and accept the point
- * when converged along the edge and within rmax (1, best set). */
+ * when converged along the edge and within rmax (1, best set); 2 when the
+ * polish ran into an end of the edge (a corner of the patch), with that
+ * corner's (u, v) in *ou, *ov; 0 otherwise. */
 IRID_FN int irid_bz_edge_answer(const irid_patchset *s, int p, irid_bz_dctx *c, int e, real u, real v,
-                                real rmax, irid_bz_best *best)
+                                real rmax, irid_bz_best *best, real *ou, real *ov)
 {
     int fu = e >= 2, fv = e < 2;
     if (e == 0)
@@ -1048,6 +1054,11 @@ IRID_FN int irid_bz_edge_answer(const irid_patchset *s, int p, irid_bz_dctx *c, 
         v = IRID_R(1);
     irid_bz_jet j;
     irid_bz_polish_j(c, &u, &v, fu, fv, IRID_BZ_HINT_ITERS, IRID_BZ_HINT_STOP, &j);
+    *ou = u;
+    *ov = v;
+    real along = fu ? u : v;
+    if (!(along > IRID_R(0) && along < IRID_R(1)))
+        return 2; /* run into a corner: the edge may go on in a neighbour */
     irid_v3 r = irid_v3_add(j.s, c->w);
     real rr = irid_v3_dot(r, r);
     if (!(rr < rmax * rmax))
@@ -1055,9 +1066,8 @@ IRID_FN int irid_bz_edge_answer(const irid_patchset *s, int p, irid_bz_dctx *c, 
     irid_v3 t = fu ? j.su : j.sv;
     real g = irid_v3_dot(t, r), tt = irid_v3_dot(t, t);
     const real c2 = IRID_R(IRID_BZ_HINT_COS) * IRID_R(IRID_BZ_HINT_COS);
-    real along = fu ? u : v;
-    /* converged along the edge, and not run into a corner */
-    if (!(g * g <= c2 * tt * rr) || !(along > IRID_R(0) && along < IRID_R(1)))
+    /* converged along the edge */
+    if (!(g * g <= c2 * tt * rr))
         return 0;
     irid_bz_best_take(best, p, u, v, irid_bz_box_centre(s, p), &j, r);
     return 1;
@@ -1088,8 +1098,22 @@ IRID_FN int irid_bz_hint_handover(const irid_patchset *s, const irid_bz_hint *h,
         irid_bz_load(s, p, cp, &c.p);
         int e = irid_bz_exit_edge(&c, bu, bv);
         int code = nbr[4 * p + e];
-        if (e == came || code < 0) /* back over the seam it crossed, or the rim */
-            return irid_bz_edge_answer(s, p, &c, e, bu, bv, rmax, best);
+        if (e == came || code < 0) { /* back over the seam it crossed, or the rim */
+            real cu, cv;
+            int ea = irid_bz_edge_answer(s, p, &c, e, bu, bv, rmax, best, &cu, &cv);
+            if (ea != 2)
+                return ea;
+            /* run along the edge into a corner: where the edge goes on in the
+             * neighbour across the other edge there (a rim or a crease cut
+             * into pieces), the descent moves over to it from that corner */
+            int e2 = e < 2 ? (cv <= IRID_R(0) ? 2 : 3) : (cu <= IRID_R(0) ? 0 : 1);
+            e = e2;
+            code = nbr[4 * p + e2];
+            bu = cu;
+            bv = cv;
+            if (e2 == came || code < 0)
+                return 0; /* a corner of the surface, or back where it came from */
+        }
         if (k == IRID_BZ_HANDOVERS)
             return 0;
         /* onto the neighbour: the point of its edge f nearest to where the
