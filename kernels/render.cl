@@ -844,7 +844,11 @@ IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid
         /* (between the reach and the shell a seeded answer is trusted as
          * inside the shell: a skip there is at most soft - reach) */
         float so = object_soft(s, dq->patch);
-        int outside = (first && !IRID_RENDER_FIRST_SHEET) || dq->dist >= so;
+#if IRID_RENDER_FIRST_SHEET
+        int outside = dq->dist >= so;
+#else
+        int outside = first || dq->dist >= so;
+#endif
         /* inside the shell of a crowded piece (another sheet near, of this
          * object or another: host/geom/patch_pieces.h) an answer is still
          * checked against the pieces off its own sheet */

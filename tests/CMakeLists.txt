@@ -1,7 +1,7 @@
 # Kernel-level and end-to-end tests.  Every test needs an OpenCL device and
 # fails (does not skip) when there is none.
 find_program(IRID_CLANG NAMES clang clang-14 clang-15 clang-16 REQUIRED)
-add_library(irid_test_harness STATIC harness.c)
+add_library(irid_test_harness STATIC harness.c render_helpers.c)
 target_link_libraries(irid_test_harness PUBLIC irid_testref irid::irid)
 
 function(irid_test name)

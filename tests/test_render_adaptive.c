@@ -24,6 +24,7 @@
 
 #include "colour/spectrum.h"
 #include "harness.h"
+#include "render_helpers.h"
 #include "render/render.h"
 #include "render/render_scene.h"
 #include "scene/scene.h"
@@ -37,7 +38,6 @@ static int render(irid_cl *cl, const char *path, int spp, unsigned seed_xor, dou
 {
     irid_err err;
     irid_scene sc;
-    irid_render_job job;
     if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
         return -1;
     sc.camera.width = W;
@@ -48,41 +48,13 @@ static int render(irid_cl *cl, const char *path, int spp, unsigned seed_xor, dou
     sc.render.adaptive_error = adaptive;
     sc.render.adaptive_min_spp = min_spp;
     sc.render.sampler = independent ? IRID_SAMPLER_INDEPENDENT : IRID_SAMPLER_SOBOL;
-    int rc = -1;
-    if (CHECK(irid_scene_validate(&sc, &err) == 0 && irid_render_job_from_scene(&sc, &job, &err) == 0, "%s: %s",
-              path, err.msg)) {
-        irid_render_region r = crop ? *crop : irid_render_region_full(&job);
-        irid_render_stats st;
-        rc = irid_render_run_region(cl, 1, &job, &r, acc, &st, NULL, &err);
-        CHECK(rc == 0, "render (spp %d, adaptive %g): %s", spp, adaptive, rc ? err.msg : "");
-        if (samples)
-            *samples = st.samples;
-        irid_render_job_free(&job);
-    }
-    irid_scene_free(&sc);
+    char what[64];
+    snprintf(what, sizeof what, "(spp %d, adaptive %g)", spp, adaptive);
+    irid_render_stats st;
+    int rc = th_render_scene(cl, &sc, crop, acc, &st, what);
+    if (rc == 0 && samples)
+        *samples = st.samples;
     return rc;
-}
-
-static void mean(const float *a, double xyz[3])
-{
-    for (int c = 0; c < 3; c++)
-        xyz[c] = a[3] > 0 ? (double)a[c] / a[3] : 0.0;
-}
-
-/* The mean CIEDE2000 of image a against ref over the pixels marked in obj. */
-static double mean_de(const float *a, const float *ref, const unsigned char *obj, const double white[3])
-{
-    double sum = 0;
-    int n = 0;
-    for (int i = 0; i < NPIX; i++)
-        if (obj[i]) {
-            double x[3], r[3];
-            mean(a + 4 * i, x);
-            mean(ref + 4 * i, r);
-            sum += irid_ciede2000_xyz(x, r, white);
-            n++;
-        }
-    return n ? sum / n : 0.0;
 }
 
 int main(void)
@@ -112,11 +84,11 @@ int main(void)
     /* the plates' pixels: those whose reference differs from the top-left
      * pixel's (the uniform background there) by CIEDE2000 > 0.5 */
     double corner[3];
-    mean(ref, corner);
+    th_pixel_xyz(ref, corner);
     int nobj = 0, nbg = 0;
     for (int i = 0; i < NPIX; i++) {
         double a[3];
-        mean(ref + 4 * i, a);
+        th_pixel_xyz(ref + 4 * i, a);
         obj[i] = irid_ciede2000_xyz(a, corner, white) > 0.5;
         nobj += obj[i];
     }
@@ -141,8 +113,8 @@ int main(void)
         else {
             bg_more += n > MIN;
             double a[3], b[3];
-            mean(ada + 4 * i, a);
-            mean(ref + 4 * i, b);
+            th_pixel_xyz(ada + 4 * i, a);
+            th_pixel_xyz(ref + 4 * i, b);
             double de = irid_ciede2000_xyz(a, b, white);
             bg_worst = fmax(bg_worst, de);
             bg_far += de > E;
@@ -162,7 +134,7 @@ int main(void)
                        "the reference (worst %.4f)", E, bg_worst);
 
     /* accuracy over the plates */
-    double e_uni = mean_de(uni, ref, obj, white), e_ada = mean_de(ada, ref, obj, white);
+    double e_uni = th_mean_de(uni, ref, obj, NPIX, white), e_ada = th_mean_de(ada, ref, obj, NPIX, white);
     printf("mean CIEDE2000 over the plates against %d spp: uniform %d spp %.4f, adaptive %.4f\n", REF, SPP,
            e_uni, e_ada);
     CHECK(e_ada <= 1.1 * e_uni + 0.02, "adaptive within 10%% (+0.02) of uniform at the same spp (%.4f, %.4f)",
@@ -216,7 +188,7 @@ int main(void)
     {
         if (render(&cl, path, 16, 0, 0, MIN, 0, 64, NULL, uni, NULL) == 0 &&
             render(&cl, path, 16, 0, 0, MIN, 1, 64, NULL, other, NULL) == 0) {
-            double e_sob = mean_de(uni, ref, obj, white), e_ind = mean_de(other, ref, obj, white);
+            double e_sob = th_mean_de(uni, ref, obj, NPIX, white), e_ind = th_mean_de(other, ref, obj, NPIX, white);
             printf("16 spp, mean CIEDE2000 over the plates: sobol %.4f, independent %.4f\n", e_sob, e_ind);
             CHECK(e_sob < e_ind, "the Sobol sampler's error is below the independent one's (%.4f, %.4f)", e_sob,
                   e_ind);

@@ -44,6 +44,7 @@
 
 #include "colour/spectrum.h"
 #include "harness.h"
+#include "render_helpers.h"
 #include "render/render.h"
 #include "render/render_scene.h"
 #include "scene/scene.h"
@@ -99,7 +100,6 @@ static int render(irid_cl *cl, const char *path, int w, int h, int spp, unsigned
 {
     irid_err err;
     irid_scene sc;
-    irid_render_job job;
     if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
         return -1;
     sc.camera.width = w;
@@ -109,52 +109,9 @@ static int render(irid_cl *cl, const char *path, int w, int h, int spp, unsigned
     sc.render.branches = mode;
     if (no_env)
         sc.environment.intensity = 0;
-    int rc = -1;
-    if (CHECK(irid_scene_validate(&sc, &err) == 0 && irid_render_job_from_scene(&sc, &job, &err) == 0, "%s: %s",
-              path, err.msg)) {
-        irid_render_region r = irid_render_region_full(&job);
-        irid_render_stats st;
-        rc = irid_render_run_region(cl, 1, &job, &r, acc, &st, NULL, &err);
-        CHECK(rc == 0, "render %s (spp %d, branches %s): %s", path, spp, mode_name[mode], rc ? err.msg : "");
-        irid_render_job_free(&job);
-    }
-    irid_scene_free(&sc);
-    return rc;
-}
-
-static void mean(const float *a, double xyz[3])
-{
-    for (int c = 0; c < 3; c++)
-        xyz[c] = a[3] > 0 ? (double)a[c] / a[3] : 0.0;
-}
-
-static double mean_de(const float *a, const float *ref, const unsigned char *obj, int npix, const double white[3])
-{
-    double sum = 0;
-    int n = 0;
-    for (int i = 0; i < npix; i++)
-        if (obj[i]) {
-            double x[3], r[3];
-            mean(a + 4 * i, x);
-            mean(ref + 4 * i, r);
-            sum += irid_ciede2000_xyz(x, r, white);
-            n++;
-        }
-    return n ? sum / n : 0.0;
-}
-
-static double mean_y(const float *a, const unsigned char *obj, int npix)
-{
-    double sum = 0;
-    int n = 0;
-    for (int i = 0; i < npix; i++)
-        if (obj[i]) {
-            double x[3];
-            mean(a + 4 * i, x);
-            sum += x[1];
-            n++;
-        }
-    return n ? sum / n : 0.0;
+    char what[1200];
+    snprintf(what, sizeof what, "%s (spp %d, branches %s)", path, spp, mode_name[mode]);
+    return th_render_scene(cl, &sc, NULL, acc, NULL, what);
 }
 
 static void scene_case(irid_cl *cl, const setup *s, const double white[3])
@@ -186,20 +143,20 @@ static void scene_case(irid_cl *cl, const setup *s, const double white[3])
     /* the object's pixels: those whose reference differs from the top-left
      * pixel's (the sky there) by CIEDE2000 > 0.5 */
     double corner[3];
-    mean(ref, corner);
+    th_pixel_xyz(ref, corner);
     int nobj = 0;
     for (int i = 0; i < npix; i++) {
         double a[3];
-        mean(ref + 4 * i, a);
+        th_pixel_xyz(ref + 4 * i, a);
         obj[i] = irid_ciede2000_xyz(a, corner, white) > 0.5;
         nobj += obj[i];
     }
     CHECK(nobj > npix / 10, "%s: the object covers part of the frame (%d of %d pixels)", s->file, nobj, npix);
-    double y_ref = mean_y(ref, obj, npix), y[NM], e_mid[NM], e_low[NM];
+    double y_ref = th_mean_y(ref, obj, npix), y[NM], e_mid[NM], e_low[NM];
     for (int m = 0; m < NM; m++) {
-        y[m] = mean_y(mid[m], obj, npix);
-        e_mid[m] = mean_de(mid[m], ref, obj, npix, white);
-        e_low[m] = mean_de(low[m], ref, obj, npix, white);
+        y[m] = th_mean_y(mid[m], obj, npix);
+        e_mid[m] = th_mean_de(mid[m], ref, obj, npix, white);
+        e_low[m] = th_mean_de(low[m], ref, obj, npix, white);
         printf("%s (%dx%d, %d object pixels), branches %s: mean Y %.6f at %d spp against the one-branch %d-spp "
                "reference's %.6f (%+.3f%%); mean CIEDE2000 %.4f at %d spp, %.4f at %d spp\n",
                s->file, s->w, s->h, nobj, mode_name[m], y[m], MID, REF, y_ref, 100 * (y[m] / y_ref - 1), e_mid[m],

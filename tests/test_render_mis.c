@@ -23,6 +23,7 @@
 
 #include "colour/spectrum.h"
 #include "harness.h"
+#include "render_helpers.h"
 #include "render/render.h"
 #include "render/render_scene.h"
 #include "scene/scene.h"
@@ -34,7 +35,6 @@ static int render(irid_cl *cl, const char *path, int spp, unsigned seed_xor, int
 {
     irid_err err;
     irid_scene sc;
-    irid_render_job job;
     if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
         return -1;
     sc.camera.width = W;
@@ -45,46 +45,9 @@ static int render(irid_cl *cl, const char *path, int spp, unsigned seed_xor, int
     for (int k = 0; k < sc.nobjects; k++)
         if (rough > 0)
             sc.objects[k].material.roughness = rough;
-    int rc = -1;
-    if (CHECK(irid_scene_validate(&sc, &err) == 0 && irid_render_job_from_scene(&sc, &job, &err) == 0, "%s: %s",
-              path, err.msg)) {
-        irid_render_region r = irid_render_region_full(&job);
-        irid_render_stats st;
-        rc = irid_render_run_region(cl, 1, &job, &r, acc, &st, NULL, &err);
-        CHECK(rc == 0, "render %s (spp %d, mis %s): %s", path, spp, mode_name[mis], rc ? err.msg : "");
-        irid_render_job_free(&job);
-    }
-    irid_scene_free(&sc);
-    return rc;
-}
-
-static void mean(const float *a, double xyz[3])
-{
-    for (int c = 0; c < 3; c++)
-        xyz[c] = a[3] > 0 ? (double)a[c] / a[3] : 0.0;
-}
-
-static double mean_de(const float *a, const float *ref, const double white[3])
-{
-    double sum = 0;
-    for (int i = 0; i < NPIX; i++) {
-        double x[3], r[3];
-        mean(a + 4 * i, x);
-        mean(ref + 4 * i, r);
-        sum += irid_ciede2000_xyz(x, r, white);
-    }
-    return sum / NPIX;
-}
-
-static double mean_y(const float *a)
-{
-    double sum = 0;
-    for (int i = 0; i < NPIX; i++) {
-        double x[3];
-        mean(a + 4 * i, x);
-        sum += x[1];
-    }
-    return sum / NPIX;
+    char what[128];
+    snprintf(what, sizeof what, "%s (spp %d, mis %s)", path, spp, mode_name[mis]);
+    return th_render_scene(cl, &sc, NULL, acc, NULL, what);
 }
 
 int main(void)
@@ -113,13 +76,13 @@ int main(void)
         if (render(&cl, path, MID, 0x5eed0102u + (unsigned)m, m, rough, mid[m]) != 0 ||
             render(&cl, path, LOW, 0, m, rough, low[m]) != 0)
             goto done;
-    double y_ref = mean_y(ref), e_mid[NM], e_low[NM];
+    double y_ref = th_mean_y(ref, NULL, NPIX), e_mid[NM], e_low[NM];
     for (int m = 0; m < NM; m++) {
-        e_mid[m] = mean_de(mid[m], ref, white);
-        e_low[m] = mean_de(low[m], ref, white);
+        e_mid[m] = th_mean_de(mid[m], ref, NULL, NPIX, white);
+        e_low[m] = th_mean_de(low[m], ref, NULL, NPIX, white);
     }
     for (int m = 0; m < NM; m++) {
-        double y = mean_y(mid[m]);
+        double y = th_mean_y(mid[m], NULL, NPIX);
         printf("plates-studio, films at GGX alpha %.2f (%dx%d), mis %s: mean Y %.6f at %d spp against %.6f "
                "(%+.3f%%); mean CIEDE2000 %.4f at %d spp, %.4f at %d spp\n",
                rough, W, H, mode_name[m], y, MID, y_ref, 100 * (y / y_ref - 1), e_mid[m], MID, e_low[m], LOW);

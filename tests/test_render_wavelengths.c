@@ -22,6 +22,7 @@
 
 #include "colour/spectrum.h"
 #include "harness.h"
+#include "render_helpers.h"
 #include "render/render.h"
 #include "render/render_scene.h"
 #include "scene/scene.h"
@@ -35,7 +36,6 @@ static int render(irid_cl *cl, const char *path, int h, int wavelengths, int spp
 {
     irid_err err;
     irid_scene sc;
-    irid_render_job job;
     if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
         return -1;
     sc.camera.width = W;
@@ -44,38 +44,13 @@ static int render(irid_cl *cl, const char *path, int h, int wavelengths, int spp
     sc.render.wavelengths = wavelengths;
     sc.render.seed ^= seed_xor;
     sc.render.lam_observer = observer;
-    int rc = -1;
-    if (CHECK(irid_scene_validate(&sc, &err) == 0 && irid_render_job_from_scene(&sc, &job, &err) == 0, "%s: %s",
-              path, err.msg)) {
-        irid_render_region r = irid_render_region_full(&job);
-        irid_render_stats st;
-        rc = irid_render_run_region(cl, 1, &job, &r, acc, &st, NULL, &err);
-        CHECK(rc == 0, "render (%d wavelengths, %s): %s", wavelengths, observer ? "observer" : "uniform",
-              rc ? err.msg : "");
-        if (rc == 0 && features)
-            snprintf(features, fcap, "%s", st.features);
-        irid_render_job_free(&job);
-    }
-    irid_scene_free(&sc);
+    char what[64];
+    snprintf(what, sizeof what, "(%d wavelengths, %s)", wavelengths, observer ? "observer" : "uniform");
+    irid_render_stats st;
+    int rc = th_render_scene(cl, &sc, NULL, acc, &st, what);
+    if (rc == 0 && features)
+        snprintf(features, fcap, "%s", st.features);
     return rc;
-}
-
-static void mean(const float *a, double xyz[3])
-{
-    for (int c = 0; c < 3; c++)
-        xyz[c] = a[3] > 0 ? (double)a[c] / a[3] : 0.0;
-}
-
-static double mean_de(const float *a, const float *ref, int npix, const double white[3])
-{
-    double sum = 0;
-    for (int i = 0; i < npix; i++) {
-        double x[3], r[3];
-        mean(a + 4 * i, x);
-        mean(ref + 4 * i, r);
-        sum += irid_ciede2000_xyz(x, r, white);
-    }
-    return sum / npix;
 }
 
 static void frame_mean(const float *a, int npix, double m[3])
@@ -83,7 +58,7 @@ static void frame_mean(const float *a, int npix, double m[3])
     m[0] = m[1] = m[2] = 0;
     for (int i = 0; i < npix; i++) {
         double x[3];
-        mean(a + 4 * i, x);
+        th_pixel_xyz(a + 4 * i, x);
         for (int c = 0; c < 3; c++)
             m[c] += x[c] / npix;
     }
@@ -128,7 +103,7 @@ int main(void)
     /* less noise at 8 wavelengths, on the seashell (48 x 36) */
     if (render(&cl, shell, H, 32, 256, 0x5eed0001u, 0, ref, NULL, 0) == 0 &&
         render(&cl, shell, H, 8, 16, 0, 1, a, NULL, 0) == 0 && render(&cl, shell, H, 8, 16, 0, 0, b, NULL, 0) == 0) {
-        double e_o = mean_de(a, ref, NPIX, white), e_u = mean_de(b, ref, NPIX, white);
+        double e_o = th_mean_de(a, ref, NULL, NPIX, white), e_u = th_mean_de(b, ref, NULL, NPIX, white);
         printf("seashell %dx%d: mean CIEDE2000 at 8 wavelengths and 16 spp against 32 wavelengths at 256 spp: "
                "observer %.4f, uniform %.4f\n", W, H, e_o, e_u);
         CHECK(e_o < 0.95 * e_u, "observer sampling lowers the seashell's 8-wavelength error below 0.95 times "
