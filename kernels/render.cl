@@ -1050,15 +1050,16 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
 #define IRID_RENDER_BALL_MISSES 2
 #endif
 #if IRID_RENDER_MARCH_BALL
-/* The chord of the ball above dq's closest point that the ray from p along
- * d would run through if the surface kept clear of it (db = rb): the
- * estimate that decides whether the query at cb is worth its cost. */
-IRID_FN float march_ball_gain(const rscene *s, irid_v3 p, irid_v3 d, const irid_bz_dist *dq, float reach)
+/* The chord of the ball above dq's closest point that the ray along d
+ * would run through if the surface kept clear of it (db = rb), c the
+ * cosine of the ray to the normal there (d . grad d): the estimate that
+ * decides whether the query at cb is worth its cost. */
+IRID_FN float march_ball_gain(const rscene *s, const irid_bz_dist *dq, float c, float reach)
 {
     float rb = IRID_RENDER_BALL_HEIGHT * object_soft(s, dq->patch), g = dq->dist;
     if (!(g > 0.0f && g < rb))
         return 0.0f;
-    float c = irid_v3_dot(d, irid_v3_sub(p, dq->point)) / g, a = rb - g, R = rb - reach;
+    float a = rb - g, R = rb - reach;
     float disc = a * a * c * c + R * R - a * a;
     return disc > 0.0f ? a * c + sqrt(disc) : 0.0f;
 }
@@ -1196,8 +1197,8 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         int ref = dq.patch >= 0 ? dq.patch : hint.patch >= 0 ? hint.patch : irid_bvh_spans_prim(&spans, t);
         float lb2_last = ref >= 0 ? piece_lb2(s, ref, p) : 3.0e38f;
         float capq = dq.patch >= 0 ? mshell : 1.001f * mshell + ulp_floor(t);
-        float lb = lb2_last < capq * capq ? fmin(sqrt(lb2_last), 0.5f * mshell)
-                                          : march_lower_bound(s, p, mshell, -1, &nearest);
+        /* (near it only lb < mshell matters: the query below is due) */
+        float lb = lb2_last < capq * capq ? 0.0f : march_lower_bound(s, p, mshell, -1, &nearest);
         if (relax_t >= 0.0f && lb >= mshell && relax_r + (lb - mshell) < t - relax_t) {
             t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
             continue;
@@ -1234,12 +1235,15 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         if (dq.dist >= reach) { /* beyond where the surface can be: skip to there, or to the next box */
             leaving = 0;
             float r = fmax(dq.dist - reach, 0.0f);
+            /* the rate at which the distance falls along the ray, -d . grad d
+             * (for the tangent ball and the over-relaxation below) */
+            float cr = dq.dist > 0.0f ? -irid_v3_dot(d, irid_v3_sub(p, dq.point)) / dq.dist : 1.0f;
 #if IRID_RENDER_MARCH_BALL
             /* near the surface, where the ray leaves it or runs along it: one
              * ball tangent at the closest point instead of many small
              * spheres (march_ball) */
             if (ball_misses < IRID_RENDER_BALL_MISSES && relax_t < 0.0f &&
-                march_ball_gain(s, p, d, &dq, reach) > IRID_RENDER_BALL_GAIN * r) {
+                march_ball_gain(s, &dq, -cr, reach) > IRID_RENDER_BALL_GAIN * r) {
                 float tb = march_ball(s, p, d, &dq, reach, r, &hint);
                 ball_misses += !(tb > IRID_RENDER_BALL_GAIN * r);
                 if (tb > r) {
@@ -1258,11 +1262,9 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
                 /* still within the shell of the closest piece, so inside its
                  * inflated box: no box search needed (and a relaxed skip is
                  * checked at the next point, in the same box) */
-                /* relaxed by omega = 0.9 * 2 / (1 + c) (c the rate at which the
-                 * distance falls along the ray, -d . grad d), at most
+                /* relaxed by omega = 0.9 * 2 / (1 + cr), at most
                  * IRID_MARCH_RELAX: past a plane approached at that rate the
                  * two balls still overlap, so the check below keeps the skip */
-                float cr = dq.dist > 0.0f ? -irid_v3_dot(d, irid_v3_sub(p, dq.point)) / dq.dist : 1.0f;
                 float om = clamp(1.8f / (1.0f + cr), 1.0f, IRID_MARCH_RELAX);
                 float tr = tn + (om - 1.0f) * r;
                 if (relax_on && dq.dist + (tr - t) < ob[IRID_OBJ_SOFT]) {

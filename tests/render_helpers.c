@@ -4,6 +4,18 @@
 #include "colour/spectrum.h"
 #include "harness.h"
 
+int th_scene_load(const char *path, int w, int h, int spp, unsigned seed_xor, irid_scene *sc)
+{
+    irid_err err;
+    if (!CHECK(irid_scene_load(path, sc, &err) == 0, "%s: %s", path, err.msg))
+        return -1;
+    sc->camera.width = w;
+    sc->camera.height = h;
+    sc->render.spp = spp;
+    sc->render.seed ^= seed_xor;
+    return 0;
+}
+
 int th_render_scene(irid_cl *cl, irid_scene *sc, const irid_render_region *r, float *acc, irid_render_stats *st,
                     const char *what)
 {

@@ -9,6 +9,10 @@
 #include "render/render_scene.h"
 #include "scene/scene.h"
 
+/* Load the scene at path into *sc at w x h and spp samples per pixel, its
+ * seed xor seed_xor; a failure is a failed CHECK.  Returns 0 or -1. */
+int th_scene_load(const char *path, int w, int h, int spp, unsigned seed_xor, irid_scene *sc);
+
 /* Validate sc, make its job and render the region r (NULL: the whole frame)
  * into acc (4 floats per pixel: the sums of X, Y, Z and the weight), one
  * device; *st (may be NULL) gets the stats.  sc is freed.  A failure is a

@@ -36,14 +36,9 @@
 static int render(irid_cl *cl, const char *path, int spp, unsigned seed_xor, double adaptive, int min_spp,
                   int independent, int tile, const irid_render_region *crop, float *acc, long long *samples)
 {
-    irid_err err;
     irid_scene sc;
-    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
+    if (th_scene_load(path, W, H, spp, seed_xor, &sc) != 0)
         return -1;
-    sc.camera.width = W;
-    sc.camera.height = H;
-    sc.render.spp = spp;
-    sc.render.seed ^= seed_xor;
     sc.render.tile = tile;
     sc.render.adaptive_error = adaptive;
     sc.render.adaptive_min_spp = min_spp;

@@ -72,21 +72,13 @@ static int render_rect(irid_cl *cl, irid_branches mode, unsigned seed_xor, float
 {
     irid_err err;
     irid_scene sc;
-    irid_render_job job;
     if (!CHECK(irid_scene_parse(rect_scene, "rect.json", NULL, &sc, &err) == 0, "rect.json: %s", err.msg))
         return -1;
     sc.render.branches = mode;
     sc.render.seed ^= seed_xor;
-    int rc = -1;
-    if (CHECK(irid_render_job_from_scene(&sc, &job, &err) == 0, "rect.json: %s", err.msg)) {
-        irid_render_region r = irid_render_region_full(&job);
-        irid_render_stats st;
-        rc = irid_render_run_region(cl, 1, &job, &r, acc, &st, NULL, &err);
-        CHECK(rc == 0, "render rect.json (branches %s): %s", mode_name[mode], rc ? err.msg : "");
-        irid_render_job_free(&job);
-    }
-    irid_scene_free(&sc);
-    return rc;
+    char what[64];
+    snprintf(what, sizeof what, "rect.json (branches %s)", mode_name[mode]);
+    return th_render_scene(cl, &sc, NULL, acc, NULL, what);
 }
 
 typedef struct setup {
@@ -98,14 +90,9 @@ typedef struct setup {
 static int render(irid_cl *cl, const char *path, int w, int h, int spp, unsigned seed_xor, irid_branches mode,
                   int no_env, float *acc)
 {
-    irid_err err;
     irid_scene sc;
-    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
+    if (th_scene_load(path, w, h, spp, seed_xor, &sc) != 0)
         return -1;
-    sc.camera.width = w;
-    sc.camera.height = h;
-    sc.render.spp = spp;
-    sc.render.seed ^= seed_xor;
     sc.render.branches = mode;
     if (no_env)
         sc.environment.intensity = 0;

@@ -33,14 +33,9 @@ static const char *const mode_name[] = {"glossy", "all", "off"};
 
 static int render(irid_cl *cl, const char *path, int spp, unsigned seed_xor, int mis, double rough, float *acc)
 {
-    irid_err err;
     irid_scene sc;
-    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
+    if (th_scene_load(path, W, H, spp, seed_xor, &sc) != 0)
         return -1;
-    sc.camera.width = W;
-    sc.camera.height = H;
-    sc.render.spp = spp;
-    sc.render.seed ^= seed_xor;
     sc.render.mis = mis;
     for (int k = 0; k < sc.nobjects; k++)
         if (rough > 0)

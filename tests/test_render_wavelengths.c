@@ -34,15 +34,10 @@
 static int render(irid_cl *cl, const char *path, int h, int wavelengths, int spp, unsigned seed_xor, int observer,
                   float *acc, char *features, size_t fcap)
 {
-    irid_err err;
     irid_scene sc;
-    if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s: %s", path, err.msg))
+    if (th_scene_load(path, W, h, spp, seed_xor, &sc) != 0)
         return -1;
-    sc.camera.width = W;
-    sc.camera.height = h;
-    sc.render.spp = spp;
     sc.render.wavelengths = wavelengths;
-    sc.render.seed ^= seed_xor;
     sc.render.lam_observer = observer;
     char what[64];
     snprintf(what, sizeof what, "(%d wavelengths, %s)", wavelengths, observer ? "observer" : "uniform");
