@@ -240,11 +240,17 @@ IRID_FN real irid_bz_grad2(const irid_bz_jet *j, irid_v3 r, int fu, int fv)
  * the minimum, where the change of distance is below the rounding of a
  * float evaluation but the gradient is still resolved); else the step is
  * shortened fourfold.  Returns S - C at the final point. */
-IRID_FN irid_v3 irid_bz_polish_j(const irid_bz_dctx *c, real *pu, real *pv, int fu, int fv, int iters,
-                                 real stop, irid_bz_jet *jout)
+/* (irid_bz_polish_from: the same from jet j0 at (*pu, *pv) when j0 is not
+ * 0, instead of evaluating it; jexact, when not 0, gets the last jet
+ * evaluated, and eu, ev its (u, v), before the first-order step) */
+IRID_FN irid_v3 irid_bz_polish_from(const irid_bz_dctx *c, real *pu, real *pv, int fu, int fv, int iters,
+                                    real stop, irid_bz_jet *jout, const irid_bz_jet *j0, irid_bz_jet *jexact,
+                                    real *eu, real *ev)
 {
     real u = *pu, v = *pv;
-    irid_bz_jet j = irid_bz_eval(&c->p, u, v);
+    irid_bz_jet j = j0 ? *j0 : irid_bz_eval(&c->p, u, v);
+    real ju = u, jv = v; /* where j was evaluated */
+    irid_bz_jet je = j;
     real du = IRID_R(0), dv = IRID_R(0), scale = IRID_R(1);
     int fresh = 1, newton = 0;
     for (int it = 0; it < iters; it++) {
@@ -273,6 +279,9 @@ IRID_FN irid_v3 irid_bz_polish_j(const irid_bz_dctx *c, real *pu, real *pv, int 
             u = un;
             v = vn;
             j = jn;
+            je = jn;
+            ju = un;
+            jv = vn;
             fresh = 1;
         } else {
             scale *= IRID_R(0.25);
@@ -282,7 +291,18 @@ IRID_FN irid_v3 irid_bz_polish_j(const irid_bz_dctx *c, real *pu, real *pv, int 
     *pv = v;
     if (jout)
         *jout = j;
+    if (jexact) {
+        *jexact = je;
+        *eu = ju;
+        *ev = jv;
+    }
     return j.s;
+}
+
+IRID_FN irid_v3 irid_bz_polish_j(const irid_bz_dctx *c, real *pu, real *pv, int fu, int fv, int iters,
+                                 real stop, irid_bz_jet *jout)
+{
+    return irid_bz_polish_from(c, pu, pv, fu, fv, iters, stop, jout, 0, 0, 0, 0);
 }
 
 /* The polish as the clipping search uses it: every iteration spent. */
@@ -921,11 +941,24 @@ IRID_FN irid_bz_dist irid_bz_distance(const irid_patchset *s, const irid_bvh *b,
 #define IRID_BZ_HINT_STOP IRID_R(1e-4)
 #endif
 
+/* The jet a seeded answer's descent last evaluated, kept for the next
+ * query from that answer: the point moved, the patch did not, so the first
+ * Newton step there needs no new evaluation.  It belongs to the answer on
+ * `patch` at (u, v) (the first-order step past the jet, at most
+ * IRID_BZ_HINT_STOP in each parameter, included), and was evaluated at
+ * (ju, jv); patch -1: none. */
+typedef struct irid_bz_jcache {
+    int patch;
+    real u, v, ju, jv;
+    irid_bz_jet j;
+} irid_bz_jcache;
+
 typedef struct irid_bz_hint {
     int patch; /* -1: no hint (the first query of a ray) */
     real u, v;
     int accepted; /* statistics: queries answered from the hint */
     int fallback; /* and by clipping from scratch */
+    irid_bz_jcache jc; /* used only while patch, u and v are its own */
 } irid_bz_hint;
 
 IRID_FN void irid_bz_hint_init(irid_bz_hint *h)
@@ -933,6 +966,7 @@ IRID_FN void irid_bz_hint_init(irid_bz_hint *h)
     h->patch = -1;
     h->u = h->v = IRID_R(0.5);
     h->accepted = h->fallback = 0;
+    h->jc.patch = -1;
 }
 
 /* The best so far: patch p at (u, v), its converged jet j there (point
@@ -955,8 +989,12 @@ IRID_FN void irid_bz_best_take(irid_bz_best *best, int p, real u, real v, irid_v
  * when accepted (see above); 2 when the descent ended on the patch's
  * boundary, with that point's (u, v) in *ou, *ov and its S - Q in *orr;
  * 0 otherwise (not converged, beyond rmax, not a minimum). */
-IRID_FN int irid_bz_newton_on(const irid_patchset *s, int p, real u, real v, int iters, real rmax,
-                              irid_bz_best *best, real *ou, real *ov)
+/* (jin, when not 0 and its own for (p, u, v), saves the first evaluation:
+ * the descent starts where its jet was evaluated; jout, when not 0, gets
+ * the accepted answer's cache) */
+IRID_FN int irid_bz_newton_on_c(const irid_patchset *s, int p, real u, real v, int iters, real rmax,
+                                irid_bz_best *best, real *ou, real *ov, const irid_bz_jcache *jin,
+                                irid_bz_jcache *jout)
 {
     irid_v3 cp = irid_bz_box_centre(s, p);
     irid_bz_dctx c;
@@ -966,8 +1004,15 @@ IRID_FN int irid_bz_newton_on(const irid_patchset *s, int p, real u, real v, int
     c.told = IRID_R(0);
     c.bu = c.bv = IRID_R(0);
     irid_bz_load(s, p, cp, &c.p);
-    irid_bz_jet j;
-    irid_bz_polish_j(&c, &u, &v, 1, 1, iters, IRID_BZ_HINT_STOP, &j);
+    irid_bz_jet j, je;
+    real eu, ev;
+    const irid_bz_jet *j0 = 0;
+    if (jin && jin->patch == p && jin->u == u && jin->v == v) {
+        j0 = &jin->j;
+        u = jin->ju;
+        v = jin->jv;
+    }
+    irid_bz_polish_from(&c, &u, &v, 1, 1, iters, IRID_BZ_HINT_STOP, &j, j0, &je, &eu, &ev);
     *ou = u;
     *ov = v;
     if (!(u > IRID_R(0) && u < IRID_R(1) && v > IRID_R(0) && v < IRID_R(1)))
@@ -986,7 +1031,21 @@ IRID_FN int irid_bz_newton_on(const irid_patchset *s, int p, real u, real v, int
     if (!(huu > IRID_R(0) && hvv > IRID_R(0) && huu * hvv - huv * huv > IRID_R(0)))
         return 0; /* a saddle or a maximum, not a minimum */
     irid_bz_best_take(best, p, u, v, cp, &j, r);
+    if (jout) {
+        jout->patch = p;
+        jout->u = u;
+        jout->v = v;
+        jout->ju = eu;
+        jout->jv = ev;
+        jout->j = je;
+    }
     return 1;
+}
+
+IRID_FN int irid_bz_newton_on(const irid_patchset *s, int p, real u, real v, int iters, real rmax,
+                              irid_bz_best *best, real *ou, real *ov)
+{
+    return irid_bz_newton_on_c(s, p, u, v, iters, rmax, best, ou, ov, 0, 0);
 }
 
 /* Newton from the hint on its patch; 1 and the best set when accepted. */
@@ -1075,15 +1134,15 @@ IRID_FN int irid_bz_edge_answer(const irid_patchset *s, int p, irid_bz_dctx *c, 
 
 /* Seeded Newton with hand-over (see above); 1 and the best set when an
  * answer was accepted. */
-IRID_FN int irid_bz_hint_handover(const irid_patchset *s, const irid_bz_hint *h, real rmax,
-                                  IRID_GLOBAL const int *nbr, irid_bz_best *best)
+IRID_FN int irid_bz_hint_handover_c(const irid_patchset *s, const irid_bz_hint *h, real rmax,
+                                    IRID_GLOBAL const int *nbr, irid_bz_best *best, irid_bz_jcache *jout)
 {
     int p = h->patch, came = -1;
     real u = h->u, v = h->v;
     for (int k = 0; k <= IRID_BZ_HANDOVERS; k++) {
         real bu, bv;
-        int r = irid_bz_newton_on(s, p, u, v, k == 0 ? IRID_BZ_HINT_ITERS : 2 * IRID_BZ_HINT_ITERS, rmax,
-                                  best, &bu, &bv);
+        int r = irid_bz_newton_on_c(s, p, u, v, k == 0 ? IRID_BZ_HINT_ITERS : 2 * IRID_BZ_HINT_ITERS, rmax,
+                                    best, &bu, &bv, k == 0 ? &h->jc : 0, jout);
         if (r == 1)
             return 1;
         if (r != 2)
@@ -1139,6 +1198,12 @@ IRID_FN int irid_bz_hint_handover(const irid_patchset *s, const irid_bz_hint *h,
     return 0;
 }
 
+IRID_FN int irid_bz_hint_handover(const irid_patchset *s, const irid_bz_hint *h, real rmax,
+                                  IRID_GLOBAL const int *nbr, irid_bz_best *best)
+{
+    return irid_bz_hint_handover_c(s, h, rmax, nbr, best, 0);
+}
+
 /* The distance from q, seeded by and updating the hint (see above); nbr,
  * when not 0, the patches' edge neighbours for the hand-over. */
 IRID_FN irid_bz_dist irid_bz_distance_hinted_nbr(const irid_patchset *s, const irid_bvh *b, irid_v3 q,
@@ -1148,8 +1213,10 @@ IRID_FN irid_bz_dist irid_bz_distance_hinted_nbr(const irid_patchset *s, const i
     irid_bz_best_init(&best, q);
     irid_bz_dist r;
     int ok = 0;
+    irid_bz_jcache jc;
+    jc.patch = -1;
     if (h->patch >= 0)
-        ok = nbr ? irid_bz_hint_handover(s, h, rmax, nbr, &best) : irid_bz_hint_newton(s, h, rmax, &best);
+        ok = nbr ? irid_bz_hint_handover_c(s, h, rmax, nbr, &best, &jc) : irid_bz_hint_newton(s, h, rmax, &best);
     if (ok) {
 #if IRID_BZ_HINT_VERIFY
         const int hp = best.patch;
@@ -1175,6 +1242,7 @@ IRID_FN irid_bz_dist irid_bz_distance_hinted_nbr(const irid_patchset *s, const i
     h->patch = r.patch;
     h->u = r.u;
     h->v = r.v;
+    h->jc = jc; /* its own only if the answer is the one it was kept for */
     return r;
 }
 

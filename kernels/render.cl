@@ -610,10 +610,32 @@ IRID_FN int piece_ray_span(const rscene *s, int q, const irid_ray *r, float grow
  * the largest reach of the marched objects (objects[IRID_OBJ_MSHELL]).  Outside these spans every
  * piece's boxes are at least that far (march_lower_bound would say so), so
  * the march jumps from span to span. */
-IRID_FN void march_spans(const rscene *s, const irid_ray *r, float tmin, float tmax, irid_bvh_spans *sp)
+/* The pieces' own intervals, as march_spans finds them, up to
+ * IRID_RENDER_MARCH_PIECES of them (over: more were met; 0: none kept):
+ * at any t of the ray only the pieces whose interval holds t can be nearer
+ * than the largest reach (march_lb_pieces) */
+#ifndef IRID_RENDER_MARCH_PIECES
+#define IRID_RENDER_MARCH_PIECES 32
+#endif
+#if IRID_RENDER_MARCH_PIECES > 0
+typedef struct march_pieces {
+    float t0[IRID_RENDER_MARCH_PIECES], t1[IRID_RENDER_MARCH_PIECES];
+    int q[IRID_RENDER_MARCH_PIECES];
+    int n, over;
+} march_pieces;
+#else
+typedef struct march_pieces {
+    int n, over;
+} march_pieces;
+#endif
+
+IRID_FN void march_spans(const rscene *s, const irid_ray *r, float tmin, float tmax, irid_bvh_spans *sp,
+                         march_pieces *mp)
 {
     sp->n = 0;
     sp->widened = 0;
+    mp->n = 0;
+    mp->over = IRID_RENDER_MARCH_PIECES == 0;
     float grow = s->objects[IRID_OBJ_MSHELL];
     irid_bvh_leaf_iter it;
     irid_bvh_leaves_begin(&it, &s->mbvh);
@@ -623,10 +645,52 @@ IRID_FN void march_spans(const rscene *s, const irid_ray *r, float tmin, float t
         int first = s->mbvh.link[IRID_BVH_LINK_INTS * leaf], count = s->mbvh.link[IRID_BVH_LINK_INTS * leaf + 1];
         for (int k = 0; k < count; k++) {
             float pa, pc;
-            if (piece_ray_span(s, s->mbvh.prim[first + k], r, grow, irid_maxr(a, tmin), irid_minr(c, tmax), &pa, &pc))
-                irid_bvh_spans_add_prim(sp, pa, pc, s->mbvh.prim[first + k]);
+            int q = s->mbvh.prim[first + k];
+            if (piece_ray_span(s, q, r, grow, irid_maxr(a, tmin), irid_minr(c, tmax), &pa, &pc)) {
+                irid_bvh_spans_add_prim(sp, pa, pc, q);
+#if IRID_RENDER_MARCH_PIECES > 0
+                if (mp->n < IRID_RENDER_MARCH_PIECES) {
+                    mp->t0[mp->n] = pa;
+                    mp->t1[mp->n] = pc;
+                    mp->q[mp->n] = q;
+                    mp->n++;
+                } else {
+                    mp->over = 1;
+                }
+#endif
+            }
         }
     }
+}
+
+/* march_lower_bound at p = o + t d from the ray's own pieces (mp not
+ * over): only the pieces whose interval holds t can have boxes nearer than
+ * cap (every other one's grown boxes do not hold p), so no BVH search.
+ * Below cap: a bound below cap (a query is due).  Else cap plus how far the
+ * ray may skip: to where the nearest of those pieces' boxes could come
+ * within cap (the bound less cap, 1-Lipschitz) or another piece's interval
+ * begins, whichever is first (3e38: neither). */
+IRID_FN float march_lb_pieces(const rscene *s, const march_pieces *mp, irid_v3 p, float t, float cap)
+{
+    float skip = 3.0e38f, cap2 = cap * cap;
+#if IRID_RENDER_MARCH_PIECES > 0
+    for (int k = 0; k < mp->n; k++) {
+        if (mp->t0[k] > t) {
+            skip = fmin(skip, mp->t0[k] - t);
+        } else if (t <= mp->t1[k]) {
+            float d2 = piece_lb2(s, mp->q[k], p);
+            if (d2 < cap2)
+                return sqrt(d2);
+            skip = fmin(skip, sqrt(d2) - cap);
+        }
+    }
+#else
+    (void)s;
+    (void)mp;
+    (void)p;
+    (void)t;
+#endif
+    return skip < 3.0e38f ? cap + skip : 3.0e38f;
 }
 
 /* A lower bound of the distance from p to the marched patches other than
@@ -720,6 +784,7 @@ IRID_FN int verify_piece(const rscene *s, irid_v3 p, int q, float so, float *dis
     if (++*tried > IRID_RENDER_VERIFY_PIECES)
         return 0;
     irid_bz_hint hq;
+    irid_bz_hint_init(&hq);
     hq.patch = q;
     piece_guess(s, q, p, &hq.u, &hq.v);
     irid_bz_best b;
@@ -825,6 +890,7 @@ IRID_FN float hyper(const rscene *s, irid_v3 p, irid_bz_dist *dq, int *obj, irid
         int near;
         march_lower_bound(s, p, 0.0f, -1, &near);
         hint->patch = near;
+        hint->jc.patch = -1;
         if (near >= 0)
             piece_guess(s, near, p, &hint->u, &hint->v);
     }
@@ -920,9 +986,11 @@ IRID_FN irid_v3 march_normal(const rscene *s, irid_v3 x, float H0, const irid_bz
     int uses = (int)ob[IRID_OBJ_SHAPE_USES];
     g = irid_v3_make(0.0f, 0.0f, 0.0f);
     if (uses & IRID_SHAPE_USES_IN) {
+        /* (the chain's own slope where it is affine in D: no evaluation) */
         const float hD = 1e-3f;
-        float HD = (irid_mod_shape(obj, D + hD, x, u, v) - irid_mod_shape(obj, D - hD, x, u, v)) /
-                   (2.0f * hD);
+        float HD = uses & IRID_SHAPE_IN_AFFINE
+                       ? ob[IRID_OBJ_SHAPE_IN_SLOPE]
+                       : (irid_mod_shape(obj, D + hD, x, u, v) - irid_mod_shape(obj, D - hD, x, u, v)) / (2.0f * hD);
         g = irid_v3_scale(gd, HD * dD);
     }
     if (uses & IRID_SHAPE_USES_X) { /* the explicit dependence on x (noise chains) */
@@ -1115,7 +1183,8 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
     /* the leaf boxes along the ray, found once (bvh.h); the march asks
      * where it next enters one at most of its steps outside the shells */
     irid_bvh_spans spans;
-    march_spans(s, &ray, tmin, tmax, &spans);
+    march_pieces mpcs;
+    march_spans(s, &ray, tmin, tmax, &spans, &mpcs);
     if (!irid_bvh_spans_enter(&spans, tmin, tmax, &t))
         return 0;
     int leaving = t <= tmin; /* the ray starts in a marched box: it may start inside */
@@ -1198,7 +1267,12 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         float lb2_last = ref >= 0 ? piece_lb2(s, ref, p) : 3.0e38f;
         float capq = dq.patch >= 0 ? mshell : 1.001f * mshell + ulp_floor(t);
         /* (near it only lb < mshell matters: the query below is due) */
-        float lb = lb2_last < capq * capq ? 0.0f : march_lower_bound(s, p, mshell, -1, &nearest);
+        /* (from the ray's own pieces where they were all kept, except
+         * where a relaxed skip is to be checked: that needs a bound in every
+         * direction, and theirs is one along the ray only) */
+        float lb = lb2_last < capq * capq        ? 0.0f
+                   : mpcs.over || relax_t >= 0.0f ? march_lower_bound(s, p, mshell, -1, &nearest)
+                                                  : march_lb_pieces(s, &mpcs, p, t, mshell);
         if (relax_t >= 0.0f && lb >= mshell && relax_r + (lb - mshell) < t - relax_t) {
             t = relax_back(&relax_t, relax_r, &relax_on, &t_prev, &Hprev, relax_H);
             continue;

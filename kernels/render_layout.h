@@ -135,6 +135,7 @@ typedef enum irid_renv {
 #define IRID_OBJ_REACH 17    /* no surface farther than this from the patches (at most the softness) */
 #define IRID_OBJ_STACK_BACK 15 /* the reversed stack seen from the back; -1: none (opaque substrate) */
 #define IRID_OBJ_SHAPE_USES 18 /* what a marched object's shape chain reads: IRID_SHAPE_USES_* bits */
+#define IRID_OBJ_SHAPE_IN_SLOPE 19 /* dH/dD where IRID_SHAPE_IN_AFFINE is set */
 #define IRID_OBJ_FLOATS 20
 
 /* IRID_OBJ_SHAPE_USES bits (host/scene/modulation.h irid_mod_uses): the
@@ -142,6 +143,7 @@ typedef enum irid_renv {
 #define IRID_SHAPE_USES_X 1  /* the position x */
 #define IRID_SHAPE_USES_UV 6 /* the patch parameters u or v */
 #define IRID_SHAPE_USES_IN 16 /* the density D */
+#define IRID_SHAPE_IN_AFFINE 32 /* H = k D + f(x, u, v), k in IRID_OBJ_SHAPE_IN_SLOPE (no clamp) */
 
 /* Per marched piece (host/geom/patch_pieces.h): its oriented box, three rows
  * (axis.xyz, -axis . centre) then the half-extents (and 0), and the edge

@@ -256,6 +256,7 @@ static void test_examples(void)
                                              "(%d of 20000 samples lowered)",
           grooves);
     const double origin[3] = {0, 0, 0};
+    double lo_dummy = 0;
     CHECK(irid_mod_eval(c20, 20, origin, 0, 0) == 20 && irid_mod_eval(c20, -5, origin, 0, 0) == 0,
           "eq. 20: noise 0 at the origin, thickness clamped at 0");
 
@@ -272,6 +273,52 @@ static void test_examples(void)
     irid_mod_chain *cs = parse_text("[{\"set\": {\"ridge\": [{\"f0\": 0.3}, 1, 0.2]}}]", &err);
     CHECK(cs && irid_mod_uses(cs) == 0, "a constant chain uses nothing, folded noise included");
     irid_mod_free(cs);
+
+    /* The slope in the input where the chain is affine in it (the march's
+     * normal takes dH/dD from there): checked against central differences
+     * of the evaluator in double, at random points; a clamp is not affine. */
+    {
+        static const struct {
+            const char *text;
+            int affine;
+            double k;
+        } sl[] = {
+            {eq24, 1, 1},
+            {"[{\"scale\": 2.5}, {\"sub\": {\"ridge\": [{\"f0\": {\"product\": [5, \"u\"]}}, 0.2, 0.1]}}]", 1, 2.5},
+            {"[{\"add_noise\": {\"of\": \"x\", \"frequency\": 0.5}}, {\"scale\": {\"f0\": 0.3}}, {\"scale\": -2}]", 1, 0},
+            {"[{\"scale\": \"u\"}]", 0, 0},
+            {"[{\"sub\": 0.1}, {\"clamp\": [0, 1]}]", 0, 0},
+            {"[{\"set\": \"v\"}, {\"add\": 0.5}]", 1, 0},
+        };
+        int bad = 0, parsed = 0;
+        double worst = 0;
+        for (size_t i = 0; i < sizeof sl / sizeof sl[0]; i++) {
+            irid_mod_chain *c = parse_text(sl[i].text, &err);
+            if (!c)
+                continue;
+            parsed++;
+            double k = -1;
+            int a = irid_mod_in_slope(c, &k);
+            double want = sl[i].k;
+            if (i == 2) /* (1 + noise(0.3)) 0.3 * -2, folded on the host */
+                want = irid_mod_eval(c, 1, origin, 0, 0) - irid_mod_eval(c, 0, origin, 0, 0);
+            bad += a != sl[i].affine || (a && fabs(k - want) > 1e-12 * fmax(1, fabs(want)));
+            for (int j = 0; a && j < 200; j++) {
+                double x[3] = {sym(&r, 20), sym(&r, 20), sym(&r, 20)};
+                double u = rnd(&r), v = rnd(&r), D = rnd(&r), hD = 1e-4;
+                double fd = (irid_mod_eval(c, D + hD, x, u, v) - irid_mod_eval(c, D - hD, x, u, v)) / (2 * hD);
+                worst = fmax(worst, fabs(fd - k));
+            }
+            irid_mod_free(c);
+        }
+        CHECK(parsed == (int)(sizeof sl / sizeof sl[0]) && bad == 0,
+              "irid_mod_in_slope: affine chains and their slope, a clamp or a scale by u not affine "
+              "(%d of %d parsed, %d wrong)",
+              parsed, (int)(sizeof sl / sizeof sl[0]), bad);
+        CHECK(worst < 1e-8, "the slope equals the chains' central differences in the input (worst %.3g)",
+              worst);
+        CHECK(irid_mod_in_slope(NULL, &lo_dummy) == 1 && lo_dummy == 1, "a NULL chain has slope 1");
+    }
 
     /* Documented slope bounds. */
     double L20 = irid_mod_lipschitz(c20, IRID_MOD_WRT_X);

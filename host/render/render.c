@@ -556,7 +556,9 @@ static int build_data(const irid_render_job *job, render_data *d, irid_err *err)
         unsigned su = ob->shape_uses ? ob->shape_uses : ~0u;
         of[IRID_OBJ_SHAPE_USES] = (float)((su & IRID_MOD_USES_X ? IRID_SHAPE_USES_X : 0) |
                                           (su & (IRID_MOD_USES_U | IRID_MOD_USES_V) ? IRID_SHAPE_USES_UV : 0) |
-                                          (su & IRID_MOD_USES_IN ? IRID_SHAPE_USES_IN : 0));
+                                          (su & IRID_MOD_USES_IN ? IRID_SHAPE_USES_IN : 0) |
+                                          (ob->shape_uses && ob->shape_in_affine ? IRID_SHAPE_IN_AFFINE : 0));
+        of[IRID_OBJ_SHAPE_IN_SLOPE] = ob->shape_in_affine ? (float)ob->shape_in_slope : 0.0f;
         d->any_base |= ob->base != IRID_RBASE_BLACK;
         if (ob->march) {
             d->any_march = 1;

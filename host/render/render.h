@@ -51,6 +51,8 @@ typedef struct irid_render_object {
      * with its own parameter speeds (render.c piece_lipschitz) */
     double lip_base, lip_u, lip_v;
     unsigned shape_uses;      /* irid_mod_uses of the shape chain (IRID_MOD_USES_*; H = D: USES_IN) */
+    int shape_in_affine;      /* 1: H = shape_in_slope * D + f(x, u, v) (irid_mod_in_slope) */
+    double shape_in_slope;
     double reach;             /* no surface (H = threshold) lies farther than this from the
                                  patches, from the chain's range (<= 0 or above the
                                  softness: the softness); the march skips up to it */

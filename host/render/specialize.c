@@ -219,6 +219,7 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
             ro->lip_u = lu > 0 ? lu : 0;
             ro->lip_v = lv > 0 ? lv : 0;
             ro->shape_uses = irid_mod_uses(c);
+            ro->shape_in_affine = irid_mod_in_slope(c, &ro->shape_in_slope);
         } else if (ht->enabled) {
             ro->march = 1; /* a hypertexture without a shape chain: H = D */
             ro->softness = ht->softness;
@@ -232,6 +233,8 @@ int irid_specialize_scene(const irid_scene *sc, irid_render_job *job, char **fil
                                 : 0.0;
             ro->lip_base = (ro->density_linear ? 1.0 : 2.0) / ht->softness;
             ro->shape_uses = IRID_MOD_USES_IN;
+            ro->shape_in_affine = 1;
+            ro->shape_in_slope = 1;
             ro->lip_u = ro->lip_v = 0;
         }
         layer0 += nfilms;

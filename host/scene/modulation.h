@@ -87,6 +87,12 @@ void irid_mod_range(const irid_mod_chain *c, double in_lo, double in_hi, double 
  * (f0(0.1)) does not count.  A NULL chain is the identity: IRID_MOD_USES_IN. */
 unsigned irid_mod_uses(const irid_mod_chain *c);
 
+/* Whether the output is k * in + f(x, u, v) for a constant k (every step
+ * adds or subtracts an expression, scales by a constant or sets; no clamp):
+ * 1 and *k then, else 0.  A NULL chain is the identity: 1, k = 1.  (The
+ * march's normal needs dH/dD: no finite difference where it is k.) */
+int irid_mod_in_slope(const irid_mod_chain *c, double *k);
+
 /* Number of steps. */
 int irid_mod_steps(const irid_mod_chain *c);
 
