@@ -129,4 +129,22 @@ typedef int ivec;
 #define IRID_VSTORE(v, i, p) ((p)[(i)] = (v))
 #endif
 
+/* floor of a scalar real.  On the device, by truncation (a round toward zero
+ * that is exact below 2^23, where every float with a fraction lies) and a
+ * step down where that rounded up: the same value as floor, NaN included
+ * (passed through), at a few instructions, where the device library's
+ * floor (PoCL's on the CPU) is a branchy sequence that took half of the
+ * marched beetle's shape-chain time (docs/renderer.md).  floor itself on
+ * the host. */
+#ifdef IRID_DEVICE
+IRID_FN float irid_floor(float x)
+{
+    float t = (float)(int)x;
+    t = t > x ? t - 1.0f : t;
+    return fabs(x) < 8388608.0f ? t : x;
+}
+#else
+#define irid_floor(x) floor(x)
+#endif
+
 #endif /* IRID_COMPAT_H */

@@ -67,7 +67,7 @@ IRID_FN real irid_mod_f0(real t) { return (IRID_R(1) + irid_noise1(t)) * t; }
 IRID_FN real irid_mod_ridge(real t, real height, real width)
 {
     real w = width < IRID_R(0.5) ? width : IRID_R(0.5);
-    real s = t - floor(t) - IRID_R(0.5);
+    real s = t - irid_floor(t) - IRID_R(0.5);
     real r = s / (w > IRID_R(0) ? w : IRID_R(1)); /* no division by <= 0 */
     real b = IRID_R(1) - r * r;
     b = b < IRID_R(0) ? IRID_R(0) : b * b;

@@ -33,3 +33,13 @@ __kernel void prims_eval(__global const float *a, __global float *out, int n)
     out[3 * n + i] = irid_mod_g23(r[0]);
     out[4 * n + i] = irid_mod_clamp(r[0], r[3], r[4]);
 }
+
+/* a: n floats.  out: irid_floor of each (compat.h), for its comparison with
+ * the C library's floor */
+__kernel void floor_eval(__global const float *a, __global float *out, int n)
+{
+    int i = (int)get_global_id(0);
+    if (i >= n)
+        return;
+    out[i] = irid_floor(a[i]);
+}

@@ -123,7 +123,7 @@ IRID_FN real irid_noise_grad(int h, real x, real y, real z)
  * NaN to 0 (a NaN input still gives a NaN result through the offsets). */
 IRID_FN int irid_noise_cell(real f)
 {
-    real m = f - IRID_R(256) * floor(f * IRID_R(0.00390625));
+    real m = f - IRID_R(256) * irid_floor(f * IRID_R(0.00390625));
     return (int)fmin(fmax(m, IRID_R(0)), IRID_R(255));
 }
 
@@ -135,7 +135,7 @@ IRID_FN real irid_noise_lerp(real t, real a, real b) { return a + t * (b - a); }
  * sum to 4e-6, which the noise's slope turns into 1.5e-5). */
 IRID_FN real irid_noise3_raw_shifted(real x, real y, real z, int sx, int sy, int sz)
 {
-    real fx = floor(x), fy = floor(y), fz = floor(z);
+    real fx = irid_floor(x), fy = irid_floor(y), fz = irid_floor(z);
     int X = (irid_noise_cell(fx) + (sx & 255)) & 255;
     int Y = (irid_noise_cell(fy) + (sy & 255)) & 255;
     int Z = (irid_noise_cell(fz) + (sz & 255)) & 255;
@@ -276,7 +276,7 @@ IRID_NOISE_TABLE float irid_noise1_line[256][2] = {
 /* The raw noise on the line at t + s for an integer shift s (s = 0: t). */
 IRID_FN real irid_noise1_raw_shifted(real t, int s)
 {
-    real f = floor(t);
+    real f = irid_floor(t);
     int X = (irid_noise_cell(f) + (s & 255)) & 255, X1 = (X + 1) & 255;
     real x = t - f;
     real e0 = irid_noise1_line[X][0] * x + irid_noise1_line[X][1];

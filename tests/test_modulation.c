@@ -177,6 +177,41 @@ static void test_device_primitives(irid_cl *cl, irid_program *prog)
     free(out);
 }
 
+/* The device's floor (compat.h irid_floor: truncation and a step down)
+ * against the C library's floor of the same floats: equal values (-0 and +0
+ * alike), NaN for NaN, at the edges (around 0, the integers, 2^23 where
+ * floats lose their fractions, beyond the int range, infinities) and at
+ * random points of several magnitudes. */
+static void test_device_floor(irid_cl *cl, irid_program *prog)
+{
+    enum { N = 4096 };
+    static const float edge[] = {0.0f, -0.0f, 0.5f, -0.5f, 1.0f, -1.0f, 0x1.fffffep-1f, -0x1.fffffep-1f,
+                                 1e-30f, -1e-30f, 2.5f, -2.5f, 8388607.5f, -8388607.5f, 8388608.0f,
+                                 -8388608.0f, 8388609.0f, -8388609.0f, 2147483648.0f, -2147483904.0f,
+                                 1e10f, -1e10f, 3.0e38f, -3.0e38f, INFINITY, -INFINITY, NAN};
+    int ne = (int)(sizeof edge / sizeof edge[0]);
+    static float a[N], out[N];
+    rng r = {4242};
+    for (int i = 0; i < N; i++)
+        a[i] = i < ne ? edge[i] : (float)(sym(&r, 1) * pow(10.0, (double)(i % 9) - 2.0));
+    int n = N;
+    irid_arg args[] = {IRID_IN(a, sizeof a), IRID_OUT(out, sizeof out), IRID_VALUE(&n)};
+    irid_err err;
+    int rc = irid_launch(cl, prog->program, "floor_eval", N, args, 3, NULL, &err);
+    if (!CHECK(rc == 0, "floor_eval ran: %s", rc ? err.msg : ""))
+        return;
+    int bad = 0, first = -1;
+    for (int i = 0; i < N; i++) {
+        float want = floorf(a[i]);
+        int ok = isnan(want) ? isnan(out[i]) : out[i] == want;
+        if (!ok && first < 0)
+            first = i;
+        bad += !ok;
+    }
+    CHECK(bad == 0, "device irid_floor equals floorf at %d inputs, %d edge cases among them (%d differ%s%.9g)", N,
+          ne, bad, first >= 0 ? "; first at " : "", first >= 0 ? (double)a[first] : 0.0);
+}
+
 /* ------------------------------------------------------------- chains */
 
 #define FILE_NAME "scene.json"
@@ -902,6 +937,7 @@ int main(void)
     irid_program prog;
     th_build(&cl, "modulate_selftest.cl", "", &prog);
     test_device_primitives(&cl, &prog);
+    test_device_floor(&cl, &prog);
     irid_program_release(&prog);
     test_chains(&cl);
     irid_cl_close(&cl);
