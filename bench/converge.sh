@@ -17,10 +17,12 @@ bench_args "$@"
 
 if [ "$quick" = 1 ]; then
     scenes="beetle:--width 48 --height 36 --spps 2,4 --ref-spp 16 --windows 2 --window 8
+beetle-long:--width 48 --height 36 --spps 2,4 --ref-spp 16 --windows 2 --window 8
 seashell:--width 48 --height 27 --spps 2,4 --ref-spp 16 --windows 2 --window 8 --force-march
 plates-uniform:--width 48 --height 27 --spps 2,4 --ref-spp 16 --windows 2 --window 8 --force-march"
 else
     scenes="beetle:--width 640 --height 480 --spps 64,72,80 --ref-spp 1024 --windows 8 --window 32 --samplers adaptive:1.5,sobol
+beetle-long:--width 640 --height 480 --spps 64,72 --ref-spp 1024 --windows 8 --window 32 --samplers adaptive:1.5
 seashell:--width 480 --height 270 --spps 16,32 --ref-spp 512 --windows 4 --window 32 --force-march --samplers sobol,independent
 plates-uniform:--width 640 --height 360 --spps 16,64 --ref-spp 512 --windows 4 --window 32 --force-march"
 fi
@@ -96,7 +98,9 @@ EOF_SCENES
 {
     echo "The goal (issue 12): the beetle at 640x480 reaches mean CIEDE2000 <= 2 over its own pixels against a"
     echo "converged reference in <= 120 s; marching costs at most 3x the exact intersection of the same patches"
-    echo "(the seashell and the plates, marched, at most 2x). Each scene is rendered whole at each spp with its"
+    echo "(the seashell and the plates, marched, at most 2x). \`beetle-long\` is the beetle with the elytra issue 12"
+    echo "was written against (48 long narrow strips whose boxes overlap widely: scenes/beetle-long.json), under the"
+    echo "same goal. Each scene is rendered whole at each spp with its"
     echo "own settings (\`marched\`: the march as \`irid render\` does it) and with every hypertexture removed"
     echo "(\`exact\`: the same patches intersected exactly), timed with the kernel program already built (the"
     echo "cached program's load and the scene's upload are counted, as \`irid render\` pays them). The error is"

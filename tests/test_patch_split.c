@@ -6,7 +6,7 @@
  *  - the pieces' rectangles tile [0, 1]^2 (areas sum to 1, each inside);
  *  - every piece's control-net box is within max_extent, unless its patch
  *    reached max_pieces;
- *  - on long strips (tests/data/patches/elytra_long_strips.bpt, an earlier
+ *  - on long strips (scenes/patches/beetle_elytra_long.bpt, an earlier
  *    beetle's elytra: 48 degree 5 x 3 strips along the body's whole length)
  *    the pieces' boxes are far smaller than the strips' (the reason for the
  *    split), and the scene's own elytra split within max_extent;
@@ -300,7 +300,7 @@ int main(void)
             check_pieces("elytra", &m, 0.16, 0, 0);
         }
         irid_patches_free(&m);
-        snprintf(path, sizeof path, "%s/tests/data/patches/elytra_long_strips.bpt", src);
+        snprintf(path, sizeof path, "%s/scenes/patches/beetle_elytra_long.bpt", src);
         irid_patches_init(&m);
         if (CHECK(irid_patches_load(path, &m, &err) == 0, "long strips: %s", err.msg)) {
             check_model("long strips", &m, 0.25, 32);

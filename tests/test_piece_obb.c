@@ -165,7 +165,7 @@ int main(void)
     check_model("seashell", shell, 2);
     check_model("beetle", beetle, 2);
     /* the earlier beetle's elytra: 48 strips along the body's whole length */
-    static const char *const strips[] = {"tests/data/patches/elytra_long_strips.bpt"};
+    static const char *const strips[] = {"scenes/patches/beetle_elytra_long.bpt"};
     check_model("long strips", strips, 1);
     return th_finish("test_piece_obb");
 }
