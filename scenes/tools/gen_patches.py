@@ -22,6 +22,10 @@ with a fixed format, so the output does not depend on the platform).
                 longitudinal striae; the marched, shape-modulated part), and
                 bicubic pronotum (64), head (32), eyes (8), six legs of two
                 segments (48) and two antennae (8)
+  beetle_elytra_long.bpt
+                the elytra as they were when issue 12 was written (commit
+                9d19fc7): 48 degree 5 x 3 strips, each the whole length of the
+                body, 24 across each elytron (scenes/beetle-long.json)
 Every other patch interpolates its parametric surface at evenly spaced
 points (4 x 4 for bicubic patches), so neighbouring patches share their
 edges.
@@ -165,6 +169,27 @@ def elytron(side):
     return grid(f, 1, 8, du=5, dv=3)
 
 
+def elytron_long(side):
+    """One elytron as it was when issue 12 was written (this generator at
+    commit 9d19fc7; scenes/beetle-long.json): one degree-5 patch along the
+    whole length (u, shoulder to apex, so that a patch's u is the
+    elytron's), cut across into 24 narrow strips (v, from the suture over
+    the back to the side edge; mirrored on the left elytron so that S_u x S_v
+    points out of the body).  Long, curved and narrow: their boxes overlap
+    widely, the hard case of the march's distance queries."""
+    def g(u, v):
+        y = 0.55 - 2.2 * u                                   # shoulder to tail
+        half_w = 0.62 * math.sqrt(max(1e-9, 1 - (u ** 2.2))) * (0.85 + 0.15 * math.cos(2.5 * u))
+        ang = 0.5 * math.pi * 1.15 * v                        # from the top to past the side
+        x = side * half_w * math.sin(ang)
+        z = 0.42 * math.sqrt(max(0.0, 1 - u ** 2.4)) * math.cos(ang) + 0.02
+        return (x, y, z)
+
+    def f(u, v):
+        return g(u, v if side > 0 else 1.0 - v)
+    return grid(f, 1, 24, du=5, dv=3)
+
+
 def eye(side):
     """A compound eye: a small dome on the side of the head, 4 patches."""
     return dome(side * 0.27, 1.42, 0.0, 0.085, 0.09, 0.08, 2, 2, lat_max=0.4)
@@ -233,6 +258,8 @@ def main():
     elytra, body = beetle()
     write_bpt("beetle_elytra.bpt", elytra, "the two elytra")
     write_bpt("beetle_body.bpt", body, "pronotum, head, eyes, legs, antennae")
+    write_bpt("beetle_elytra_long.bpt", elytron_long(-1) + elytron_long(+1),
+              "the elytra issue 12 was written against, 48 long strips (scenes/beetle-long.json)")
     return 0
 
 
