@@ -22,7 +22,8 @@ static int render_one(irid_cl *cl, const char *path)
     irid_scene sc;
     if (!CHECK(irid_scene_load(path, &sc, &err) == 0, "%s parses: %s", path, err.msg))
         return -1;
-    /* the paper's models: the seashell has 12 patches, the beetle 176 */
+    /* the paper's models: the seashell has 12 patches, the beetle 176; the
+     * beetle with the elytra issue 12 was written against, 48 + 160 */
     int npatches = 0;
     for (int o = 0; o < sc.nobjects; o++) {
         irid_patch_model m;
@@ -33,7 +34,9 @@ static int render_one(irid_cl *cl, const char *path)
     }
     if (strstr(path, "seashell"))
         CHECK(npatches == 12, "%s: 12 patches (%d)", path, npatches);
-    if (strstr(path, "beetle"))
+    if (strstr(path, "beetle-long"))
+        CHECK(npatches == 208, "%s: 208 patches (%d)", path, npatches);
+    else if (strstr(path, "beetle"))
         CHECK(npatches == 176, "%s: 176 patches (%d)", path, npatches);
     sc.camera.width = 64;
     sc.camera.height = 48;
