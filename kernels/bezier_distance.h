@@ -241,8 +241,9 @@ IRID_FN real irid_bz_grad2(const irid_bz_jet *j, irid_v3 r, int fu, int fv)
  * float evaluation but the gradient is still resolved); else the step is
  * shortened fourfold.  Returns S - C at the final point. */
 /* (irid_bz_polish_from: the same from jet j0 at (*pu, *pv) when j0 is not
- * 0, instead of evaluating it; jexact, when not 0, gets the last jet
- * evaluated, and eu, ev its (u, v), before the first-order step) */
+ * 0, instead of evaluating it; jexact, when not 0, gets the last jet the
+ * descent kept (evaluated there, not a rejected trial), and eu, ev its
+ * (u, v), before the first-order step) */
 IRID_FN irid_v3 irid_bz_polish_from(const irid_bz_dctx *c, real *pu, real *pv, int fu, int fv, int iters,
                                     real stop, irid_bz_jet *jout, const irid_bz_jet *j0, irid_bz_jet *jexact,
                                     real *eu, real *ev)
@@ -941,9 +942,9 @@ IRID_FN irid_bz_dist irid_bz_distance(const irid_patchset *s, const irid_bvh *b,
 #define IRID_BZ_HINT_STOP IRID_R(1e-4)
 #endif
 
-/* The jet a seeded answer's descent last evaluated, kept for the next
- * query from that answer: the point moved, the patch did not, so the first
- * Newton step there needs no new evaluation.  It belongs to the answer on
+/* The last jet a seeded answer's descent kept (evaluated, not a trial it
+ * rejected), for the next query from that answer: the point moved, the
+ * patch did not, so the first Newton step there needs no new evaluation.  It belongs to the answer on
  * `patch` at (u, v) (the first-order step past the jet, at most
  * IRID_BZ_HINT_STOP in each parameter, included), and was evaluated at
  * (ju, jv); patch -1: none. */

@@ -130,18 +130,20 @@ typedef int ivec;
 #endif
 
 /* floor of a scalar real.  On the device, by truncation (a round toward zero
- * that is exact below 2^23, where every float with a fraction lies) and a
- * step down where that rounded up: the same value as floor, NaN included
- * (passed through), at a few instructions, where the device library's
- * floor (PoCL's on the CPU) is a branchy sequence that took half of the
- * marched beetle's shape-chain time (docs/renderer.md).  floor itself on
- * the host. */
+ * that is exact below 2^23, where every float with a fraction lies; larger
+ * values, infinities and NaN are not converted, and are their own floor) and
+ * a step down where that rounded up: the value of floor (though -0 gives
+ * +0), at a few instructions, where the device library's floor (PoCL's on
+ * the CPU) is a branchy sequence that took half of the marched beetle's
+ * shape-chain time (docs/renderer.md).  floor itself on the host. */
 #ifdef IRID_DEVICE
 IRID_FN float irid_floor(float x)
 {
-    float t = (float)(int)x;
-    t = t > x ? t - 1.0f : t;
-    return fabs(x) < 8388608.0f ? t : x;
+    int small = fabs(x) < 8388608.0f; /* false for NaN */
+    float xs = small ? x : 0.0f;      /* (no conversion out of the int range) */
+    float t = (float)(int)xs;
+    t = t > xs ? t - 1.0f : t;
+    return small ? t : x;
 }
 #else
 #define irid_floor(x) floor(x)

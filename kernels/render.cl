@@ -605,11 +605,6 @@ IRID_FN int piece_ray_span(const rscene *s, int q, const irid_ray *r, float grow
     return t0 <= t1 + slack;
 }
 
-/* Where along a ray the marched pieces' shells may be: the union of
- * piece_ray_span over the pieces of the leaves the ray meets, each grown by
- * the largest reach of the marched objects (objects[IRID_OBJ_MSHELL]).  Outside these spans every
- * piece's boxes are at least that far (march_lower_bound would say so), so
- * the march jumps from span to span. */
 /* The pieces' own intervals, as march_spans finds them, up to
  * IRID_RENDER_MARCH_PIECES of them (over: more were met; 0: none kept):
  * at any t of the ray only the pieces whose interval holds t can be nearer
@@ -629,6 +624,11 @@ typedef struct march_pieces {
 } march_pieces;
 #endif
 
+/* Where along a ray the marched pieces' shells may be: the union of
+ * piece_ray_span over the pieces of the leaves the ray meets, each grown by
+ * the largest reach of the marched objects (objects[IRID_OBJ_MSHELL]).  Outside these spans every
+ * piece's boxes are at least that far (march_lower_bound would say so), so
+ * the march jumps from span to span; mp gets the pieces' own intervals. */
 IRID_FN void march_spans(const rscene *s, const irid_ray *r, float tmin, float tmax, irid_bvh_spans *sp,
                          march_pieces *mp)
 {
@@ -672,8 +672,9 @@ IRID_FN void march_spans(const rscene *s, const irid_ray *r, float tmin, float t
  * begins, whichever is first (3e38: neither). */
 IRID_FN float march_lb_pieces(const rscene *s, const march_pieces *mp, irid_v3 p, float t, float cap)
 {
-    float skip = 3.0e38f, cap2 = cap * cap;
+    float skip = 3.0e38f;
 #if IRID_RENDER_MARCH_PIECES > 0
+    float cap2 = cap * cap;
     for (int k = 0; k < mp->n; k++) {
         if (mp->t0[k] > t) {
             skip = fmin(skip, mp->t0[k] - t);
@@ -689,6 +690,7 @@ IRID_FN float march_lb_pieces(const rscene *s, const march_pieces *mp, irid_v3 p
     (void)mp;
     (void)p;
     (void)t;
+    (void)cap;
 #endif
     return skip < 3.0e38f ? cap + skip : 3.0e38f;
 }
@@ -958,7 +960,9 @@ IRID_FN float ulp_floor(float t) { return 4.0f * 1.1920929e-7f * fmax(fabs(t), 1
  * H(D(d(x)), x, u(x), v(x)), with no further distance query: grad d is
  * (x - S)/d at the closest point S; dH/dD, the explicit x-dependence and
  * dH/du, dH/dv are central differences of the shape chain alone, each
- * only where the chain reads D, x or (u, v) (IRID_OBJ_SHAPE_USES); grad u
+ * only where the chain reads D, x or (u, v) (IRID_OBJ_SHAPE_USES), and
+ * dH/dD the chain's constant slope where it is affine in D
+ * (IRID_SHAPE_IN_AFFINE, host/scene/modulation.c irid_mod_in_slope); grad u
  * and grad v come from the first fundamental form of the patch at (u, v)
  * (the curvature term d N_u is dropped: relative error d kappa).
  * 1 / 0: central (6 distance queries) or eq. 7's one-sided (3) differences

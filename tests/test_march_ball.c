@@ -443,6 +443,111 @@ static void sphere_case(irid_cl *cl, irid_stack *st, double soft)
     irid_patches_free(&ob.patches);
 }
 
+/* The march's bound outside the shells from the ray's own pieces' intervals
+ * (render.cl march_lb_pieces) against the BVH search it replaces
+ * (-DIRID_RENDER_MARCH_PIECES=0): on the long narrow strips of
+ * scenes/patches/beetle_elytra_long.bpt, whose boxes overlap widely (the
+ * case it was built for), first rays from above and rays leaving their
+ * hits must find the same surfaces: both miss, or both hit within 2
+ * tolerances in t (each refines its bracket to one); a first ray meeting
+ * the surface at a grazing angle (|n . d| < 0.05) is left out. */
+static void pieces_case(irid_cl *cl, irid_stack *st)
+{
+    const char *src = getenv("IRID_SOURCE_DIR");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/scenes/patches/beetle_elytra_long.bpt", src ? src : ".");
+    irid_render_job job;
+    irid_render_object ob;
+    job_init(&job, &ob, st, 0.04);
+    irid_err err;
+    if (!CHECK(irid_patches_load(path, &ob.patches, &err) == 0, "pieces: %s", err.msg))
+        return;
+    enum { N = 1500 };
+    static float rays[9 * N], out[2][16 * N], probe[2][8 * N];
+    unsigned seed = 9090u;
+    for (int i = 0; i < N; i++) {
+        float *r = rays + 9 * i;
+        /* towards a point of the elytra's box: half from above, a quarter from
+         * the side low over the strips (crossing many pieces' boxes before
+         * the surface), a quarter from below (inside the body) */
+        double at[3] = {-0.7 + 1.4 * rnd(&seed), -1.7 + 2.3 * rnd(&seed), 0.1 + 0.3 * rnd(&seed)};
+        double from[3] = {2.0 * (rnd(&seed) - 0.5), 2.0 * (rnd(&seed) - 0.5) - 0.5, 2.5};
+        if (i % 4 == 1) {
+            double ph = 2.0 * PI * rnd(&seed);
+            from[0] = 3.0 * cos(ph);
+            from[1] = 3.0 * sin(ph) - 0.5;
+            from[2] = 0.3 + 0.6 * rnd(&seed);
+        } else if (i % 4 == 3) {
+            from[0] = 0.4 * (rnd(&seed) - 0.5);
+            from[1] = -0.5 + 1.6 * (rnd(&seed) - 0.5);
+            from[2] = -0.2;
+        }
+        for (int a = 0; a < 3; a++) {
+            r[a] = (float)from[a];
+            r[3 + a] = (float)(at[a] - from[a]);
+        }
+        leave_dir(&seed, r + 6);
+    }
+    float pr[6 * N];
+    for (int i = 0; i < N; i++)
+        for (int a = 0; a < 6; a++)
+            pr[6 * i + a] = rays[9 * i + a];
+    int ok = 1;
+    for (int v = 0; v < 2 && ok; v++) {
+        job.kernel_defines = v ? "-DIRID_RENDER_MARCH_PIECES=0" : NULL;
+        ok = CHECK(irid_render_probe(cl, &job, pr, N, probe[v], &err) == 0, "pieces probe (%s): %s",
+                   v ? "BVH bound" : "pieces' bound", err.msg) &&
+             CHECK(irid_render_leave(cl, &job, rays, N, out[v], &err) == 0, "pieces leave (%s): %s",
+                   v ? "BVH bound" : "pieces' bound", err.msg);
+    }
+    job.kernel_defines = NULL;
+    if (ok) {
+        const double lim = 2.0 * ob.tol;
+        int hits = 0, leave_hits = 0, leaving = 0, grazing = 0, wrong = 0, wrong_leave = 0;
+        double worst = 0;
+        for (int i = 0; i < N; i++) {
+            const float *a = probe[0] + 8 * i, *b = probe[1] + 8 * i, *r = pr + 6 * i;
+            double dl = sqrt((double)r[3] * r[3] + (double)r[4] * r[4] + (double)r[5] * r[5]);
+            const float *hn = a[0] >= 0 ? a + 1 : b + 1;
+            double cosn = fabs(hn[0] * r[3] + hn[1] * r[4] + hn[2] * r[5]) / dl;
+            if ((a[0] >= 0 || b[0] >= 0) && cosn < 0.05) {
+                grazing++;
+                continue;
+            }
+            hits += a[0] >= 0;
+            if ((a[0] >= 0) != (b[0] >= 0) || (a[0] >= 0 && !(fabs(a[0] - b[0]) <= lim * dl))) {
+                wrong++;
+                if (wrong <= 3)
+                    printf("  pieces ray %d: first hit t %.7g against %.7g with the BVH bound\n", i, a[0], b[0]);
+                continue;
+            }
+            if (a[0] >= 0)
+                worst = fmax(worst, fabs(a[0] - b[0]) / (lim * dl));
+            const float *la = out[0] + 16 * i, *lb = out[1] + 16 * i;
+            if (la[0] < 0 || lb[0] < 0)
+                continue;
+            leaving++;
+            leave_hits += la[4] >= 0;
+            if ((la[4] >= 0) != (lb[4] >= 0) || (la[4] >= 0 && !(fabs(la[4] - lb[4]) <= lim))) {
+                wrong_leave++;
+                if (wrong_leave <= 3)
+                    printf("  pieces ray %d: leaving hit t %.7g against %.7g with the BVH bound\n", i, la[4], lb[4]);
+            }
+        }
+        printf("pieces' bound on the long strips: %d of %d first rays hit (%d grazing left out), %d leaving rays "
+               "compared, %d of them hit again; %d first and %d leaving rays differ from the BVH bound's (worst "
+               "%.3g of 2 tolerances)\n",
+               hits, N, grazing, leaving, leave_hits, wrong, wrong_leave, worst);
+        CHECK(hits > N / 3 && leaving > N / 3, "pieces: the rays meet the strips (%d first hits, %d leaving rays)",
+              hits, leaving);
+        CHECK(wrong == 0 && wrong_leave == 0,
+              "pieces: the march's hits with the pieces' bound are those with the BVH bound (%d first, %d leaving "
+              "differ)",
+              wrong, wrong_leave);
+    }
+    irid_patches_free(&ob.patches);
+}
+
 int main(void)
 {
     irid_cl cl;
@@ -459,6 +564,7 @@ int main(void)
     exact_trough_case(&cl, &st, 5.0);
     sphere_case(&cl, &st, 0.2);
     sphere_case(&cl, &st, 0.01);
+    pieces_case(&cl, &st);
     irid_stack_free(&st);
     irid_cl_close(&cl);
     return th_finish("test_march_ball");

@@ -1120,7 +1120,7 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
              "other sheets near %d of the %d pieces (%d with more than %d such pieces: against all), "
              "clipping fallback)",
              crowded, d.mpb.count, many, IRID_PIECE_CROWD_CAP);
-    char opts[512], general[64] = "";
+    char opts[1024], general[64] = "";
     if (!bicubic) /* the general-degree Bezier code only when a model needs it */
         snprintf(general, sizeof general, " -DIRID_BZ_GENERAL=%d", maxdeg);
     snprintf(opts, sizeof opts,
@@ -1226,6 +1226,16 @@ static int ctx_open(render_ctx *c, irid_cl *cl, const irid_render_job *job, char
         }
         snprintf(prelude, pl + 2, "%s\n%s", job->modulation_code ? job->modulation_code : "",
                  job->shape_code ? job->shape_code : "");
+    }
+    if (job->kernel_defines && job->kernel_defines[0]) { /* a kernel variant, for tests */
+        size_t n = strlen(opts);
+        if (n + 1 + strlen(job->kernel_defines) >= sizeof opts) {
+            irid_fail(err, "render: the kernel options with \"%s\" exceed %zu characters", job->kernel_defines,
+                      sizeof opts - 1);
+            free(prelude);
+            goto done;
+        }
+        snprintf(opts + n, sizeof opts - n, " %s", job->kernel_defines);
     }
     rc = irid_program_build_ex(cl, "render.cl", prelude, opts, &c->prog, err);
     free(prelude);

@@ -559,10 +559,11 @@ int irid_mod_in_slope(const irid_mod_chain *c, double *k)
             *k = 0;
             break;
         case SK_CLAMP:
+        default:
             return 0;
         }
     }
-    return isfinite(*k);
+    return isfinite(*k) && fabs(*k) <= FLT_MAX; /* (the kernel takes it as a float) */
 }
 
 /* ============================================================ evaluation */
