@@ -250,8 +250,6 @@ IRID_FN irid_v3 irid_bz_polish_from(const irid_bz_dctx *c, real *pu, real *pv, i
 {
     real u = *pu, v = *pv;
     irid_bz_jet j = j0 ? *j0 : irid_bz_eval(&c->p, u, v);
-    real ju = u, jv = v; /* where j was evaluated */
-    irid_bz_jet je = j;
     real du = IRID_R(0), dv = IRID_R(0), scale = IRID_R(1);
     int fresh = 1, newton = 0;
     for (int it = 0; it < iters; it++) {
@@ -264,6 +262,12 @@ IRID_FN irid_v3 irid_bz_polish_from(const irid_bz_dctx *c, real *pu, real *pv, i
              * of the order of the step squared) */
             if (newton && fabs(du) < stop && fabs(dv) < stop) {
                 real un = irid_clamp01(u + du), vn = irid_clamp01(v + dv);
+                if (jexact) { /* (j is still the evaluated jet here) */
+                    *jexact = j;
+                    *eu = u;
+                    *ev = v;
+                    jexact = 0;
+                }
                 j.s = irid_v3_add(j.s, irid_v3_add(irid_v3_scale(j.su, un - u), irid_v3_scale(j.sv, vn - v)));
                 u = un;
                 v = vn;
@@ -280,9 +284,6 @@ IRID_FN irid_v3 irid_bz_polish_from(const irid_bz_dctx *c, real *pu, real *pv, i
             u = un;
             v = vn;
             j = jn;
-            je = jn;
-            ju = un;
-            jv = vn;
             fresh = 1;
         } else {
             scale *= IRID_R(0.25);
@@ -292,10 +293,10 @@ IRID_FN irid_v3 irid_bz_polish_from(const irid_bz_dctx *c, real *pu, real *pv, i
     *pv = v;
     if (jout)
         *jout = j;
-    if (jexact) {
-        *jexact = je;
-        *eu = ju;
-        *ev = jv;
+    if (jexact) { /* no first-order step taken: j is the evaluated jet */
+        *jexact = j;
+        *eu = u;
+        *ev = v;
     }
     return j.s;
 }
@@ -944,10 +945,10 @@ IRID_FN irid_bz_dist irid_bz_distance(const irid_patchset *s, const irid_bvh *b,
 
 /* The last jet a seeded answer's descent kept (evaluated, not a trial it
  * rejected), for the next query from that answer: the point moved, the
- * patch did not, so the first Newton step there needs no new evaluation.  It belongs to the answer on
- * `patch` at (u, v) (the first-order step past the jet, at most
- * IRID_BZ_HINT_STOP in each parameter, included), and was evaluated at
- * (ju, jv); patch -1: none. */
+ * patch did not, so the first Newton step there needs no new evaluation.
+ * It belongs to the answer on `patch` at (u, v) (the first-order step past
+ * the jet, at most IRID_BZ_HINT_STOP in each parameter, included), and was
+ * evaluated at (ju, jv); patch -1: none. */
 typedef struct irid_bz_jcache {
     int patch;
     real u, v, ju, jv;

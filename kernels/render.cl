@@ -1270,10 +1270,10 @@ IRID_FN int march(const rscene *s, irid_v3 o, irid_v3 d, float tmin, float tmax,
         int ref = dq.patch >= 0 ? dq.patch : hint.patch >= 0 ? hint.patch : irid_bvh_spans_prim(&spans, t);
         float lb2_last = ref >= 0 ? piece_lb2(s, ref, p) : 3.0e38f;
         float capq = dq.patch >= 0 ? mshell : 1.001f * mshell + ulp_floor(t);
-        /* (near it only lb < mshell matters: the query below is due) */
-        /* (from the ray's own pieces where they were all kept, except
-         * where a relaxed skip is to be checked: that needs a bound in every
-         * direction, and theirs is one along the ray only) */
+        /* (near it only lb < mshell matters: the query below is due;
+         * elsewhere the bound is from the ray's own pieces where they were
+         * all kept, except where a relaxed skip is to be checked: that needs
+         * a bound in every direction, and theirs is one along the ray only) */
         float lb = lb2_last < capq * capq        ? 0.0f
                    : mpcs.over || relax_t >= 0.0f ? march_lower_bound(s, p, mshell, -1, &nearest)
                                                   : march_lb_pieces(s, &mpcs, p, t, mshell);

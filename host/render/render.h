@@ -152,9 +152,9 @@ typedef struct irid_render_job {
                             * estimated error below this, after adaptive_min_spp samples */
     int adaptive_min_spp;
     const char *modulation_code; /* generated OpenCL C: irid_mod_d, irid_mod_n (may be NULL) */
+    const char *shape_code;      /* generated OpenCL C: irid_mod_shape (may be NULL) */
     const char *kernel_defines;  /* for tests: more build options of the render kernel ("-DNAME=V ..."),
                                     appended to the ones the job implies; NULL: none */
-    const char *shape_code;      /* generated OpenCL C: irid_mod_shape (may be NULL) */
     /* --spectral-exr: when non-NULL, receives width * height * spectral_bins
      * values, the mean spectral radiance of each pixel in bins evenly spaced
      * from 380 to 780 nm (relative units: the D65 environment of intensity 1

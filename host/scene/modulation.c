@@ -539,33 +539,6 @@ unsigned irid_mod_uses(const irid_mod_chain *c) { return c ? c->uses : IRID_MOD_
 
 int irid_mod_steps(const irid_mod_chain *c) { return c ? c->nsteps : 0; }
 
-static double const_value(const irid_mod_chain *c, int i);
-
-int irid_mod_in_slope(const irid_mod_chain *c, double *k)
-{
-    *k = 1;
-    for (int i = 0; c && i < c->nsteps; i++) {
-        const mod_step *st = &c->steps[i];
-        switch (st->kind) {
-        case SK_ADD:
-        case SK_SUB: /* an expression never reads the input value */
-            break;
-        case SK_SCALE:
-            if (c->nodes[st->expr].dep != 0)
-                return 0;
-            *k *= const_value(c, st->expr);
-            break;
-        case SK_SET:
-            *k = 0;
-            break;
-        case SK_CLAMP:
-        default:
-            return 0;
-        }
-    }
-    return isfinite(*k) && fabs(*k) <= FLT_MAX; /* (the kernel takes it as a float) */
-}
-
 /* ============================================================ evaluation */
 
 static double eval_node(const irid_mod_chain *c, int i, const double x[3], double u, double v)
@@ -614,6 +587,31 @@ static double const_value(const irid_mod_chain *c, int i)
 {
     static const double origin[3] = {0, 0, 0};
     return eval_node(c, i, origin, 0, 0);
+}
+
+int irid_mod_in_slope(const irid_mod_chain *c, double *k)
+{
+    *k = 1;
+    for (int i = 0; c && i < c->nsteps; i++) {
+        const mod_step *st = &c->steps[i];
+        switch (st->kind) {
+        case SK_ADD:
+        case SK_SUB: /* an expression never reads the input value */
+            break;
+        case SK_SCALE:
+            if (c->nodes[st->expr].dep != 0)
+                return 0;
+            *k *= const_value(c, st->expr);
+            break;
+        case SK_SET:
+            *k = 0;
+            break;
+        case SK_CLAMP:
+        default:
+            return 0;
+        }
+    }
+    return isfinite(*k) && fabs(*k) <= FLT_MAX; /* (the kernel takes it as a float) */
 }
 
 double irid_mod_eval(const irid_mod_chain *c, double in, const double x[3], double u, double v)

@@ -135,6 +135,18 @@ def grid(f, nu, nv, du=3, dv=3):
 # --- the buprestid beetle (paper 4.4) -----------------------------------------
 # Body axis along +y (head forward), back up (+z); length about 3 units.
 
+def elytron_point(side, a, c):
+    """The elytron's surface (side = -1 left, +1 right) at a, along it from
+    the shoulder (0) to the apex (1), and c, across it from the suture (0)
+    to the side edge (1)."""
+    y = 0.55 - 2.2 * a                                        # shoulder to tail
+    half_w = 0.62 * math.sqrt(max(1e-9, 1 - (a ** 2.2))) * (0.85 + 0.15 * math.cos(2.5 * a))
+    ang = 0.5 * math.pi * 1.15 * c                            # from the top to past the side
+    x = side * half_w * math.sin(ang)
+    z = 0.42 * math.sqrt(max(0.0, 1 - a ** 2.4)) * math.cos(ang) + 0.02
+    return (x, y, z)
+
+
 def elytron(side):
     """One elytron: a long half-shell from the shoulder to the apex, across
     from the suture over the back to the side edge turning under.  side = -1
@@ -153,18 +165,8 @@ def elytron(side):
     film from the back): u runs towards the suture, -x on the right elytron
     and +x on the left, so v runs backwards (-y) on the right and forwards on
     the left."""
-    def g(a, c):
-        """a: along, the shoulder (0) to the apex (1); c: across, the suture
-        (0) to the side edge (1)."""
-        y = 0.55 - 2.2 * a
-        half_w = 0.62 * math.sqrt(max(1e-9, 1 - (a ** 2.2))) * (0.85 + 0.15 * math.cos(2.5 * a))
-        ang = 0.5 * math.pi * 1.15 * c                        # from the top to past the side
-        x = side * half_w * math.sin(ang)
-        z = 0.42 * math.sqrt(max(0.0, 1 - a ** 2.4)) * math.cos(ang) + 0.02
-        return (x, y, z)
-
     def f(u, v):
-        return g(v if side > 0 else 1.0 - v, 1.0 - u)
+        return elytron_point(side, v if side > 0 else 1.0 - v, 1.0 - u)
     # degree 5 across (the cross-section turns through 103 degrees), 3 along
     return grid(f, 1, 8, du=5, dv=3)
 
@@ -177,16 +179,8 @@ def elytron_long(side):
     the back to the side edge; mirrored on the left elytron so that S_u x S_v
     points out of the body).  Long, curved and narrow: their boxes overlap
     widely, the hard case of the march's distance queries."""
-    def g(u, v):
-        y = 0.55 - 2.2 * u                                   # shoulder to tail
-        half_w = 0.62 * math.sqrt(max(1e-9, 1 - (u ** 2.2))) * (0.85 + 0.15 * math.cos(2.5 * u))
-        ang = 0.5 * math.pi * 1.15 * v                        # from the top to past the side
-        x = side * half_w * math.sin(ang)
-        z = 0.42 * math.sqrt(max(0.0, 1 - u ** 2.4)) * math.cos(ang) + 0.02
-        return (x, y, z)
-
     def f(u, v):
-        return g(u, v if side > 0 else 1.0 - v)
+        return elytron_point(side, u, v if side > 0 else 1.0 - v)
     return grid(f, 1, 24, du=5, dv=3)
 
 
